@@ -1,0 +1,1 @@
+"""Orchestration and reporting: matches, benchmarks and the ``ssl-soccer`` command line."""

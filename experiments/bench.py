@@ -1,0 +1,126 @@
+"""Benchmarks, each printing a JSON object with a ``checks`` list (see ``ssl-soccer bench NAME --json``).
+
+``env``: control steps per second of the full environment (5 v 5 on the 2002 field with the
+``cmdragons2002`` realism, 6 v 6 on the division B field with ``realistic``) under random actions, and —
+interleaved in the same run — the same scene stepped as bare physics: the same ``PhysicsWorld`` (pymunk
+bodies, drive model, substeps, kicker and dribbler) fed the same commands, with no observations, vision
+noise, radio or referee. The ratio of the medians is the env's overhead factor.
+"""
+
+from __future__ import annotations
+
+import platform
+import statistics
+import time
+from typing import Any, Callable
+
+import numpy as np
+
+__all__ = ["BENCHMARKS", "bench_env", "check"]
+
+
+def check(name: str, value: float, unit: str, target: str) -> dict[str, Any]:
+    """One check record; ``target`` is ``"<= X"`` or ``">= X"``."""
+    op, _, bound_text = target.partition(" ")
+    bound = float(bound_text)
+    met = value <= bound if op == "<=" else value >= bound
+    return {"name": name, "value": round(float(value), 4), "unit": unit, "target": target, "met": bool(met)}
+
+
+def _scene(field: str, realism: str, seed: int, steps: int) -> dict[str, Any]:
+    from sslenv.physics.world import PhysicsWorld
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    env = SSLSoccerEnv(field=field, realism=realism)
+    env.reset(seed=seed)
+    rng = np.random.default_rng(seed)
+    agents = list(env.possible_agents)
+    raw = rng.uniform(-1.0, 1.0, (steps, len(agents), 5)).astype(np.float32)
+    actions = [{a: raw[k, i] for i, a in enumerate(agents)} for k in range(steps)]
+    # the bare-physics twin: the same world type, same specs, fed the same (scaled) commands
+    world = PhysicsWorld(env.field, env.specs, env.physics_config, env.n_blue)
+    for i in range(world.n_robots):
+        world.place_robot(i, *env.match.world.robots[i, 0:3])
+    scale = np.array([[s.max_speed, s.max_speed, s.max_angular_speed, world.kick_max_speed, 1.0] for s in env.specs])
+    commands = [np.maximum(np.clip(raw[k].astype(np.float64), -1, 1) * scale, [-np.inf, -np.inf, -np.inf, 0, 0])
+                for k in range(steps)]
+    return {"env": env, "actions": actions, "world": world, "commands": commands,
+            "physics_rng": np.random.default_rng(seed + 1)}
+
+
+def _time_env(scene: dict[str, Any]) -> float:
+    env = scene["env"]
+    step = env.step
+    actions = scene["actions"]
+    if not env.agents:
+        env.reset()
+    start = time.perf_counter()
+    for a in actions:
+        step(a)
+        if not env.agents:  # pragma: no cover - a match does not end within a benchmark block
+            env.reset()
+    return time.perf_counter() - start
+
+
+def _time_floor(scene: dict[str, Any]) -> float:
+    world = scene["world"]
+    rng = scene["physics_rng"]
+    step = world.step
+    start = time.perf_counter()
+    for c in scene["commands"]:
+        step(c, rng)
+    return time.perf_counter() - start
+
+
+def bench_env(repeats: int = 7, steps: int = 1500, seed: int = 0) -> dict[str, Any]:
+    """The env benchmark (see the module docstring). Returns the JSON-ready result."""
+    cases = {
+        "5v5_cmdragons2002": ("cmdragons2002", "cmdragons2002"),
+        "6v6_division_b": ("division_b", "realistic"),
+    }
+    results: dict[str, Any] = {}
+    for name, (field, realism) in cases.items():
+        scene = _scene(field, realism, seed, steps)
+        _time_env(scene)  # warm-up
+        _time_floor(scene)
+        env_times, floor_times = [], []
+        for _ in range(repeats):
+            env_times.append(_time_env(scene))
+            floor_times.append(_time_floor(scene))
+        env_t = statistics.median(env_times)
+        floor_t = statistics.median(floor_times)
+        dt = scene["env"].physics_config.dt
+        results[name] = {
+            "field": field,
+            "realism": realism,
+            "robots": len(scene["env"].possible_agents),
+            "env_steps_per_s": steps / env_t,
+            "env_sim_s_per_wall_s": steps * dt / env_t,
+            "bare_physics_steps_per_s": steps / floor_t,
+            "bare_physics_sim_s_per_wall_s": steps * dt / floor_t,
+            "env_over_bare_physics": env_t / floor_t,
+            "env_us_per_step": env_t / steps * 1e6,
+            "bare_physics_us_per_step": floor_t / steps * 1e6,
+        }
+    checks = [
+        check("6v6 division_b env control steps per second", results["6v6_division_b"]["env_steps_per_s"],
+              "steps/s", ">= 3000"),
+        check("6v6 division_b env time / bare-physics time", results["6v6_division_b"]["env_over_bare_physics"],
+              "ratio", "<= 3.0"),
+        check("5v5 cmdragons2002 env time / bare-physics time",
+              results["5v5_cmdragons2002"]["env_over_bare_physics"], "ratio", "<= 3.0"),
+    ]
+    return {
+        "benchmark": "env",
+        "python": platform.python_version(),
+        "machine": platform.machine(),
+        "repeats": repeats,
+        "steps_per_repeat": steps,
+        "statistic": "median over repeats, env and bare physics interleaved in one process",
+        "results": {k: {m: (round(v, 3) if isinstance(v, float) else v) for m, v in r.items()}
+                    for k, r in results.items()},
+        "checks": checks,
+    }
+
+
+BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {"env": bench_env}

@@ -1,0 +1,103 @@
+"""The ``ssl-soccer`` command line.
+
+Subcommands:
+    ``match``  play a match between two teams (progress bar, score, optional GIF/MP4 and JSON);
+    ``bench``  run a benchmark and print its figures (``--json`` for the machine-readable record);
+    ``teams``  list the registered teams.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Sequence
+
+__all__ = ["main", "build_parser"]
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``ssl-soccer``."""
+    from sslenv.config import REALISM_PRESETS
+    from sslenv.field import FIELD_PRESETS
+
+    parser = argparse.ArgumentParser(prog="ssl-soccer", description="Small-size league robot soccer (CMDragons'02).")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    m = sub.add_parser("match", help="play a match in the embedded simulator")
+    m.add_argument("--blue", default="scripted", help="blue team: a registered name or path/to/file.py:ClassName")
+    m.add_argument("--yellow", default="ballchaser", help="yellow team, likewise")
+    m.add_argument("--field", default="cmdragons2002", choices=sorted(FIELD_PRESETS))
+    m.add_argument("--realism", default="cmdragons2002", choices=sorted(REALISM_PRESETS))
+    m.add_argument("--minutes", type=float, default=10.0, help="match length in minutes, both halves (default 10)")
+    m.add_argument("--seed", type=int, default=0)
+    m.add_argument("--video", help="write a video of the match (.gif or .mp4)")
+    m.add_argument("--video-every", type=float, default=0.5, help="simulated seconds between video frames")
+    m.add_argument("--video-fps", type=float, default=10.0)
+    m.add_argument("--json", help="write the result as JSON here")
+    m.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+    b = sub.add_parser("bench", help="run a benchmark")
+    b.add_argument("name", choices=["env"], help="which benchmark")
+    b.add_argument("--json", action="store_true", help="print only the JSON record")
+    b.add_argument("--repeats", type=int, default=7)
+    b.add_argument("--steps", type=int, default=1500)
+
+    sub.add_parser("teams", help="list the registered teams")
+    return parser
+
+
+def _cmd_match(args: argparse.Namespace) -> int:
+    from experiments.match import play_match
+
+    result = play_match(
+        blue=args.blue, yellow=args.yellow, field=args.field, realism=args.realism, minutes=args.minutes,
+        seed=args.seed, video=args.video, video_every_s=args.video_every, video_fps=args.video_fps,
+        progress=not args.no_progress,
+    )
+    print(f"final score: {args.blue} (blue) {result.score_blue} : {result.score_yellow} {args.yellow} (yellow)"
+          f" — {result.winner if result.winner == 'draw' else result.winner + ' wins'}")
+    print(f"{result.steps} steps, {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s, "
+          f"{result.kicks} kicks, {sum(1 for _, e in result.events if e.startswith('goal'))} goals")
+    if result.video:
+        print(f"video: {result.video}")
+    if args.json:
+        print(f"result: {result.save(args.json)}")
+    return 0
+
+
+def _cmd_bench(args: argparse.Namespace) -> int:
+    from experiments.bench import BENCHMARKS
+
+    record = BENCHMARKS[args.name](repeats=args.repeats, steps=args.steps)
+    if args.json:
+        print(json.dumps(record, indent=2))
+        return 0
+    for name, r in record.get("results", {}).items():
+        print(f"{name}: " + ", ".join(f"{k}={v}" for k, v in r.items()))
+    for c in record["checks"]:
+        print(f"[{'met' if c['met'] else 'NOT MET'}] {c['name']}: {c['value']} {c['unit']} (target {c['target']})")
+    return 0
+
+
+def _cmd_teams(_: argparse.Namespace) -> int:
+    from sslenv.policies import registered_teams
+
+    for name in registered_teams():
+        print(name)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``ssl-soccer``."""
+    args = build_parser().parse_args(argv)
+    handlers = {"match": _cmd_match, "bench": _cmd_bench, "teams": _cmd_teams}
+    try:
+        return handlers[args.command](args)
+    except (ValueError, FileNotFoundError) as error:
+        print(f"ssl-soccer {args.command}: error: {error}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

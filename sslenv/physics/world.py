@@ -1,0 +1,371 @@
+"""The pymunk world of one match.
+
+Robots are dynamic circles with infinite moment (collisions push, never spin them); their velocities are
+set once per control step by a traction-limited drive model, then pymunk integrates ``substeps`` physics
+steps and resolves contacts. The ball is a dynamic circle with rolling deceleration; the kicker and the
+dribbler act on it between control steps. Bulk state moves through ``pymunk.batch`` in one call each way.
+
+State arrays (league frame, SI), refreshed after every step and teleport:
+
+* ``robots``: shape (N, 6) — x, y, orientation, vx, vy, omega; blue robots first, then yellow.
+* ``ball``: shape (4,) — x, y, vx, vy.
+"""
+
+from __future__ import annotations
+
+import array
+import math
+from typing import Sequence
+
+import numpy as np
+import pymunk
+import pymunk.batch as pmb
+
+from sslenv.config import PhysicsConfig
+from sslenv.field import FieldGeometry
+from sslenv.robots import RobotSpec
+
+__all__ = ["PhysicsWorld", "build_walls"]
+
+_STATE_FIELDS = pmb.BodyFields.ANGLE | pmb.BodyFields.POSITION | pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
+_VELOCITY_FIELDS = pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
+_WALL_RADIUS = 0.05  # thick enough that a 6.5 m/s ball cannot tunnel at 120 Hz
+_CAT_WALL = 0b001
+_CAT_ROBOT = 0b010
+_CAT_BALL = 0b100
+
+
+def build_walls(field: FieldGeometry) -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    """Wall segments of a field (league frame, m): the boundary and both goals.
+
+    On a walled field (2002 rules) the boundary stands on the field lines with openings for the goals;
+    otherwise it stands at the run-off. Each goal is a box of ``goal_width`` × ``goal_depth`` behind its
+    line. Segment centre lines lie one wall radius outside the surfaces they model.
+    """
+    r = _WALL_RADIUS
+    hl, hw = field.boundary_half_length + r, field.boundary_half_width + r
+    gl = field.half_length
+    gw = field.goal_width / 2
+    gd = field.goal_depth
+    walls: list[tuple[tuple[float, float], tuple[float, float]]] = [((-hl, -hw), (hl, -hw)), ((-hl, hw), (hl, hw))]
+    for sign in (-1.0, 1.0):
+        if field.walls:
+            walls.append(((sign * hl, gw + 2 * r), (sign * hl, hw)))
+            walls.append(((sign * hl, -hw), (sign * hl, -gw - 2 * r)))
+        else:
+            walls.append(((sign * hl, -hw), (sign * hl, hw)))
+        back = sign * (gl + gd + r)
+        # posts: the rounded caps end exactly on the goal line
+        walls.append(((sign * (gl + r), gw + r), (back, gw + r)))
+        walls.append(((sign * (gl + r), -gw - r), (back, -gw - r)))
+        walls.append(((back, -gw - r), (back, gw + r)))
+    return walls
+
+
+class PhysicsWorld:
+    """The simulated field with both teams and the ball.
+
+    Args:
+        field: Field geometry.
+        specs: Robot specs, blue robots first then yellow (N in all).
+        config: Physics parameters.
+        n_blue: How many of ``specs`` are blue.
+    """
+
+    def __init__(self, field: FieldGeometry, specs: Sequence[RobotSpec], config: PhysicsConfig, n_blue: int) -> None:
+        self.field = field
+        self.specs = tuple(specs)
+        self.config = config
+        self.n_blue = n_blue
+        self.n_robots = len(self.specs)
+        self.dt = config.dt
+        self.kick_max_speed = field.kick_max_speed if config.kick_max_speed is None else config.kick_max_speed
+
+        n = self.n_robots
+        self.radius = np.array([s.radius for s in self.specs])
+        self.max_speed = np.array([s.max_speed for s in self.specs])
+        self.max_accel = np.array([s.max_accel for s in self.specs])
+        self.max_omega = np.array([s.max_angular_speed for s in self.specs])
+        self.max_omega_in_place = np.array([s.max_turn_in_place_speed for s in self.specs])
+        self.max_alpha = np.array([s.max_angular_accel for s in self.specs])
+        self.slip = np.array([s.slip_factor for s in self.specs])
+        self.is_diff = np.array([s.is_diff for s in self.specs])
+        self.kick_distance = self.radius + config.ball_radius + config.kick_reach
+        self.hold_distance = self.radius + config.ball_radius + 0.002
+        self.touch_distance = self.radius + config.ball_radius + 0.01
+
+        self.robots = np.zeros((n, 6))
+        self.ball = np.zeros(4)
+        self.holder = -1
+        self.last_touch = -1
+        self.touching = np.zeros(n, dtype=bool)
+        self.kick_ready_time = np.zeros(n)
+        self.time = 0.0
+        self.kicks = 0
+        self.kicker = -1
+        self._front_velocity = (0.0, 0.0)
+        self._cos_sin = np.zeros((2, n))
+        self._decel_step = config.ball_rolling_decel * self.dt
+        self._substep = self.dt / config.substeps
+        self._kick_tan = math.tan(config.kick_half_angle_rad)
+        self._records = array.array("d", [0.0] * (3 * (n + 1)))
+        self._limits = [
+            (s.max_speed, s.max_accel * self.dt, s.slip_factor * s.max_accel * self.dt, s.max_angular_speed,
+             s.max_turn_in_place_speed, s.max_angular_accel * self.dt, not s.is_diff)
+            for s in self.specs
+        ]
+        self._get_buffer = pmb.Buffer()
+        self._set_buffer = pmb.Buffer()
+        self._build_space()
+        self.refresh()
+
+    # ----------------------------------------------------------------------------------------- building
+    def _build_space(self) -> None:
+        cfg = self.config
+        space = pymunk.Space()
+        space.gravity = (0.0, 0.0)
+        space.iterations = 10
+        self.robot_bodies: list[pymunk.Body] = []
+        for i, spec in enumerate(self.specs):
+            body = pymunk.Body(spec.mass, math.inf)
+            body.position = (0.0, (i - self.n_robots / 2) * 0.25)
+            shape = pymunk.Circle(body, spec.radius)
+            shape.elasticity = math.sqrt(cfg.robot_restitution)
+            shape.friction = 0.0
+            shape.filter = pymunk.ShapeFilter(categories=_CAT_ROBOT)
+            space.add(body, shape)
+            self.robot_bodies.append(body)
+        ball = pymunk.Body(cfg.ball_mass, math.inf)
+        ball_shape = pymunk.Circle(ball, cfg.ball_radius)
+        # Elasticities multiply in pymunk: the ball's is chosen so that ball×robot and ball×wall come out as
+        # configured, given the robots' and walls' own values.
+        robot_e = math.sqrt(cfg.robot_restitution)
+        ball_shape.elasticity = 1.0
+        ball_shape.friction = 0.0
+        ball_shape.filter = pymunk.ShapeFilter(categories=_CAT_BALL)
+        self._ball_robot_scale = cfg.ball_robot_restitution / robot_e if robot_e > 0 else 0.0
+        space.add(ball, ball_shape)
+        self.ball_body = ball
+        self.ball_shape = ball_shape
+        self._ball_wall_e = cfg.ball_wall_restitution
+        for a, b in build_walls(self.field):
+            seg = pymunk.Segment(space.static_body, a, b, _WALL_RADIUS)
+            seg.elasticity = cfg.ball_wall_restitution
+            seg.friction = 0.0
+            seg.filter = pymunk.ShapeFilter(categories=_CAT_WALL)
+            space.add(seg)
+        # Per-pair restitution: pymunk's default is the product of the two shapes' elasticities. Override
+        # for ball-robot and robot-wall contacts so each pair gets its configured value.
+        self._set_pair_elasticity(space, ball_shape)
+        self.space = space
+
+    def _set_pair_elasticity(self, space: pymunk.Space, ball_shape: pymunk.Circle) -> None:
+        cfg = self.config
+        ball_shape.collision_type = 1
+        for body in self.robot_bodies:
+            for shape in body.shapes:
+                shape.collision_type = 2
+        for shape in space.static_body.shapes:
+            shape.collision_type = 3
+        ball_robot = cfg.ball_robot_restitution
+        robot_wall = cfg.robot_restitution
+
+        def ball_robot_begin(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: object) -> None:
+            arbiter.restitution = ball_robot
+
+        def robot_wall_begin(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: object) -> None:
+            arbiter.restitution = robot_wall
+
+        space.on_collision(1, 2, begin=ball_robot_begin)
+        space.on_collision(2, 3, begin=robot_wall_begin)
+
+    # ----------------------------------------------------------------------------------------- state io
+    def refresh(self) -> None:
+        """Read every body's state into ``robots`` and ``ball``."""
+        buf = self._get_buffer
+        buf.clear()
+        pmb.get_space_bodies(self.space, _STATE_FIELDS, buf)
+        data = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, 6)
+        # record: angle, x, y, vx, vy, omega
+        n = self.n_robots
+        rob = self.robots
+        rob[:, 0:2] = data[:n, 1:3]
+        rob[:, 2] = (data[:n, 0] + math.pi) % (2 * math.pi) - math.pi
+        rob[:, 3:6] = data[:n, 3:6]
+        self.ball[:] = data[n, 1:5]
+
+    def place_robot(self, index: int, x: float, y: float, orientation: float) -> None:
+        """Teleport a robot to a pose, at rest."""
+        body = self.robot_bodies[index]
+        body.position = (float(x), float(y))
+        body.angle = float(orientation)
+        body.velocity = (0.0, 0.0)
+        body.angular_velocity = 0.0
+        if self.holder == index:
+            self.holder = -1
+        self.refresh()
+
+    def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
+        """Teleport the ball; it is released from any dribbler."""
+        self.ball_body.position = (float(x), float(y))
+        self.ball_body.velocity = (float(vx), float(vy))
+        self.holder = -1
+        self.refresh()
+
+    def set_robot_velocity(self, index: int, vx: float, vy: float, omega: float) -> None:
+        """Set one robot's world-frame velocity directly (tests and scenario starts)."""
+        body = self.robot_bodies[index]
+        body.velocity = (float(vx), float(vy))
+        body.angular_velocity = float(omega)
+        self.refresh()
+
+    # ----------------------------------------------------------------------------------------- stepping
+    def step(self, commands: np.ndarray, rng: np.random.Generator) -> None:
+        """Advance one control period.
+
+        Args:
+            commands: shape (N, 5) — robot-frame vx, vy (m/s), omega (rad/s), kick speed (m/s, 0 for none)
+                and dribbler power (0–1), one row per robot. Rows must already be finite.
+            rng: Generator for kick-speed noise.
+        """
+        n = self.n_robots
+        self.kicker = -1
+        # The drive model runs as plain Python over a dozen robots: for arrays this small it is several
+        # times faster than NumPy's per-call overhead (measured: see the env benchmark).
+        records = self._records
+        limits = self._limits
+        rows = self.robots.tolist()
+        cmds = commands.tolist()
+        cos, sin, hypot = math.cos, math.sin, math.hypot
+        for i in range(n):
+            x, y, th, vx, vy, w = rows[i]
+            cvx, cvy, cw = cmds[i][0], cmds[i][1], cmds[i][2]
+            vmax, accel_step, slip_step, wmax, wmax_place, alpha_step, lateral_ok = limits[i]
+            c, s = cos(th), sin(th)
+            if not lateral_ok:
+                cvy = 0.0
+            # desired world-frame velocity, capped at the speed bound
+            wx = c * cvx - s * cvy
+            wy = s * cvx + c * cvy
+            speed = hypot(wx, wy)
+            if speed > vmax:
+                k = vmax / speed
+                wx *= k
+                wy *= k
+                speed = vmax
+            # traction limit: within it the velocity is reached; beyond it the wheels slip and only the
+            # slip fraction of the limit is achieved, in the commanded direction
+            dvx, dvy = wx - vx, wy - vy
+            need = hypot(dvx, dvy)
+            if need > accel_step:
+                k = slip_step / need
+                dvx *= k
+                dvy *= k
+            cap = wmax_place if (not lateral_ok and speed < 0.1) else wmax
+            if cw > cap:
+                cw = cap
+            elif cw < -cap:
+                cw = -cap
+            dw = cw - w
+            if dw > alpha_step:
+                dw = alpha_step
+            elif dw < -alpha_step:
+                dw = -alpha_step
+            base = 3 * i
+            records[base] = vx + dvx
+            records[base + 1] = vy + dvy
+            records[base + 2] = w + dw
+        holder = self.holder
+        if holder >= 0:
+            bx, by, bvx, bvy = self._held_ball_state(holder, records[3 * holder: 3 * holder + 3])
+            self.ball_body.position = (bx, by)
+        else:
+            bvx, bvy = float(self.ball[2]), float(self.ball[3])
+            bspeed = math.hypot(bvx, bvy)
+            if bspeed > 0.0:
+                k = max(0.0, bspeed - self._decel_step) / bspeed
+                bvx, bvy = bvx * k, bvy * k
+        records[3 * n] = bvx
+        records[3 * n + 1] = bvy
+        records[3 * n + 2] = 0.0
+
+        self._set_buffer.set_float_buf(records)
+        pmb.set_space_bodies(self.space, _VELOCITY_FIELDS, self._set_buffer)
+        sub = self._substep
+        space = self.space
+        for _ in range(self.config.substeps):
+            space.step(sub)
+        self.time += self.dt
+        self.refresh()
+        self._ball_interactions(commands, rng)
+
+    def _held_ball_state(self, i: int, robot_velocity: Sequence[float]) -> tuple[float, float, float, float]:
+        x, y, th = self.robots[i, 0], self.robots[i, 1], self.robots[i, 2]
+        d = self.hold_distance[i]
+        ox, oy = d * math.cos(th), d * math.sin(th)
+        vx, vy, w = robot_velocity
+        return float(x + ox), float(y + oy), float(vx - w * oy), float(vy + w * ox)
+
+    def _ball_interactions(self, commands: np.ndarray, rng: np.random.Generator) -> None:
+        rob = self.robots
+        ball = self.ball
+        rx = ball[0] - rob[:, 0]
+        ry = ball[1] - rob[:, 1]
+        dist = np.hypot(rx, ry)
+        near = dist < self.kick_distance
+        self.touching = dist < self.touch_distance
+        if not near.any():
+            # fast path: nobody can touch, kick or hold the ball
+            self.holder = -1
+            return
+        if self.touching.any():
+            self.last_touch = int(np.argmin(dist))
+        c, s = self._cos_sin
+        np.cos(rob[:, 2], out=c)
+        np.sin(rob[:, 2], out=s)
+        forward = rx * c + ry * s
+        lateral = ry * c - rx * s
+        in_zone = near & (forward > 0) & (np.abs(lateral) <= forward * self._kick_tan)
+
+        holder = self.holder
+        if holder >= 0:
+            front_v = self._held_ball_state(holder, rob[holder, 3:6])[2:]
+            ax_w = (front_v[0] - self._front_velocity[0]) / self.dt
+            ay_w = (front_v[1] - self._front_velocity[1]) / self.dt
+            self._front_velocity = front_v
+            ch, sh = c[holder], s[holder]
+            ax = ax_w * ch + ay_w * sh
+            ay = ay_w * ch - ax_w * sh
+            lost = math.hypot(min(ax, 0.0), ay) > self.config.dribbler_max_accel
+            if lost or commands[holder, 4] <= 0.0 or not in_zone[holder]:
+                self.holder = -1
+
+        kicking = (commands[:, 3] > 0.0) & in_zone & (self.kick_ready_time <= self.time)
+        if kicking.any():
+            i = int(np.argmin(np.where(kicking, dist, np.inf)))
+            speed = min(float(commands[i, 3]), self.kick_max_speed)
+            speed *= 1.0 + self.config.kick_speed_noise * float(rng.standard_normal())
+            hx, hy = float(c[i]), float(s[i])
+            d = max(float(dist[i]), float(self.hold_distance[i]))
+            ux, uy = rx[i] / max(dist[i], 1e-9), ry[i] / max(dist[i], 1e-9)
+            bx, by = float(rob[i, 0] + ux * d), float(rob[i, 1] + uy * d)
+            bvx, bvy = float(rob[i, 3] + speed * hx), float(rob[i, 4] + speed * hy)
+            self.ball_body.position = (bx, by)
+            self.ball_body.velocity = (bvx, bvy)
+            self.ball[:] = (bx, by, bvx, bvy)
+            self.holder = -1
+            self.kick_ready_time[i] = self.time + self.config.kick_cooldown_s
+            self.kicks += 1
+            self.kicker = i
+            self.last_touch = i
+            return
+
+        if self.holder < 0:
+            dribbling = (commands[:, 4] > 0.0) & in_zone
+            if dribbling.any():
+                i = int(np.argmin(np.where(dribbling, dist, np.inf)))
+                front_v = self._held_ball_state(i, rob[i, 3:6])[2:]
+                if math.hypot(ball[2] - front_v[0], ball[3] - front_v[1]) <= self.config.dribbler_capture_speed:
+                    self.holder = i
+                    self._front_velocity = front_v
+                    self.last_touch = i

@@ -1,0 +1,142 @@
+"""The team policy protocol, and the registry of teams by name.
+
+A team policy is built for one team and acts for all of its robots from their observations only::
+
+    class MyTeam:
+        def __init__(self, context: TeamContext) -> None: ...
+        def reset(self, seed: int | None = None) -> None: ...
+        def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]: ...
+
+``observations`` holds the vectors of the team's live agents (``blue_0`` …); ``act`` returns an action for
+each of them. Teams are named in the registry (``idle``, ``random``, ``ballchaser``, ``scripted``, and
+what upper layers add), or given as ``path/to/file.py:ClassName``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable, Protocol, runtime_checkable
+
+import numpy as np
+
+from sslenv.field import FieldGeometry
+from sslenv.robots import RobotSpec
+from sslenv.soccer.observation import ObservationLayout
+from sslenv.types import Team
+
+__all__ = ["TeamContext", "TeamPolicy", "register_team", "make_team", "registered_teams"]
+
+
+@dataclass(frozen=True)
+class TeamContext:
+    """What a team policy is told when it is built.
+
+    Attributes:
+        team: Its colour.
+        agents: Its agents' names, robot id order.
+        field: The field in use.
+        specs: Its robots' specs, id order.
+        control_dt: Control period (s).
+        layout: Its observation layout (and decoder).
+        action_mode: ``"velocity"`` or ``"wheels"``.
+        kick_max_speed: Kick speed of an action's kick = 1 (m/s).
+    """
+
+    team: Team
+    agents: tuple[str, ...]
+    field: FieldGeometry
+    specs: tuple[RobotSpec, ...]
+    control_dt: float
+    layout: ObservationLayout
+    action_mode: str = "velocity"
+    kick_max_speed: float = 4.0
+
+    @property
+    def n_robots(self) -> int:
+        """Team size."""
+        return len(self.agents)
+
+    @classmethod
+    def from_env(cls, env: Any, team: Team | str) -> TeamContext:
+        """The context of ``team`` in an :class:`~sslenv.soccer.env.SSLSoccerEnv` (or a wrapper of one)."""
+        base = getattr(env, "unwrapped", env)
+        team = Team.parse(team)
+        agents = tuple(a for a in base.possible_agents if a.startswith(team.value + "_"))
+        offset = 0 if team is Team.BLUE else base.n_blue
+        specs = tuple(base.specs[offset : offset + len(agents)])
+        return cls(team, agents, base.field, specs, base.physics_config.dt, base.layout(team), base.action_mode,
+                   base.match.world.kick_max_speed)
+
+
+@runtime_checkable
+class TeamPolicy(Protocol):
+    """What every team policy provides (see the module docstring)."""
+
+    def reset(self, seed: int | None = None) -> None:
+        """Start a new episode; re-seed if a seed is given."""
+
+    def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Actions for the team's live agents."""
+
+
+_REGISTRY: dict[str, str | Callable[[TeamContext], TeamPolicy]] = {}
+
+
+def register_team(name: str, factory: str | Callable[[TeamContext], TeamPolicy]) -> None:
+    """Register a team under ``name``: a callable taking a :class:`TeamContext`, or a lazy
+    ``"package.module:ClassName"`` string (imported on first use)."""
+    _REGISTRY[name] = factory
+
+
+def registered_teams() -> list[str]:
+    """Names of the registered teams."""
+    return sorted(_REGISTRY)
+
+
+def _load_file_class(spec: str) -> Callable[[TeamContext], TeamPolicy]:
+    path_text, _, class_name = spec.rpartition(":")
+    path = Path(path_text)
+    if not path.is_file():
+        raise ValueError(f"team file {path_text!r} not found (team {spec!r}: expected path/to/file.py:ClassName)")
+    module_name = f"sslenv_user_team_{abs(hash(path.resolve()))}"
+    module_spec = importlib.util.spec_from_file_location(module_name, path)
+    if module_spec is None or module_spec.loader is None:
+        raise ValueError(f"cannot import {path_text!r} as a Python module")
+    module = importlib.util.module_from_spec(module_spec)
+    sys.modules[module_name] = module
+    module_spec.loader.exec_module(module)
+    try:
+        return getattr(module, class_name)
+    except AttributeError:
+        raise ValueError(f"{path_text!r} has no class {class_name!r}") from None
+
+
+def _resolve(factory: str | Callable[[TeamContext], TeamPolicy]) -> Callable[[TeamContext], TeamPolicy]:
+    if callable(factory):
+        return factory
+    module_name, _, attr = factory.partition(":")
+    return getattr(importlib.import_module(module_name), attr)
+
+
+def make_team(spec: str, context: TeamContext) -> TeamPolicy:
+    """Build a team from a registered name or ``path/to/file.py:ClassName``.
+
+    Raises:
+        ValueError: for an unknown name, a missing file or class, or an object that is not a team policy.
+    """
+    if spec in _REGISTRY:
+        factory = _resolve(_REGISTRY[spec])
+    elif spec.endswith(".py") or ".py:" in spec:
+        if ":" not in spec or spec.endswith(".py"):
+            raise ValueError(f"team {spec!r}: give the class too, as path/to/file.py:ClassName")
+        factory = _load_file_class(spec)
+    else:
+        raise ValueError(f"unknown team {spec!r}; expected one of {registered_teams()} or path/to/file.py:ClassName")
+    policy = factory(context)
+    if not isinstance(policy, TeamPolicy):
+        raise ValueError(f"team {spec!r} built a {type(policy).__name__}, which lacks reset(seed) and act(observations)")
+    return policy

@@ -1,0 +1,216 @@
+"""Baseline teams shipped with the environment. They act from observations only (via the decoder).
+
+* ``idle``: every robot stands still.
+* ``random``: uniform random actions from the team's seeded generator.
+* ``ballchaser``: every robot goes for the ball and kicks at the goal.
+* ``scripted``: a goalie, circle defenders, an attacker (the field robot nearest the ball) and supports,
+  keeping the stop distance at restarts.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sslenv.policies.base import TeamContext
+from sslenv.policies.control import drive_and_kick_point, go_to, predict
+from sslenv.soccer.observation import DecodedObservation, TeamCommand
+
+__all__ = ["IdleTeam", "RandomTeam", "BallChaserTeam", "ScriptedTeam"]
+
+_STOPPED = (TeamCommand.STOP, TeamCommand.THEIR_KICKOFF, TeamCommand.THEIR_FREE_KICK, TeamCommand.THEIR_PENALTY)
+
+
+class _TeamBase:
+    """Shared plumbing: decoding once per step and packing actions."""
+
+    def __init__(self, context: TeamContext) -> None:
+        if context.action_mode != "velocity":
+            raise ValueError(f"{type(self).__name__} acts in 'velocity' action mode, not {context.action_mode!r}")
+        self.context = context
+        self.rng = np.random.default_rng(0)
+        self._index = {a: i for i, a in enumerate(context.agents)}
+        self._setpiece: TeamCommand | None = None
+
+    def reset(self, seed: int | None = None) -> None:
+        """Start a new episode; re-seed if a seed is given."""
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+        self._setpiece = None
+
+    def _view(self, observations: dict[str, np.ndarray]) -> DecodedObservation | None:
+        for agent, obs in observations.items():
+            return self.context.layout.decode(obs, self._index[agent])
+        return None
+
+    @staticmethod
+    def _action(motion: np.ndarray, kick: bool = False, dribble: bool = False) -> np.ndarray:
+        return np.array([motion[0], motion[1], motion[2], 1.0 if kick else -1.0, 1.0 if dribble else -1.0],
+                        dtype=np.float32)
+
+    def _their_restart(self, view: DecodedObservation) -> bool:
+        """True while the rules make us keep away from the ball."""
+        command = view.game.command
+        if command in (TeamCommand.OUR_KICKOFF, TeamCommand.THEIR_KICKOFF, TeamCommand.OUR_FREE_KICK,
+                       TeamCommand.THEIR_FREE_KICK):
+            self._setpiece = command
+        if command in _STOPPED:
+            return True
+        if command is TeamCommand.NORMAL_START and not view.game.ball_in_play:
+            return self._setpiece is TeamCommand.THEIR_KICKOFF
+        return False
+
+
+class IdleTeam(_TeamBase):
+    """Every robot stands still."""
+
+    def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Zero actions."""
+        return {a: np.zeros(5 if self.context.action_mode == "velocity" else 6, dtype=np.float32) for a in observations}
+
+    def __init__(self, context: TeamContext) -> None:
+        self.context = context
+        self.rng = np.random.default_rng(0)
+
+
+class RandomTeam(_TeamBase):
+    """Uniform random actions in [−1, 1]."""
+
+    def __init__(self, context: TeamContext) -> None:
+        self.context = context
+        self.rng = np.random.default_rng(0)
+        self._dim = 5 if context.action_mode == "velocity" else 6
+
+    def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Random actions from the team's generator."""
+        return {a: self.rng.uniform(-1.0, 1.0, self._dim).astype(np.float32) for a in observations}
+
+
+class BallChaserTeam(_TeamBase):
+    """Everyone to the ball; kick at the goal centre when lined up."""
+
+    def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """Chase and kick; hold still at HALT and keep away from the ball at the opponents' restarts."""
+        view = self._view(observations)
+        if view is None:
+            return {}
+        goal = (self.context.field.half_length, 0.0)
+        keep_away = self._their_restart(view)
+        out: dict[str, np.ndarray] = {}
+        for agent in observations:
+            i = self._index[agent]
+            ego = view.own[i]
+            spec = self.context.specs[i]
+            if view.game.command is TeamCommand.HALT or not ego.seen:
+                out[agent] = self._action(np.zeros(3))
+            elif keep_away:
+                out[agent] = self._action(_away_from_ball(ego, view, spec, (ego.x, ego.y)))
+            else:
+                motion, kick = drive_and_kick_point(ego, view.ball, spec, goal)
+                out[agent] = self._action(motion, kick)
+        return out
+
+
+def _away_from_ball(ego, view: DecodedObservation, spec, target: tuple[float, float], distance: float = 0.65):
+    """Motion to ``target``, moved out to ``distance`` from the ball if it is closer."""
+    bx, by = predict(view.ball)
+    dx, dy = target[0] - bx, target[1] - by
+    d = math.hypot(dx, dy)
+    if d < distance:
+        if d < 1e-6:
+            dx, dy, d = -1.0, 0.0, 1.0
+        target = (bx + dx / d * distance, by + dy / d * distance)
+    return go_to(ego, spec, target, math.atan2(by - ego.y, bx - ego.x), speed_limit=1.2)
+
+
+class ScriptedTeam(_TeamBase):
+    """Goalie (robot 0), circle defenders, an attacker and supports.
+
+    The attacker is the field robot nearest the ball (re-chosen every step with a small bias toward the
+    current one); up to two of the others defend on a circle around our goal, between it and the ball; the
+    rest stand in support positions on the far side of the ball.
+    """
+
+    def __init__(self, context: TeamContext) -> None:
+        super().__init__(context)
+        self._attacker = -1
+
+    def reset(self, seed: int | None = None) -> None:
+        """Forget the attacker choice."""
+        super().reset(seed)
+        self._attacker = -1
+
+    def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """One step of the team."""
+        view = self._view(observations)
+        if view is None:
+            return {}
+        f = self.context.field
+        specs = self.context.specs
+        goal_them = (f.half_length, 0.0)
+        goal_us = (-f.half_length, 0.0)
+        bx, by = predict(view.ball)
+        if view.game.command is TeamCommand.HALT:
+            return {a: self._action(np.zeros(3)) for a in observations}
+        keep_away = self._their_restart(view)
+
+        live = [self._index[a] for a in observations]
+        field_robots = [i for i in live if i != 0]
+        # attacker: nearest to the ball, with a 0.15 m bias for the current one
+        attacker = -1
+        if field_robots:
+            def cost(i: int) -> float:
+                r = view.own[i]
+                return math.hypot(r.x - bx, r.y - by) - (0.15 if i == self._attacker else 0.0)
+            attacker = min(field_robots, key=cost)
+        self._attacker = attacker
+        others = [i for i in field_robots if i != attacker]
+        defenders = others[:2]
+        supports = others[2:]
+
+        targets: dict[int, tuple[tuple[float, float], float]] = {}
+        # goalie: on a short arc in front of the goal, between ball and goal centre
+        gx = -f.half_length + 0.12
+        gy = max(-f.goal_width / 2 + 0.06, min(f.goal_width / 2 - 0.06, by * 0.8))
+        targets[0] = ((gx, gy), math.atan2(by - gy, bx - gx))
+        # defenders on a circle around our goal, toward the ball
+        radius = f.defense_depth + 0.35
+        ang = math.atan2(by - goal_us[1], bx - goal_us[0])
+        ang = max(-1.3, min(1.3, ang))
+        for k, i in enumerate(defenders):
+            off = (k - (len(defenders) - 1) / 2) * (0.24 / radius)
+            a = ang + off
+            targets[i] = ((goal_us[0] + radius * math.cos(a), goal_us[1] + radius * math.sin(a)), a)
+        for k, i in enumerate(supports):
+            side = 1.0 if k % 2 == 0 else -1.0
+            sx = max(-f.half_length * 0.3, min(f.half_length * 0.6, bx + f.half_length * 0.25))
+            sy = -math.copysign(1.0, by if abs(by) > 1e-3 else 1.0) * f.half_width * 0.45 * side
+            targets[i] = ((sx, sy), math.atan2(by - sy, bx - sx))
+
+        out: dict[str, np.ndarray] = {}
+        in_our_area = bx < -f.half_length + f.defense_depth and abs(by) < f.defense_width / 2
+        for agent in observations:
+            i = self._index[agent]
+            ego = view.own[i]
+            spec = specs[i]
+            if not ego.seen:
+                out[agent] = self._action(np.zeros(3))
+                continue
+            if keep_away:
+                target = targets.get(i, ((ego.x, ego.y), 0.0))[0]
+                if i == attacker:
+                    target = (bx - 0.7, by)
+                out[agent] = self._action(_away_from_ball(ego, view, spec, target))
+                continue
+            if i == attacker and not in_our_area:
+                motion, kick = drive_and_kick_point(ego, view.ball, spec, goal_them)
+                out[agent] = self._action(motion, kick)
+            elif i == 0 and in_our_area and math.hypot(view.ball.vx, view.ball.vy) < 0.5:
+                # clear: kick the ball up-field from the defense area
+                motion, kick = drive_and_kick_point(ego, view.ball, spec, (0.0, by * 2.0))
+                out[agent] = self._action(motion, kick)
+            else:
+                (tx, ty), heading = targets.get(i, ((ego.x, ego.y), ego.orientation))
+                out[agent] = self._action(go_to(ego, spec, (tx, ty), heading))
+        return out

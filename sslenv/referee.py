@@ -1,0 +1,375 @@
+"""The automatic referee (SPEC §5): goals and score, kickoffs, ball out → STOP → free kick, no-progress
+restarts, halves and time.
+
+It reads the physics world after every control step and may move the ball (and, with
+``RefereeConfig.place_robots``, the robots) for restarts. Everything it decides is in :attr:`Referee.state`,
+a :class:`~sslenv.types.RefereeState`, which is part of every observation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from sslenv.config import RefereeConfig
+from sslenv.field import FieldGeometry
+from sslenv.physics.world import PhysicsWorld
+from sslenv.types import RefereeCommand, RefereeState, Stage, Team
+
+__all__ = ["Referee", "kickoff_formation"]
+
+_RUNNING = (RefereeCommand.NORMAL_START, RefereeCommand.FORCE_START, RefereeCommand.DIRECT_FREE_BLUE,
+            RefereeCommand.DIRECT_FREE_YELLOW)
+
+
+def kickoff_formation(field: FieldGeometry, n: int, kicking: bool, robot_radius: float = 0.09,
+                      ball_radius: float = 0.0215) -> list[tuple[float, float, float]]:
+    """Legal kickoff poses in the team frame (own goal at −x): robot 0 is the goalie; with ``kicking``,
+    robot 1 is the kicker behind the ball; everyone else in the own half, outside the centre circle.
+
+    Returns:
+        ``n`` poses (x, y, orientation), metres and radians.
+    """
+    gl, hw = field.half_length, field.half_width
+    poses: list[tuple[float, float, float]] = [(-gl + min(0.25, field.defense_depth * 0.6), 0.0, 0.0)]
+    rest = n - 1
+    if kicking and rest > 0:
+        poses.append((-(robot_radius + ball_radius + 0.03), 0.0, 0.0))
+        rest -= 1
+    if rest > 0:
+        lines = max(1, math.ceil(rest / 4))
+        per_line = math.ceil(rest / lines)
+        front = -max(field.center_circle_radius + robot_radius + 0.1, gl * 0.25)
+        back = -gl * 0.6
+        xs = [front] if lines == 1 else list(np.linspace(front, back, lines))
+        placed = 0
+        for li in range(lines):
+            k = min(per_line, rest - placed)
+            ys = np.linspace(-hw * 0.6, hw * 0.6, k) if k > 1 else np.array([hw * 0.3 * (1 if li % 2 else -1)])
+            for y in ys:
+                poses.append((float(xs[li]), float(y), 0.0))
+            placed += k
+    return poses[:n]
+
+
+class Referee:
+    """The automatic referee of one match.
+
+    Args:
+        field: Field geometry.
+        config: Timing and rules.
+        n_blue: Blue team size (robots ``0..n_blue-1`` of the world are blue, the rest yellow).
+    """
+
+    def __init__(self, field: FieldGeometry, config: RefereeConfig, n_blue: int) -> None:
+        self.field = field
+        self.config = config
+        self.n_blue = n_blue
+        self._state = RefereeState()
+        self._time_left = 0.0
+        self._cached: RefereeState | None = None
+        self._cached_from: RefereeState | None = None
+        self.match_over = False
+        self.events: list[str] = []
+        self._pending: tuple[float, str, Team | None, tuple[float, float]] | None = None
+        self._command_start = 0.0
+        self._restart_spot = (0.0, 0.0)
+        self._anchor = (0.0, 0.0)
+        self._anchor_time = 0.0
+        self._first_kickoff = Team.BLUE
+        self._break_until: float | None = None
+
+    @property
+    def state(self) -> RefereeState:
+        """The current referee state (a new frozen value whenever anything in it changed)."""
+        cached = self._cached
+        if cached is None or self._cached_from is not self._state or cached.stage_time_left != self._time_left:
+            cached = replace(self._state, stage_time_left=self._time_left)
+            self._cached = cached
+            self._cached_from = self._state
+        return cached
+
+    @property
+    def raw_state(self) -> RefereeState:
+        """The state without building a new value: everything but ``stage_time_left`` is current (read
+        :attr:`time_left` for that). For hot paths."""
+        return self._state
+
+    @property
+    def command(self) -> RefereeCommand:
+        """Current command (cheap: no state value is built)."""
+        return self._state.command
+
+    @property
+    def time_left(self) -> float:
+        """Seconds left in the current stage."""
+        return self._time_left
+
+    # ----------------------------------------------------------------------------------------- helpers
+    def team_of(self, robot_index: int) -> Team:
+        """Team of a world robot index."""
+        return Team.BLUE if robot_index < self.n_blue else Team.YELLOW
+
+    def team_sign(self, team: Team) -> float:
+        """+1 when ``team`` defends −x (team frame = league frame), −1 when it defends +x."""
+        return -1.0 if self._state.defends_positive_x(team) else 1.0
+
+    def _set_command(self, command: RefereeCommand, time: float, **changes: object) -> None:
+        s = self._state
+        self._state = replace(s, command=command, command_counter=s.command_counter + 1, command_time=time,
+                             **changes)  # type: ignore[arg-type]
+        self._command_start = time
+
+    # ----------------------------------------------------------------------------------------- reset
+    def reset(self, world: PhysicsWorld, kickoff_team: Team = Team.BLUE, blue_on_positive_half: bool = False,
+              place: bool = True, command: RefereeCommand | None = None) -> None:
+        """Start a match: first half, score 0–0, a kickoff for ``kickoff_team``.
+
+        Args:
+            world: The physics world (robots and ball are placed when ``place``).
+            kickoff_team: Team taking the first kickoff.
+            blue_on_positive_half: Blue defends +x in the first half.
+            place: Put robots and ball into the kickoff formation.
+            command: Start with this command instead of PREPARE_KICKOFF (e.g. FORCE_START for RL
+                scenario starts).
+        """
+        self.match_over = False
+        self.events = []
+        self._pending = None
+        self._break_until = None
+        self._first_kickoff = kickoff_team
+        self._state = RefereeState(
+            command=RefereeCommand.HALT, stage=Stage.NORMAL_FIRST_HALF,
+            stage_time_left=self.config.half_duration_s, blue_on_positive_half=blue_on_positive_half,
+        )
+        self._time_left = self.config.half_duration_s
+        self._cached = None
+        time = world.time
+        if place:
+            self._place_kickoff(world, kickoff_team)
+        if command is None:
+            self._set_command(RefereeCommand.for_team("PREPARE_KICKOFF", kickoff_team), time,
+                              ball_in_play=False, designated_position=(0.0, 0.0))
+        else:
+            in_play = command in (RefereeCommand.FORCE_START, RefereeCommand.NORMAL_START)
+            self._set_command(command, time, ball_in_play=in_play)
+        self._restart_spot = (float(world.ball[0]), float(world.ball[1]))
+        self._anchor = self._restart_spot
+        self._anchor_time = time
+
+    def note_ball_placed(self, world: PhysicsWorld) -> None:
+        """Tell the referee the ball was moved by hand (scenario starts): restart spot and progress anchor."""
+        self._restart_spot = (float(world.ball[0]), float(world.ball[1]))
+        self._anchor, self._anchor_time = self._restart_spot, world.time
+
+    def _place_kickoff(self, world: PhysicsWorld, kicking_team: Team) -> None:
+        world.place_ball(0.0, 0.0)
+        for team in (Team.BLUE, Team.YELLOW):
+            offset = 0 if team is Team.BLUE else self.n_blue
+            n = self.n_blue if team is Team.BLUE else world.n_robots - self.n_blue
+            if n == 0:
+                continue
+            radius = float(world.radius[offset])
+            poses = kickoff_formation(self.field, n, team is kicking_team, radius, world.config.ball_radius)
+            sign = self.team_sign(team)
+            for k, (x, y, th) in enumerate(poses):
+                world.place_robot(offset + k, sign * x, sign * y, th if sign > 0 else th + math.pi)
+
+    # ----------------------------------------------------------------------------------------- placement
+    def restart_position(self, x: float, y: float) -> tuple[float, float]:
+        """Where the ball goes for a free kick or forced restart near ``(x, y)``: at least the line margin
+        inside the field lines and the defense margin from both defense areas."""
+        f, c = self.field, self.config
+        lim_x = f.half_length - c.placement_line_margin
+        lim_y = f.half_width - c.placement_line_margin
+        px = min(max(x, -lim_x), lim_x)
+        py = min(max(y, -lim_y), lim_y)
+        # defense areas: rectangles depth × width on each goal line; keep the margin from them
+        dx_max = f.half_length - f.defense_depth - c.placement_defense_margin
+        near_area_y = abs(py) < f.defense_width / 2 + c.placement_defense_margin
+        if near_area_y and abs(px) > dx_max:
+            px = math.copysign(max(dx_max, 0.0), px)
+        return (px, py)
+
+    def _clear_ball_surroundings(self, world: PhysicsWorld, bx: float, by: float) -> None:
+        d_min = self.config.stop_distance
+        bound_x = self.field.boundary_half_length - 0.1
+        bound_y = self.field.boundary_half_width - 0.1
+        for i in range(world.n_robots):
+            x, y, th = world.robots[i, 0:3]
+            dx, dy = x - bx, y - by
+            d = math.hypot(dx, dy)
+            need = d_min + float(world.radius[i]) + 0.02
+            if d < need:
+                if d < 1e-6:
+                    dx, dy, d = 0.0, 1.0, 1.0
+                # push out radially; if that leaves the field, go the other way along y
+                nx, ny = bx + dx / d * need, by + dy / d * need
+                if abs(nx) > bound_x or abs(ny) > bound_y:
+                    nx, ny = bx - dx / d * need, by - dy / d * need
+                world.place_robot(i, min(max(nx, -bound_x), bound_x), min(max(ny, -bound_y), bound_y), th)
+
+    # ----------------------------------------------------------------------------------------- update
+    def update(self, world: PhysicsWorld) -> list[str]:
+        """Apply the rules after one control step. Returns the events of this step (e.g. ``"goal_blue"``)."""
+        events: list[str] = []
+        self.events = events
+        if self.match_over:
+            return events
+        time = world.time
+        cfg = self.config
+        s = self._state
+        dt = world.dt
+
+        # ---- clock
+        if self._break_until is not None:
+            if time + 1e-9 >= self._break_until:
+                self._break_until = None
+                self._start_second_half(world, time)
+                events.append("second_half")
+            return events
+        left = self._time_left - dt
+        if left <= 1e-9:
+            if s.stage is Stage.NORMAL_FIRST_HALF:
+                events.append("half_time")
+                swap = cfg.swap_sides_at_half
+                self._time_left = cfg.half_time_s
+                self._state = replace(s, stage=Stage.NORMAL_HALF_TIME, stage_time_left=cfg.half_time_s,
+                                     blue_on_positive_half=(not s.blue_on_positive_half) if swap else
+                                     s.blue_on_positive_half)
+                self._set_command(RefereeCommand.HALT, time, ball_in_play=False)
+                self._pending = None
+                if cfg.half_time_s > 0:
+                    self._break_until = time + cfg.half_time_s
+                else:
+                    self._start_second_half(world, time)
+                    events.append("second_half")
+                return events
+            self._time_left = 0.0
+            self._state = replace(s, stage=Stage.POST_GAME, stage_time_left=0.0)
+            self._set_command(RefereeCommand.HALT, time, ball_in_play=False, last_event="full_time")
+            self.match_over = True
+            events.append("full_time")
+            return events
+        self._time_left = left
+
+        # ---- pending restart after STOP
+        if self._pending is not None:
+            at, kind, team, spot = self._pending
+            if time + 1e-9 >= at:
+                self._pending = None
+                self._do_restart(world, kind, team, spot, time)
+            return events
+
+        bx, by = float(world.ball[0]), float(world.ball[1])
+        command = s.command
+
+        # ---- kickoff preparation → normal start
+        if command.kind == "PREPARE_KICKOFF":
+            if time - self._command_start + 1e-9 >= cfg.prepare_kickoff_s:
+                self._set_command(RefereeCommand.NORMAL_START, time, ball_in_play=False)
+                self._restart_spot = (bx, by)
+            return events
+
+        if command not in _RUNNING:
+            return events
+
+        # ---- ball in play after a kickoff or free kick
+        if not s.ball_in_play:
+            moved = math.hypot(bx - self._restart_spot[0], by - self._restart_spot[1])
+            if moved >= cfg.in_play_distance or time - self._command_start >= cfg.in_play_timeout_s:
+                self._state = s = replace(s, ball_in_play=True, designated_position=None)
+                self._anchor, self._anchor_time = (bx, by), time
+
+        # ---- goals
+        f = self.field
+        rb = world.config.ball_radius
+        if abs(bx) > f.half_length + rb and abs(by) < f.goal_width / 2:
+            # the goal at +x is defended by the team on the positive half
+            defender = Team.BLUE if (bx > 0) == s.blue_on_positive_half else Team.YELLOW
+            scorer = defender.opponent
+            if scorer is Team.BLUE:
+                self._state = replace(s, score_blue=s.score_blue + 1, last_event="goal_blue")
+            else:
+                self._state = replace(s, score_yellow=s.score_yellow + 1, last_event="goal_yellow")
+            events.append(f"goal_{scorer.value}")
+            self._set_command(RefereeCommand.STOP, time, ball_in_play=False)
+            self._pending = (time + cfg.stop_after_goal_s, "kickoff", defender, (0.0, 0.0))
+            return events
+
+        # ---- ball out of the field (fields without walls)
+        if not f.walls and (abs(bx) > f.half_length + rb or abs(by) > f.half_width + rb):
+            toucher = world.last_touch
+            if toucher >= 0:
+                free_team = self.team_of(toucher).opponent
+            else:
+                # nobody touched it: the team defending that end gets the ball
+                free_team = Team.BLUE if (bx > 0) == s.blue_on_positive_half else Team.YELLOW
+            spot = self.restart_position(bx, by)
+            self._state = replace(s, last_event="ball_out")
+            events.append("ball_out")
+            self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
+            self._pending = (time + cfg.stop_before_restart_s, "free_kick", free_team, spot)
+            return events
+
+        # ---- no progress
+        if cfg.no_progress_s is not None:
+            if math.hypot(bx - self._anchor[0], by - self._anchor[1]) > cfg.no_progress_radius:
+                self._anchor, self._anchor_time = (bx, by), time
+            elif time - self._anchor_time >= cfg.no_progress_s:
+                spot = self.restart_position(bx, by)
+                self._state = replace(s, last_event="no_progress")
+                events.append("no_progress")
+                self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
+                self._pending = (time + cfg.stop_before_restart_s, "force_start", None, spot)
+        return events
+
+    def _do_restart(self, world: PhysicsWorld, kind: str, team: Team | None, spot: tuple[float, float],
+                    time: float) -> None:
+        if kind == "kickoff":
+            assert team is not None
+            if self.config.place_robots:
+                self._place_kickoff(world, team)
+            else:
+                world.place_ball(0.0, 0.0)
+            self._set_command(RefereeCommand.for_team("PREPARE_KICKOFF", team), time, ball_in_play=False,
+                              designated_position=(0.0, 0.0))
+        else:
+            world.place_ball(*spot)
+            if self.config.place_robots:
+                self._clear_ball_surroundings(world, *spot)
+            if kind == "free_kick":
+                assert team is not None
+                self._set_command(RefereeCommand.for_team("DIRECT_FREE", team), time, ball_in_play=False,
+                                  designated_position=spot)
+            else:
+                self._set_command(RefereeCommand.FORCE_START, time, ball_in_play=True, designated_position=None)
+        self._restart_spot = (float(world.ball[0]), float(world.ball[1]))
+        self._anchor, self._anchor_time = self._restart_spot, time
+
+    def _start_second_half(self, world: PhysicsWorld, time: float) -> None:
+        self._time_left = self.config.half_duration_s
+        self._state = replace(self._state, stage=Stage.NORMAL_SECOND_HALF, stage_time_left=self._time_left)
+        second = self._first_kickoff.opponent
+        if self.config.place_robots:
+            self._place_kickoff(world, second)
+        else:
+            world.place_ball(0.0, 0.0)
+        self._set_command(RefereeCommand.for_team("PREPARE_KICKOFF", second), time, ball_in_play=False,
+                          designated_position=(0.0, 0.0))
+        self._restart_spot = (0.0, 0.0)
+        self._anchor, self._anchor_time = self._restart_spot, time
+
+    # ----------------------------------------------------------------------------------------- motion rules
+    def motion_limits(self) -> tuple[float | None, bool]:
+        """(speed cap in m/s or None, kicks allowed) for the current command."""
+        command = self._state.command
+        if not self.config.enforce_stop:
+            return None, True
+        if command is RefereeCommand.HALT:
+            return 0.0, False
+        if command is RefereeCommand.STOP:
+            return self.config.stop_speed, False
+        return None, True
