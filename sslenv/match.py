@@ -75,6 +75,9 @@ class Match:
         self._radio: deque[np.ndarray] = deque()
         self._rng_physics = np.random.default_rng(0)
         self._rng_radio = np.random.default_rng(0)
+        self._loss = np.zeros((0, self.n_robots), dtype=bool)
+        self._loss_any: list[bool] = []
+        self._loss_row = 0
 
     @property
     def time(self) -> float:
@@ -117,6 +120,7 @@ class Match:
             self._check_ball(ball)
             self.world.place_ball(*ball)
             self.referee.note_ball_placed(self.world)
+        self._draw_loss_block()
         self._received = np.zeros((self.n_robots, 5))
         self._radio = deque(np.zeros((self.n_robots, 5)) for _ in range(self.realism.command_latency_steps))
         self.vision.reset(np.random.default_rng(vision_seq), self.world.time)
@@ -124,6 +128,12 @@ class Match:
         self.events = []
         self.frames = []
         self._observe()
+
+    def _draw_loss_block(self, rows: int = 512) -> None:
+        """Radio losses of the next ``rows`` steps in one draw (the same stream as step-by-step draws)."""
+        self._loss = self._rng_radio.random((rows, self.n_robots)) < self.realism.command_loss
+        self._loss_any = self._loss.any(axis=1).tolist()
+        self._loss_row = 0
 
     def _check_robot_pose(self, index: int, pose: tuple[float, ...]) -> None:
         if not 0 <= index < self.n_robots:
@@ -161,12 +171,17 @@ class Match:
         Returns:
             The referee's events of this step (``"goal_blue"``, ``"ball_out"``, ``"half_time"``, ...).
         """
-        sent = commands
+        # the caller may reuse its buffer: what goes over the radio is a copy
+        sent = commands.copy()
         r = self.realism
         if r.command_loss > 0:
-            lost = self._rng_radio.random(self.n_robots) < r.command_loss
-            if lost.any():
-                sent = np.where(lost[:, None], self._received, commands)
+            k = self._loss_row
+            if k >= len(self._loss_any):
+                self._draw_loss_block()
+                k = 0
+            self._loss_row = k + 1
+            if self._loss_any[k]:
+                sent = np.where(self._loss[k][:, None], self._received, sent)
         self._received = sent
         if r.command_latency_steps > 0:
             self._radio.append(sent)
@@ -192,7 +207,7 @@ class Match:
 
     def _observe(self) -> None:
         w = self.world
-        self.vision.capture(w.time, w.robots, w.ball)
+        self.vision.capture(w.time, w.robots, w.ball, w.ball_distance)
         self.frames = self.vision.deliver(w.time)
 
     @property

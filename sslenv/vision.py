@@ -8,9 +8,8 @@ structured :class:`~sslenv.types.DetectionFrame` on demand.
 
 from __future__ import annotations
 
+import bisect
 import math
-from dataclasses import dataclass
-
 import numpy as np
 
 from sslenv.config import RealismConfig
@@ -26,9 +25,8 @@ _NO_BALLS.flags.writeable = False
 _NO_CONFIDENCE.flags.writeable = False
 
 
-@dataclass(frozen=True)
 class VisionFrame:
-    """One captured frame as arrays (league frame).
+    """One captured frame as arrays (league frame). Treat as immutable.
 
     Attributes:
         frame_number: Frame counter.
@@ -36,20 +34,27 @@ class VisionFrame:
         t_sent: Delivery time (s).
         camera_id: Camera that saw the ball (or 0).
         robot_pose: shape (N, 3) — detected x, y, orientation of every robot (blue first); rows of robots
-            not seen hold their true pose and must be ignored.
+            not seen hold their true pose and must be ignored. Orientations are continuous, not wrapped.
         robot_seen: shape (N,) — which robots were detected.
         balls: shape (K, 2) — ball candidates, K ≥ 0; the true ball (if seen) first, false ones after.
         ball_confidence: shape (K,).
     """
 
-    frame_number: int
-    t_capture: float
-    t_sent: float
-    camera_id: int
-    robot_pose: np.ndarray
-    robot_seen: np.ndarray
-    balls: np.ndarray
-    ball_confidence: np.ndarray
+    __slots__ = ("frame_number", "t_capture", "t_sent", "camera_id", "robot_pose", "robot_seen", "balls",
+                 "ball_confidence", "all_seen")
+
+    def __init__(self, frame_number: int, t_capture: float, t_sent: float, camera_id: int, robot_pose: np.ndarray,
+                 robot_seen: np.ndarray, balls: np.ndarray, ball_confidence: np.ndarray,
+                 all_seen: bool | None = None) -> None:
+        self.frame_number = frame_number
+        self.t_capture = t_capture
+        self.t_sent = t_sent
+        self.camera_id = camera_id
+        self.robot_pose = robot_pose
+        self.robot_seen = robot_seen
+        self.balls = balls
+        self.ball_confidence = ball_confidence
+        self.all_seen = bool(robot_seen.all()) if all_seen is None else all_seen
 
     def to_detection_frame(self, n_blue: int) -> DetectionFrame:
         """The structured frame, with blue robots ``0..n_blue-1`` and yellow robots after them."""
@@ -57,7 +62,8 @@ class VisionFrame:
         for i in np.flatnonzero(self.robot_seen):
             x, y, th = self.robot_pose[i]
             rid = int(i) if i < n_blue else int(i) - n_blue
-            robots.append(RobotDetection(rid, float(x), float(y), float(th), 1.0))
+            th = (float(th) + math.pi) % (2 * math.pi) - math.pi
+            robots.append(RobotDetection(rid, float(x), float(y), th, 1.0))
         blue = tuple(r for r, i in zip(robots, np.flatnonzero(self.robot_seen)) if i < n_blue)
         yellow = tuple(r for r, i in zip(robots, np.flatnonzero(self.robot_seen)) if i >= n_blue)
         balls = tuple(
@@ -99,8 +105,11 @@ class VisionSystem:
         self.frame_number = 0
         self.next_capture = 0.0
         self.rng = np.random.default_rng(0)
+        self._block_rows = 256
+        self._block_row = self._block_rows
         self._camera_xy = [tuple(map(float, c)) for c in self.cameras]
         self._camera_x = [c[0] for c in self._camera_xy]
+        self._camera_bounds = [(a + b) / 2 for a, b in zip(self._camera_x, self._camera_x[1:])]
         self._heights = self.robot_height.tolist()
         self._radii = self.robot_radius.tolist()
         self._max_radius = float(self.robot_radius.max()) if self.robot_radius.size else 0.0
@@ -111,6 +120,7 @@ class VisionSystem:
     def reset(self, rng: np.random.Generator, time: float = 0.0) -> None:
         """Clear the latency queue and restart the camera clock at ``time``."""
         self.rng = rng
+        self._block_row = self._block_rows
         self.line.clear()
         self.frame_number = 0
         self.next_capture = time
@@ -119,13 +129,15 @@ class VisionSystem:
         """True when a frame is captured at this control step."""
         return self.period is None or time >= self.next_capture - 1e-9
 
-    def capture(self, time: float, robots: np.ndarray, ball: np.ndarray) -> VisionFrame | None:
+    def capture(self, time: float, robots: np.ndarray, ball: np.ndarray,
+                ball_distance: np.ndarray | None = None) -> VisionFrame | None:
         """Capture a frame of the truth if one is due, and queue it for delivery.
 
         Args:
             time: Simulation time (s).
             robots: shape (N, ≥3) true robot states (x, y, orientation first).
             ball: shape (≥2,) true ball state (x, y first).
+            ball_distance: shape (N,) distance of each robot to the ball (m), if known (speeds up occlusion).
 
         Returns:
             The frame captured, or None when no frame was due.
@@ -137,29 +149,24 @@ class VisionSystem:
             while self.next_capture <= time + 1e-9:
                 self.next_capture += self.period
         r = self.realism
-        rng = self.rng
-        n = robots.shape[0]
-        pose = robots[:, 0:3].copy()
-        # one draw each of normals and uniforms per frame, sliced up (cheaper than many small draws)
-        normals = rng.standard_normal(3 * n + 3)
-        uniforms = rng.random(n + 8)
-        if r.position_noise_m > 0:
-            pose[:, 0:2] += normals[: 2 * n].reshape(n, 2) * r.position_noise_m
-        if r.orientation_noise_rad > 0:
-            pose[:, 2] += normals[2 * n : 3 * n] * r.orientation_noise_rad
-            pose[:, 2] = (pose[:, 2] + math.pi) % (2 * math.pi) - math.pi
-        seen = uniforms[:n] >= r.robot_dropout if r.robot_dropout > 0 else self._all_seen(n)
-
+        k = self._block_row
+        if k >= self._block_rows:
+            self._draw_block(robots.shape[0])
+            k = 0
+        self._block_row = k + 1
+        pose = robots[:, 0:3] + self._pose_noise[k]
+        seen = self._seen[k]
+        all_seen = self._all_seen[k]
         bx, by = float(ball[0]), float(ball[1])
-        u = uniforms[n:].tolist()
+        u = self._uniforms[k]
         camera_id = self._camera_of(bx)
-        ball_seen = not (r.ball_dropout > 0 and u[0] < r.ball_dropout)
+        ball_seen = not (u[0] < r.ball_dropout)
         if ball_seen and r.ball_occlusion:
-            ball_seen = not self._occluded(bx, by, robots, camera_id)
-        noise = r.position_noise_m
+            ball_seen = not self._occluded(bx, by, robots, camera_id, ball_distance)
         if ball_seen:
-            true_ball = (bx + float(normals[3 * n]) * noise, by + float(normals[3 * n + 1]) * noise)
-        if r.false_ball_rate > 0 and u[1] < r.false_ball_rate:
+            nx, ny = self._ball_noise[k]
+            true_ball = (bx + nx, by + ny)
+        if u[1] < r.false_ball_rate:
             fx = (2.0 * u[2] - 1.0) * self.field.half_length
             fy = (2.0 * u[3] - 1.0) * self.field.half_width
             fc = 0.3 + 0.6 * u[4]
@@ -175,29 +182,37 @@ class VisionSystem:
         else:
             balls = _NO_BALLS
             conf = _NO_CONFIDENCE
-
-        delay = r.vision_latency_s
-        if r.vision_jitter_s > 0:
-            delay += abs(float(normals[3 * n + 2])) * r.vision_jitter_s
+        delay = r.vision_latency_s + self._jitter[k]
         self.frame_number += 1
-        frame = VisionFrame(self.frame_number, time, time + delay, camera_id, pose, seen, balls, conf)
+        frame = VisionFrame(self.frame_number, time, time + delay, camera_id, pose, seen, balls, conf, all_seen)
         self.line.push(time + delay, frame)
         return frame
 
-    def _all_seen(self, n: int) -> np.ndarray:
-        return np.ones(n, dtype=bool)
+    def _draw_block(self, n: int) -> None:
+        """Draw the noise of the next frames in one go (cheaper than many small draws; same stream)."""
+        r = self.realism
+        rows = self._block_rows
+        rng = self.rng
+        normals = rng.standard_normal((rows, 3 * n + 3))
+        uniforms = rng.random((rows, n + 6))
+        sigma = np.tile([r.position_noise_m, r.position_noise_m, r.orientation_noise_rad], n)
+        self._pose_noise = (normals[:, : 3 * n] * sigma).reshape(rows, n, 3)
+        self._ball_noise = (normals[:, 3 * n : 3 * n + 2] * r.position_noise_m).tolist()
+        self._jitter = (np.abs(normals[:, 3 * n + 2]) * r.vision_jitter_s).tolist()
+        self._seen = uniforms[:, :n] >= r.robot_dropout
+        self._all_seen = self._seen.all(axis=1).tolist()
+        self._uniforms = uniforms[:, n:].tolist()
 
     def _camera_of(self, x: float) -> int:
-        cams = self._camera_x
-        if len(cams) == 1:
-            return 0
-        return min(range(len(cams)), key=lambda i: abs(cams[i] - x))
+        """The camera whose strip (along x) holds ``x``."""
+        return bisect.bisect(self._camera_bounds, x)
 
     def deliver(self, time: float) -> list[VisionFrame]:
         """Frames whose latency has passed by ``time``, oldest first."""
         return self.line.pop_ready(time)
 
-    def _occluded(self, bx: float, by: float, robots: np.ndarray, camera_id: int) -> bool:
+    def _occluded(self, bx: float, by: float, robots: np.ndarray, camera_id: int,
+                  ball_distance: np.ndarray | None = None) -> bool:
         """True when a robot stands between the camera and the ball's centre."""
         cx, cy = self._camera_xy[camera_id]
         h = self.field.camera_height
@@ -206,11 +221,12 @@ class VisionSystem:
         # top, is a segment from the ball toward the camera of length (h_robot − rb)/(h − rb) × distance.
         # Only robots within their radius of that segment can hide the ball.
         reach = self._max_height_ratio * math.hypot(cx - bx, cy - by) + self._max_radius
-        rows = robots.tolist()
-        for i, row in enumerate(rows):
-            qx, qy = row[0] - bx, row[1] - by
-            if qx * qx + qy * qy > reach * reach:
-                continue
+        if ball_distance is None:
+            ball_distance = np.hypot(robots[:, 0] - bx, robots[:, 1] - by)
+        if ball_distance.min() >= reach:
+            return False
+        for i in np.flatnonzero(ball_distance < reach).tolist():
+            qx, qy = float(robots[i, 0]) - bx, float(robots[i, 1]) - by
             k = (self._heights[i] - rb) / max(h - rb, 1e-6)
             sx, sy = (cx - bx) * k, (cy - by) * k
             seg2 = max(sx * sx + sy * sy, 1e-12)

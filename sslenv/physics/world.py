@@ -7,7 +7,8 @@ dribbler act on it between control steps. Bulk state moves through ``pymunk.batc
 
 State arrays (league frame, SI), refreshed after every step and teleport:
 
-* ``robots``: shape (N, 6) — x, y, orientation, vx, vy, omega; blue robots first, then yellow.
+* ``robots``: shape (N, 6) — x, y, orientation, vx, vy, omega; blue robots first, then yellow. The
+  orientation is continuous (not wrapped to ±π), so differences of consecutive values are turn angles.
 * ``ball``: shape (4,) — x, y, vx, vy.
 """
 
@@ -29,6 +30,7 @@ __all__ = ["PhysicsWorld", "build_walls"]
 
 _STATE_FIELDS = pmb.BodyFields.ANGLE | pmb.BodyFields.POSITION | pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
 _VELOCITY_FIELDS = pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
+_RECORD_TO_STATE = np.array([1, 2, 0, 3, 4, 5])
 _WALL_RADIUS = 0.05  # thick enough that a 6.5 m/s ball cannot tunnel at 120 Hz
 _CAT_WALL = 0b001
 _CAT_ROBOT = 0b010
@@ -99,6 +101,11 @@ class PhysicsWorld:
         self.holder = -1
         self.last_touch = -1
         self.touching = np.zeros(n, dtype=bool)
+        self._nobody = np.zeros(n, dtype=bool)
+        self._nobody.flags.writeable = False
+        self._rel = np.zeros((n, 2))
+        self.ball_distance = np.zeros(n)
+        """Distance from each robot's centre to the ball's (m), as of the last step."""
         self.kick_ready_time = np.zeros(n)
         self.time = 0.0
         self.kicks = 0
@@ -118,6 +125,7 @@ class PhysicsWorld:
         self._set_buffer = pmb.Buffer()
         self._build_space()
         self.refresh()
+        self._update_ball_distance()
 
     # ----------------------------------------------------------------------------------------- building
     def _build_space(self) -> None:
@@ -181,18 +189,18 @@ class PhysicsWorld:
 
     # ----------------------------------------------------------------------------------------- state io
     def refresh(self) -> None:
-        """Read every body's state into ``robots`` and ``ball``."""
+        """Read every body's state into ``robots`` and ``ball`` (two NumPy calls)."""
         buf = self._get_buffer
         buf.clear()
         pmb.get_space_bodies(self.space, _STATE_FIELDS, buf)
         data = np.frombuffer(buf.float_buf(), dtype=np.float64).reshape(-1, 6)
-        # record: angle, x, y, vx, vy, omega
-        n = self.n_robots
-        rob = self.robots
-        rob[:, 0:2] = data[:n, 1:3]
-        rob[:, 2] = (data[:n, 0] + math.pi) % (2 * math.pi) - math.pi
-        rob[:, 3:6] = data[:n, 3:6]
-        self.ball[:] = data[n, 1:5]
+        # batch record: angle, x, y, vx, vy, omega → robots: x, y, angle, vx, vy, omega
+        np.take(data[: self.n_robots], _RECORD_TO_STATE, axis=1, out=self.robots)
+        self.ball[:] = data[self.n_robots, 1:5]
+
+    def _update_ball_distance(self) -> None:
+        np.subtract(self.ball[0:2], self.robots[:, 0:2], out=self._rel)
+        np.hypot(self._rel[:, 0], self._rel[:, 1], out=self.ball_distance)
 
     def place_robot(self, index: int, x: float, y: float, orientation: float) -> None:
         """Teleport a robot to a pose, at rest."""
@@ -204,6 +212,7 @@ class PhysicsWorld:
         if self.holder == index:
             self.holder = -1
         self.refresh()
+        self._update_ball_distance()
 
     def place_ball(self, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> None:
         """Teleport the ball; it is released from any dribbler."""
@@ -211,6 +220,7 @@ class PhysicsWorld:
         self.ball_body.velocity = (float(vx), float(vy))
         self.holder = -1
         self.refresh()
+        self._update_ball_distance()
 
     def set_robot_velocity(self, index: int, vx: float, vy: float, omega: float) -> None:
         """Set one robot's world-frame velocity directly (tests and scenario starts)."""
@@ -218,6 +228,7 @@ class PhysicsWorld:
         body.velocity = (float(vx), float(vy))
         body.angular_velocity = float(omega)
         self.refresh()
+        self._update_ball_distance()
 
     # ----------------------------------------------------------------------------------------- stepping
     def step(self, commands: np.ndarray, rng: np.random.Generator) -> None:
@@ -309,15 +320,18 @@ class PhysicsWorld:
     def _ball_interactions(self, commands: np.ndarray, rng: np.random.Generator) -> None:
         rob = self.robots
         ball = self.ball
-        rx = ball[0] - rob[:, 0]
-        ry = ball[1] - rob[:, 1]
-        dist = np.hypot(rx, ry)
+        rel = self._rel
+        np.subtract(ball[0:2], rob[:, 0:2], out=rel)
+        dist = self.ball_distance
+        np.hypot(rel[:, 0], rel[:, 1], out=dist)
         near = dist < self.kick_distance
-        self.touching = dist < self.touch_distance
         if not near.any():
             # fast path: nobody can touch, kick or hold the ball
+            self.touching = self._nobody
             self.holder = -1
             return
+        rx, ry = rel[:, 0], rel[:, 1]
+        self.touching = dist < self.touch_distance
         if self.touching.any():
             self.last_touch = int(np.argmin(dist))
         c, s = self._cos_sin

@@ -34,7 +34,8 @@ Actions
 
 Rewards
     +1 to every agent of the scoring team and −1 to every agent of the conceding team, per goal.
-    Named shaping terms (team frame) are in ``infos[agent]["shaping"]``: ``ball_progress`` (m the ball
+    Named shaping terms (team frame) are in ``infos[agent]["shaping"]`` (one info dict per team, shared
+    by its agents: treat it as read-only): ``ball_progress`` (m the ball
     moved toward the opponents' goal this step), ``ball_approach`` (m the team's nearest robot got closer
     to the ball) and ``kicks`` (kicks by the team this step). ``reward_shaping={"ball_progress": 0.1}``
     adds weighted terms to the reward.
@@ -80,7 +81,6 @@ SHAPING_TERMS = ("ball_progress", "ball_approach", "kicks")
 _OBSERVE = ("vector", "truth")
 _ACTION_MODES = ("velocity", "wheels")
 _OPTION_KEYS = ("robots", "ball", "kickoff", "command", "formation")
-_COMMAND_FLOOR = np.array([-np.inf, -np.inf, -np.inf, 0.0, 0.0])
 
 
 def agent_name(team: Team, index: int) -> str:
@@ -196,6 +196,7 @@ class SSLSoccerEnv(ParallelEnv):
             self._forward = forward * wheel_max[:, None, None]
             self._kick_scale = np.array([kick_max, 1.0])
         self._actions = np.zeros((n_all, self._action_dim))
+        self._action_low = np.array([-1.0] * (self._action_dim - 2) + [0.0, 0.0])
         self._commands = np.zeros((n_all, 5))
         self._renderer: Any = None
         self._root_seed = np.random.SeedSequence()
@@ -311,24 +312,39 @@ class SSLSoccerEnv(ParallelEnv):
         obs = self._observations()
 
         agents = self.agents
-        goal_blue = "goal_blue" in events if events else False
-        goal_yellow = "goal_yellow" in events if events else False
-        reward_team = {Team.BLUE: float(goal_blue) - float(goal_yellow), Team.YELLOW: float(goal_yellow) - float(goal_blue)}
+        goal_blue = goal_yellow = False
+        if events:
+            goal_blue = "goal_blue" in events
+            goal_yellow = "goal_yellow" in events
         shaping = self._shaping()
+        blue_reward = float(goal_blue) - float(goal_yellow)
+        yellow_reward = -blue_reward
         if self.reward_shaping:
-            for team in Team:
-                reward_team[team] += sum(w * shaping[team][k] for k, w in self.reward_shaping.items())
-        team_of = self._team_of
-        rewards = {a: reward_team[team_of[a]] for a in agents}
+            sb, sy = shaping[Team.BLUE], shaping[Team.YELLOW]
+            blue_reward += sum(w * sb[k] for k, w in self.reward_shaping.items())
+            yellow_reward += sum(w * sy[k] for k, w in self.reward_shaping.items())
+        n_blue = self.n_blue
+        if len(agents) == len(self.possible_agents):
+            rewards = dict(zip(agents, [blue_reward] * n_blue + [yellow_reward] * (len(agents) - n_blue)))
+        else:
+            team_of = self._team_of
+            rewards = {a: blue_reward if team_of[a] is Team.BLUE else yellow_reward for a in agents}
         done = match.match_over or (self.end_on_goal and (goal_blue or goal_yellow))
         truncated = self.max_cycles is not None and self._cycles >= self.max_cycles and not done
         terminations = dict.fromkeys(agents, done)
         truncations = dict.fromkeys(agents, truncated)
+        # one info dict per team, shared by its agents (treat as read-only)
+        sb, sy = shaping[Team.BLUE], shaping[Team.YELLOW]
         if events:
             ev = tuple(events)
-            infos = {a: {"shaping": dict(shaping[team_of[a]]), "events": ev} for a in agents}
+            info_b, info_y = {"shaping": sb, "events": ev}, {"shaping": sy, "events": ev}
         else:
-            infos = {a: {"shaping": dict(shaping[team_of[a]])} for a in agents}
+            info_b, info_y = {"shaping": sb}, {"shaping": sy}
+        if len(agents) == len(self.possible_agents):
+            infos = dict(zip(agents, [info_b] * n_blue + [info_y] * (len(agents) - n_blue)))
+        else:
+            team_of = self._team_of
+            infos = {a: info_b if team_of[a] is Team.BLUE else info_y for a in agents}
         if done or truncated:
             self.agents = []
             self._live = frozenset()
@@ -338,7 +354,7 @@ class SSLSoccerEnv(ParallelEnv):
         return obs, rewards, terminations, truncations, infos
 
     def _convert_actions(self, actions: Mapping[str, Any]) -> np.ndarray:
-        if not isinstance(actions, Mapping):
+        if type(actions) is not dict and not isinstance(actions, Mapping):
             raise ValueError(f"actions must be a dict of agent name → action, got {type(actions).__name__}")
         buf = self._actions
         shape = (self._action_dim,)
@@ -371,21 +387,22 @@ class SSLSoccerEnv(ParallelEnv):
                 if a.shape != shape:
                     raise ValueError(f"action for {agent} has shape {a.shape}; expected {shape} in [-1, 1]")
                 buf[i] = a
-        if not np.isfinite(buf).all():
+        if not math.isfinite(float(buf.sum())):
             bad_row = int(np.flatnonzero(~np.isfinite(buf).all(axis=1))[0])
             bad_agent = self.possible_agents[bad_row]
             raise ValueError(f"action for {bad_agent} is not finite ({buf[bad_row].tolist()}); "
                              f"expected numbers in [-1, 1]")
-        np.minimum(buf, 1.0, out=buf)
-        np.maximum(buf, -1.0, out=buf)
         cmd = self._commands
         if self.action_mode == "velocity":
+            # clip to [-1, 1] (kick and dribble below 0 mean "off": clipped to 0) and scale to SI
+            np.maximum(buf, self._action_low, out=buf)
+            np.minimum(buf, 1.0, out=buf)
             np.multiply(buf, self._scale, out=cmd)
         else:
+            np.maximum(buf, self._action_low, out=buf)
+            np.minimum(buf, 1.0, out=buf)
             cmd[:, 0:3] = np.einsum("nij,nj->ni", self._forward, buf[:, 0:4])
             cmd[:, 3:5] = buf[:, 4:6] * self._kick_scale
-        # kick and dribble below zero mean "off"
-        np.maximum(cmd, _COMMAND_FLOOR, out=cmd)
         return cmd
 
     # ----------------------------------------------------------------------------------------- observations
@@ -406,8 +423,8 @@ class SSLSoccerEnv(ParallelEnv):
     def _shaping_states(self) -> dict[Team, tuple[float, float]]:
         """(ball x toward the opponents' goal, nearest robot's distance to the ball) per team (m)."""
         w = self.match.world
-        bx, by = float(w.ball[0]), float(w.ball[1])
-        d = np.hypot(w.robots[:, 0] - bx, w.robots[:, 1] - by).tolist()
+        bx = float(w.ball[0])
+        d = w.ball_distance.tolist()
         blue_sign = -1.0 if self.match.referee.raw_state.blue_on_positive_half else 1.0
         nb = self.n_blue
         return {

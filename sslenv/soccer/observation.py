@@ -9,9 +9,9 @@ Layout for a team of ``n`` robots against ``m`` (blocks in this order; ``.slices
 ====================  =====  ==========================================================================
 block                 size   features (per object)
 ====================  =====  ==========================================================================
-``ego``               10     x, y, cos θ, sin θ, vx, vy, ω, visible, age, is_diff
+``ego``               10     x, y, vx, vy, ω, cos θ, sin θ, visible, age, is_diff
 ``ball``              6      x, y, vx, vy, visible, age
-``teammates``         9(n−1) x, y, cos θ, sin θ, vx, vy, ω, visible, age — teammates in id order, ego skipped
+``teammates``         9(n−1) x, y, vx, vy, ω, cos θ, sin θ, visible, age — teammates in id order, ego skipped
 ``opponents``         9m     same, opponents in id order
 ``game``              21     referee command one-hot (12, team-relative, :data:`TEAM_COMMANDS`),
                              ball_in_play, stage one-hot (first half, half time, second half, post game),
@@ -49,7 +49,7 @@ __all__ = [
     "ObservationBuilder",
 ]
 
-ROBOT_FEATURES = ("x", "y", "cos", "sin", "vx", "vy", "omega", "visible", "age")
+ROBOT_FEATURES = ("x", "y", "vx", "vy", "omega", "cos", "sin", "visible", "age")
 EGO_FEATURES = ROBOT_FEATURES + ("is_diff",)
 BALL_FEATURES = ("x", "y", "vx", "vy", "visible", "age")
 MAX_AGE = 5.0
@@ -189,8 +189,7 @@ class ObservationLayout:
 
         def robot_block(start: int, ego: bool) -> None:
             low[start : start + 2], high[start : start + 2] = -1.5, 1.5  # positions
-            low[start + 4 : start + 6], high[start + 4 : start + 6] = -2.0, 2.0  # velocities
-            low[start + 6], high[start + 6] = -2.0, 2.0  # omega
+            low[start + 2 : start + 5], high[start + 2 : start + 5] = -2.0, 2.0  # velocities, omega
             low[start + 7], high[start + 7] = 0.0, 1.0  # visible
             low[start + 8], high[start + 8] = 0.0, MAX_AGE  # age
             if ego:
@@ -218,10 +217,10 @@ class ObservationLayout:
         return ObjectView(
             x=float(v[0]) * self.x_scale,
             y=float(v[1]) * self.y_scale,
-            orientation=math.atan2(float(v[3]), float(v[2])),
-            vx=float(v[4]) * ROBOT_SPEED_SCALE,
-            vy=float(v[5]) * ROBOT_SPEED_SCALE,
-            omega=float(v[6]) * OMEGA_SCALE,
+            orientation=math.atan2(float(v[6]), float(v[5])),
+            vx=float(v[2]) * ROBOT_SPEED_SCALE,
+            vy=float(v[3]) * ROBOT_SPEED_SCALE,
+            omega=float(v[4]) * OMEGA_SCALE,
             visible=bool(v[7] > 0.5),
             age=float(v[8]),
         )
@@ -280,8 +279,9 @@ class ObservationLayout:
 class ObservationBuilder:
     """Keeps the latest sightings of every object (league frame) and builds every agent's vector at once.
 
-    The build is one gather from a per-team source vector (league-frame features, flipped for the team
-    defending +x) through a precomputed index table, then one clip: a few NumPy calls for all agents.
+    The build is one gather from a per-team source vector (league-frame features, and the same flipped for
+    the team defending +x) through a precomputed index table, then one clip: a handful of NumPy calls for
+    all agents together.
 
     Args:
         field: Field geometry.
@@ -303,90 +303,118 @@ class ObservationBuilder:
         }
         self.half_duration_s = half_duration_s
         lay_b = self.layouts[Team.BLUE]
-        self._scale_pos = np.array([1.0 / lay_b.x_scale, 1.0 / lay_b.y_scale])
+        sx, sy = 1.0 / lay_b.x_scale, 1.0 / lay_b.y_scale
+        # sightings: per robot x, y, vx, vy, omega, orientation (the first five scale straight into features)
+        self._scale5 = np.array([sx, sy, 1.0 / ROBOT_SPEED_SCALE, 1.0 / ROBOT_SPEED_SCALE, 1.0 / OMEGA_SCALE])
+        self._scale_xy = np.array([sx, sy])
         # ---- source vector: robots (n × 9), ball (6), is_diff (n), game blue (G), game yellow (G)
         nr = len(ROBOT_FEATURES)
-        self._r0 = 0
         self._b0 = n * nr
         self._d0 = self._b0 + len(BALL_FEATURES)
         self._g0 = {Team.BLUE: self._d0 + n, Team.YELLOW: self._d0 + n + GAME_SIZE}
         self.source_size = self._d0 + n + 2 * GAME_SIZE
-        self._base = np.zeros(self.source_size)
-        self._base[self._d0 : self._d0 + n] = np.asarray(is_diff, dtype=float)
-        flip = np.ones(self.source_size)
+        # row 0: league frame (the team defending −x); row 1: flipped (the team defending +x)
+        self._pair = np.zeros((2, self.source_size), dtype=np.float32)
+        self._base = self._pair[0]
+        self._base[self._d0 : self._d0 + n] = np.asarray(is_diff, dtype=np.float32)
+        flip = np.ones(self.source_size, dtype=np.float32)
         for i in range(n):
-            flip[i * nr : i * nr + 6] = -1.0  # x, y, cos, sin, vx, vy
+            for j in (0, 1, 2, 3, 5, 6):  # x, y, vx, vy, cos, sin
+                flip[i * nr + j] = -1.0
         flip[self._b0 : self._b0 + 4] = -1.0
         self._flip = flip
-        # index table: row per agent (blue agents, then yellow) into the flattened (2, S) source
-        rows = []
-        for team, first, count, opp_first, opp_count in (
-            (Team.BLUE, 0, n_blue, n_blue, n_yellow),
-            (Team.YELLOW, n_blue, n_yellow, 0, n_blue),
-        ):
-            offset = 0 if team is Team.BLUE else self.source_size
-            for k in range(count):
-                me = first + k
-                idx = [me * nr + j for j in range(nr)] + [self._d0 + me]
-                idx += list(range(self._b0, self._b0 + len(BALL_FEATURES)))
-                for mate in range(first, first + count):
-                    if mate != me:
-                        idx += [mate * nr + j for j in range(nr)]
-                for o in range(opp_first, opp_first + opp_count):
-                    idx += [o * nr + j for j in range(nr)]
-                idx += list(range(self._g0[team], self._g0[team] + GAME_SIZE))
-                rows.append([offset + i for i in idx])
-        self._index = np.array(rows, dtype=np.intp)
+        self._robot_view = self._base[: n * nr].reshape(n, nr)
+        self._index = {}
+        for blue_row in (0, 1):
+            rows = []
+            for team, first, count, opp_first, opp_count in (
+                (Team.BLUE, 0, n_blue, n_blue, n_yellow),
+                (Team.YELLOW, n_blue, n_yellow, 0, n_blue),
+            ):
+                row = blue_row if team is Team.BLUE else 1 - blue_row
+                offset = row * self.source_size
+                for k in range(count):
+                    me = first + k
+                    idx = [me * nr + j for j in range(nr)] + [self._d0 + me]
+                    idx += list(range(self._b0, self._b0 + len(BALL_FEATURES)))
+                    for mate in range(first, first + count):
+                        if mate != me:
+                            idx += [mate * nr + j for j in range(nr)]
+                    for o in range(opp_first, opp_first + opp_count):
+                        idx += [o * nr + j for j in range(nr)]
+                    idx += list(range(self._g0[team], self._g0[team] + GAME_SIZE))
+                    rows.append([offset + i for i in idx])
+            self._index[bool(blue_row)] = np.array(rows, dtype=np.intp)
         low_b, high_b = lay_b.bounds()
         low_y, high_y = self.layouts[Team.YELLOW].bounds()
         self._low = np.concatenate([np.tile(low_b, (n_blue, 1)), np.tile(low_y, (n_yellow, 1))])
         self._high = np.concatenate([np.tile(high_b, (n_blue, 1)), np.tile(high_y, (n_yellow, 1))])
-        self._pair = np.zeros((2, self.source_size))
-        self._robot_view = self._base[: n * nr].reshape(n, nr)
-        self._scale_vel = np.array([1.0 / ROBOT_SPEED_SCALE, 1.0 / ROBOT_SPEED_SCALE, 1.0 / OMEGA_SCALE])
-        self._unseen = True
         self._game_key: tuple | None = None
         self.reset()
 
     def reset(self) -> None:
         """Forget every sighting."""
         n = self.n
-        self.robot_pose = np.zeros((n, 3))
-        self.robot_vel = np.zeros((n, 3))
+        self.robot_state = np.zeros((n, 6))  # x, y, vx, vy, omega, orientation
         self.robot_time = np.full(n, -np.inf)
         self.robot_visible = np.zeros(n, dtype=bool)
-        self.ball_pos = np.zeros(2)
-        self.ball_vel = np.zeros(2)
+        self.ball_pos = (0.0, 0.0)
+        self.ball_vel = (0.0, 0.0)
         self.ball_time = -math.inf
         self.ball_visible = False
         self.frame_time = -math.inf
+        self._oldest_time = -math.inf
         self._game_key = None
         self._unseen = True
+
+    @property
+    def robot_pose(self) -> np.ndarray:
+        """shape (N, 3): last seen x, y, orientation of every robot (league frame)."""
+        return self.robot_state[:, [0, 1, 5]]
+
+    @property
+    def robot_vel(self) -> np.ndarray:
+        """shape (N, 3): estimated vx, vy, omega of every robot (league frame)."""
+        return self.robot_state[:, 2:5]
 
     # ----------------------------------------------------------------------------------------- updates
     def update_frame(self, frame: VisionFrame, fresh_s: float = 0.25) -> None:
         """Take in one delivered vision frame.
 
-        Velocities are finite differences with the previous sighting if it is at most ``fresh_s`` old.
-        The ball is the candidate nearest to where the previous ball would be now (within 0.5 m),
-        else the most confident candidate.
+        Velocities are finite differences with the previous sighting if it is at most ``fresh_s`` old (else
+        0). The ball is the candidate nearest to where the previous ball would be now (within 0.5 m), else
+        the most confident candidate.
         """
         t = frame.t_capture
-        seen = frame.robot_seen
-        dt = t - self.robot_time
-        fresh = seen & (dt <= fresh_s) & (dt > 1e-9)
-        if fresh.any():
-            d = frame.robot_pose - self.robot_pose
-            d[:, 2] = (d[:, 2] + math.pi) % (2 * math.pi) - math.pi
-            with np.errstate(divide="ignore", invalid="ignore"):
-                v = d / dt[:, None]
-            self.robot_vel = np.where(fresh[:, None], v, self.robot_vel)
-        stale = seen & ~fresh
-        if stale.any():
-            self.robot_vel[stale] = 0.0
-        self.robot_pose = np.where(seen[:, None], frame.robot_pose, self.robot_pose)
-        self.robot_time = np.where(seen, t, self.robot_time)
-        self.robot_visible = seen
+        st = self.robot_state
+        rt = self.robot_time
+        pose = frame.robot_pose
+        hidden: list[int] = []
+        if not frame.all_seen:
+            hidden = np.flatnonzero(~frame.robot_seen).tolist()
+            kept_state = st[hidden]
+            kept_time = rt[hidden]
+        dt = t - rt
+        if t - self._oldest_time > fresh_s or t <= self.frame_time:
+            # some sighting is stale (or this frame is not newer): those give no velocity
+            with np.errstate(divide="ignore"):
+                inv = np.where((dt > fresh_s) | (dt <= 1e-9), 0.0, 1.0 / dt)
+        else:
+            inv = 1.0 / dt
+        np.subtract(pose[:, 0:2], st[:, 0:2], out=st[:, 2:4])
+        st[:, 2:4] *= inv[:, None]
+        np.subtract(pose[:, 2], st[:, 5], out=st[:, 4])
+        st[:, 4] *= inv
+        st[:, 0:2] = pose[:, 0:2]
+        st[:, 5] = pose[:, 2]
+        rt.fill(t)
+        if hidden:
+            st[hidden] = kept_state
+            rt[hidden] = kept_time
+            self._oldest_time = float(rt.min())
+        else:
+            self._oldest_time = t
+        self.robot_visible = frame.robot_seen
         self.frame_time = t
 
         balls = frame.balls
@@ -399,31 +427,40 @@ class ObservationBuilder:
         if k > 1:
             pick = int(np.argmax(frame.ball_confidence))
             if dtb <= 1.0:
-                guess = self.ball_pos + self.ball_vel * dtb
-                dist = np.hypot(balls[:, 0] - guess[0], balls[:, 1] - guess[1])
+                gx = self.ball_pos[0] + self.ball_vel[0] * dtb
+                gy = self.ball_pos[1] + self.ball_vel[1] * dtb
+                dist = np.hypot(balls[:, 0] - gx, balls[:, 1] - gy)
                 nearest = int(np.argmin(dist))
                 if dist[nearest] <= 0.5:
                     pick = nearest
-        bx, by = float(balls[pick, 0]), float(balls[pick, 1])
+        bx, by = balls[pick].tolist()
         if 1e-9 < dtb <= fresh_s:
-            self.ball_vel = np.array([(bx - self.ball_pos[0]) / dtb, (by - self.ball_pos[1]) / dtb])
+            self.ball_vel = ((bx - self.ball_pos[0]) / dtb, (by - self.ball_pos[1]) / dtb)
         else:
-            self.ball_vel = np.zeros(2)
-        self.ball_pos = np.array([bx, by])
+            self.ball_vel = (0.0, 0.0)
+        self.ball_pos = (bx, by)
         self.ball_time = t
         self.ball_visible = True
 
     def update_truth(self, robots: np.ndarray, ball: np.ndarray, time: float) -> None:
         """Replace every sighting by the exact state at ``time`` (``observe="truth"`` and ideal realism)."""
-        self.robot_pose = robots[:, 0:3].copy()
-        self.robot_vel = robots[:, 3:6].copy()
-        self.robot_time = np.full(self.n, time)
-        self.robot_visible = np.ones(self.n, dtype=bool)
-        self.ball_pos = ball[0:2].copy()
-        self.ball_vel = ball[2:4].copy()
+        st = self.robot_state
+        st[:, 0:2] = robots[:, 0:2]
+        st[:, 2:5] = robots[:, 3:6]
+        st[:, 5] = robots[:, 2]
+        self.robot_time.fill(time)
+        self._oldest_time = time
+        self.robot_visible = self._all_visible
+        bx, by, bvx, bvy = ball[0:4].tolist()
+        self.ball_pos = (bx, by)
+        self.ball_vel = (bvx, bvy)
         self.ball_time = time
         self.ball_visible = True
         self.frame_time = time
+
+    @property
+    def _all_visible(self) -> np.ndarray:
+        return np.ones(self.n, dtype=bool)
 
     # ----------------------------------------------------------------------------------------- build
     def _game_block(self, team: Team, referee: RefereeState, time_left: float, frame_age: float) -> np.ndarray:
@@ -445,17 +482,16 @@ class ObservationBuilder:
 
         Args:
             time: Simulation time now (s), for the ages.
-            referee: Current referee state (command, stage, score).
+            referee: Current referee state (command, stage, score, sides); its ``stage_time_left`` is not
+                read (``time_left`` is).
             time_left: Seconds left in the stage.
         """
         base = self._base
-        n = self.n
         robots = self._robot_view
-        pose = self.robot_pose
-        robots[:, 0:2] = pose[:, 0:2] * self._scale_pos
-        np.cos(pose[:, 2], out=robots[:, 2])
-        np.sin(pose[:, 2], out=robots[:, 3])
-        robots[:, 4:7] = self.robot_vel * self._scale_vel
+        st = self.robot_state
+        np.multiply(st[:, 0:5], self._scale5, out=robots[:, 0:5])
+        np.cos(st[:, 5], out=robots[:, 5])
+        np.sin(st[:, 5], out=robots[:, 6])
         robots[:, 7] = self.robot_visible
         np.subtract(time, self.robot_time, out=robots[:, 8])
         if self._unseen:
@@ -465,15 +501,16 @@ class ObservationBuilder:
             else:
                 self._unseen = False
         b0 = self._b0
-        if math.isfinite(self.ball_time):
-            base[b0 : b0 + 2] = self.ball_pos * self._scale_pos
-            base[b0 + 2 : b0 + 4] = self.ball_vel * (1.0 / BALL_SPEED_SCALE)
+        if self.ball_time > -math.inf:
+            sx, sy = self._scale_xy.tolist()
+            base[b0 : b0 + 4] = (self.ball_pos[0] * sx, self.ball_pos[1] * sy,
+                                 self.ball_vel[0] / BALL_SPEED_SCALE, self.ball_vel[1] / BALL_SPEED_SCALE)
             base[b0 + 5] = time - self.ball_time
         else:
             base[b0 : b0 + 4] = 0.0
             base[b0 + 5] = MAX_AGE
         base[b0 + 4] = 1.0 if self.ball_visible else 0.0
-        frame_age = min(time - self.frame_time, MAX_AGE) if math.isfinite(self.frame_time) else MAX_AGE
+        frame_age = min(time - self.frame_time, MAX_AGE) if self.frame_time > -math.inf else MAX_AGE
         key = (referee.command, referee.ball_in_play, referee.stage, referee.score_blue, referee.score_yellow)
         if key != self._game_key:
             self._game_key = key
@@ -486,11 +523,8 @@ class ObservationBuilder:
             base[g0 + rest] = left
             base[g0 + rest + 3] = frame_age
         pair = self._pair
-        pair[0] = base
         np.multiply(base, self._flip, out=pair[1])
-        if referee.blue_on_positive_half:
-            pair = pair[::-1]
-        out = pair.ravel()[self._index]
+        out = pair.ravel()[self._index[referee.blue_on_positive_half]]
         np.maximum(out, self._low, out=out)
         np.minimum(out, self._high, out=out)
-        return out.astype(np.float32)
+        return out
