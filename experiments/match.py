@@ -132,12 +132,13 @@ def play_match(
     obs, _ = env.reset(seed=seed)
     if recorder is not None:
         recorder.add(env.render())
-    total_steps = int(round(2 * env.referee_config.half_duration_s / env.physics_config.dt)) + 1
+    total_steps = int(round((2 * env.referee_config.half_duration_s + env.referee_config.half_time_s)
+                            / env.physics_config.dt))
     bar = None
     if progress:
         from tqdm import tqdm
 
-        bar = tqdm(total=total_steps, unit="step", desc=f"{blue} vs {yellow}", leave=True)
+        bar = tqdm(total=total_steps, unit="step", desc=f"{blue} vs {yellow}", leave=True, mininterval=0.5)
     events: list[tuple[float, str]] = []
     steps = 0
     start = time.perf_counter()
@@ -149,15 +150,16 @@ def play_match(
         obs, _, _, _, infos = env.step(ordered)
         steps += 1
         first = next(iter(infos.values()), {})
-        for event in first.get("events", ()):
+        new_events = first.get("events", ())
+        for event in new_events:
             events.append((round(env.match.time, 3), event))
         if recorder is not None and steps % video_every == 0:
             recorder.add(env.render())
         if bar is not None:
             bar.update(1)
-            if events and steps % 60 == 0:
+            if any(e.startswith("goal") for e in new_events):
                 ref = env.match.referee.raw_state
-                bar.set_postfix_str(f"blue {ref.score_blue} : {ref.score_yellow} yellow")
+                bar.set_postfix_str(f"blue {ref.score_blue} : {ref.score_yellow} yellow", refresh=False)
     wall = time.perf_counter() - start
     if bar is not None:
         bar.close()

@@ -364,7 +364,8 @@ class Referee:
 
     # ----------------------------------------------------------------------------------------- motion rules
     def motion_limits(self) -> tuple[float | None, bool]:
-        """(speed cap in m/s or None, kicks allowed) for the current command."""
+        """(speed cap in m/s or None, kicks allowed) for the current command: HALT stops everyone, STOP caps
+        the speed and forbids kicks, PREPARE_KICKOFF / PREPARE_PENALTY forbid kicks until NORMAL_START."""
         command = self._state.command
         if not self.config.enforce_stop:
             return None, True
@@ -372,4 +373,6 @@ class Referee:
             return 0.0, False
         if command is RefereeCommand.STOP:
             return self.config.stop_speed, False
+        if command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY"):
+            return None, False  # the kick waits for NORMAL_START
         return None, True

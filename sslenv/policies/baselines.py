@@ -97,6 +97,12 @@ class BallChaserTeam(_TeamBase):
             return {}
         goal = (self.context.field.half_length, 0.0)
         keep_away = self._their_restart(view)
+        preparing = view.game.command is TeamCommand.OUR_KICKOFF
+        bx, by = predict(view.ball)
+        nearest = min(self._index[a] for a in observations)
+        if preparing:
+            nearest = min((self._index[a] for a in observations),
+                          key=lambda i: math.hypot(view.own[i].x - bx, view.own[i].y - by))
         out: dict[str, np.ndarray] = {}
         for agent in observations:
             i = self._index[agent]
@@ -104,6 +110,10 @@ class BallChaserTeam(_TeamBase):
             spec = self.context.specs[i]
             if view.game.command is TeamCommand.HALT or not ego.seen:
                 out[agent] = self._action(np.zeros(3))
+            elif preparing:
+                # our kickoff: the nearest robot lines up behind the ball, the others wait
+                target = (bx - 0.2, by) if i == nearest else (ego.x, ego.y)
+                out[agent] = self._action(go_to(ego, spec, target, 0.0, speed_limit=1.0))
             elif keep_away:
                 out[agent] = self._action(_away_from_ball(ego, view, spec, (ego.x, ego.y)))
             else:
@@ -203,7 +213,9 @@ class ScriptedTeam(_TeamBase):
                     target = (bx - 0.7, by)
                 out[agent] = self._action(_away_from_ball(ego, view, spec, target))
                 continue
-            if i == attacker and not in_our_area:
+            if i == attacker and view.game.command is TeamCommand.OUR_KICKOFF:
+                out[agent] = self._action(go_to(ego, spec, (bx - 0.2, by), 0.0, speed_limit=1.0))
+            elif i == attacker and not in_our_area:
                 motion, kick = drive_and_kick_point(ego, view.ball, spec, goal_them)
                 out[agent] = self._action(motion, kick)
             elif i == 0 and in_our_area and math.hypot(view.ball.vx, view.ball.vy) < 0.5:

@@ -1,0 +1,61 @@
+"""The ssl-soccer command line: a match with a video and JSON, the env benchmark's record."""
+
+from __future__ import annotations
+
+import json
+import os
+
+import pytest
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+
+from experiments.bench import bench_env, check  # noqa: E402
+from experiments.cli import main  # noqa: E402
+
+
+def test_match_command_writes_video_and_json(tmp_path, capsys):
+    video = tmp_path / "match.gif"
+    result = tmp_path / "result.json"
+    code = main(["match", "--blue", "scripted", "--yellow", "ballchaser", "--minutes", "0.2", "--seed", "2",
+                 "--video", str(video), "--json", str(result), "--no-progress"])
+    assert code == 0
+    out = capsys.readouterr().out
+    assert "final score" in out
+    assert video.stat().st_size > 1000
+    record = json.loads(result.read_text())
+    assert record["steps"] == pytest.approx(0.2 * 60 * 60, abs=2)
+    assert record["winner"] in ("blue", "yellow", "draw")
+    import imageio.v3 as iio
+
+    frames = iio.imread(video, index=None)
+    assert frames.shape[0] >= 2 and frames.shape[-1] in (3, 4)
+
+
+def test_match_command_reports_bad_input(capsys):
+    assert main(["match", "--blue", "nobody", "--no-progress", "--minutes", "0.01"]) == 2
+    assert "unknown team" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["match", "--field", "moon"])
+
+
+def test_teams_command_lists_baselines(capsys):
+    assert main(["teams"]) == 0
+    assert "scripted" in capsys.readouterr().out.split()
+
+
+def test_bench_env_record_has_the_issue_checks():
+    record = bench_env(repeats=1, steps=60)
+    names = [c["name"] for c in record["checks"]]
+    assert any("steps per second" in n for n in names)
+    assert sum("bare-physics" in n for n in names) == 2
+    for c in record["checks"]:
+        assert set(c) == {"name", "value", "unit", "target", "met"}
+        assert isinstance(c["value"], float) and c["value"] > 0
+        assert c["met"] == check(c["name"], c["value"], c["unit"], c["target"])["met"]
+    r = record["results"]["6v6_division_b"]
+    assert r["robots"] == 12 and r["env_steps_per_s"] > 0 and r["bare_physics_steps_per_s"] > r["env_steps_per_s"]
+
+
+def test_check_direction():
+    assert check("x", 2.0, "u", "<= 3.0")["met"] and not check("x", 4.0, "u", "<= 3.0")["met"]
+    assert check("y", 5000.0, "u", ">= 3000")["met"] and not check("y", 10.0, "u", ">= 3000")["met"]
