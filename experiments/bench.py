@@ -72,6 +72,28 @@ def _time_floor(scene: dict[str, Any]) -> float:
     return time.perf_counter() - start
 
 
+def _physics_share(scene: dict[str, Any]) -> float:
+    """Seconds the env's own physics step takes inside one env block (timed from inside; not a target).
+
+    Interleaved with the rest of the env's work, the same physics step runs slower than in the bare
+    tight loop (colder caches); this figure shows how much."""
+    world = scene["env"].match.world
+    inner = world.step
+    spent = [0.0]
+
+    def timed(commands: np.ndarray, rng: np.random.Generator) -> None:
+        t = time.perf_counter()
+        inner(commands, rng)
+        spent[0] += time.perf_counter() - t
+
+    world.step = timed  # type: ignore[method-assign]
+    try:
+        _time_env(scene)
+    finally:
+        del world.step
+    return spent[0]
+
+
 def bench_env(repeats: int = 7, steps: int = 1500, seed: int = 0) -> dict[str, Any]:
     """The env benchmark (see the module docstring). Returns the JSON-ready result."""
     cases = {
@@ -87,6 +109,7 @@ def bench_env(repeats: int = 7, steps: int = 1500, seed: int = 0) -> dict[str, A
         for _ in range(repeats):
             env_times.append(_time_env(scene))
             floor_times.append(_time_floor(scene))
+        physics_in_env = _physics_share(scene)
         env_t = statistics.median(env_times)
         floor_t = statistics.median(floor_times)
         dt = scene["env"].physics_config.dt
@@ -101,6 +124,7 @@ def bench_env(repeats: int = 7, steps: int = 1500, seed: int = 0) -> dict[str, A
             "env_over_bare_physics": env_t / floor_t,
             "env_us_per_step": env_t / steps * 1e6,
             "bare_physics_us_per_step": floor_t / steps * 1e6,
+            "physics_inside_env_us_per_step": physics_in_env / steps * 1e6,
         }
     checks = [
         check("6v6 division_b env control steps per second", results["6v6_division_b"]["env_steps_per_s"],

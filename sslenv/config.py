@@ -150,7 +150,8 @@ class PhysicsConfig:
         ball_rolling_decel: Rolling deceleration of a free ball (m/s²).
         ball_wall_restitution: Coefficient of restitution between ball and walls/goals.
         ball_robot_restitution: Coefficient of restitution between ball and robots.
-        robot_restitution: Coefficient of restitution between two robots, and robots and walls.
+        robot_restitution: Coefficient of restitution between two robots (robot–wall contacts get
+            ``robot_restitution · ball_wall_restitution / ball_robot_restitution``).
         kick_max_speed: Largest kick speed (m/s); ``None`` takes the field preset's rule.
         kick_cooldown_s: Recharge time of the kicker after a kick (s).
         kick_reach: How far past contact the kicker reaches (m).
@@ -175,7 +176,7 @@ class PhysicsConfig:
     kick_half_angle_rad: float = math.radians(35.0)
     kick_speed_noise: float = 0.02
     dribbler_capture_speed: float = 1.5
-    dribbler_max_accel: float = 2.0
+    dribbler_max_accel: float = 2.2
 
     def __post_init__(self) -> None:
         if not (self.control_hz > 0 and math.isfinite(self.control_hz)):

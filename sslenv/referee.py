@@ -299,6 +299,16 @@ class Referee:
             self._pending = (time + cfg.stop_after_goal_s, "kickoff", defender, (0.0, 0.0))
             return events
 
+        # ---- ball beyond the boundary walls: cannot happen in play, but if the physics ever lets it
+        # through, restart rather than leave the ball lost
+        if abs(bx) > f.boundary_half_length + f.goal_depth + 0.1 or abs(by) > f.boundary_half_width + 0.1:
+            spot = self.restart_position(bx, by)
+            self._state = replace(s, last_event="ball_escaped")
+            events.append("ball_escaped")
+            self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
+            self._pending = (time + cfg.stop_before_restart_s, "force_start", None, spot)
+            return events
+
         # ---- ball out of the field (fields without walls)
         if not f.walls and (abs(bx) > f.half_length + rb or abs(by) > f.half_width + rb):
             toucher = world.last_touch

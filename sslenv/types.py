@@ -66,21 +66,29 @@ class RefereeCommand(IntEnum):
     @property
     def team(self) -> Team | None:
         """The team a team-specific command is for, else None."""
-        if self.name.endswith("_BLUE"):
-            return Team.BLUE
-        if self.name.endswith("_YELLOW"):
-            return Team.YELLOW
-        return None
+        return _COMMAND_TEAM[self]
 
     @property
     def kind(self) -> str:
         """The command without its team: ``"PREPARE_KICKOFF"``, ``"DIRECT_FREE"``, ``"STOP"``, ..."""
-        return self.name.rsplit("_", 1)[0] if self.team is not None else self.name
+        return _COMMAND_KIND[self]
 
     @classmethod
     def for_team(cls, kind: str, team: Team) -> RefereeCommand:
         """The team-specific command ``kind`` (e.g. ``"DIRECT_FREE"``) for ``team``."""
         return cls[f"{kind}_{team.name}"]
+
+
+def _command_team(command: RefereeCommand) -> Team | None:
+    if command.name.endswith("_BLUE"):
+        return Team.BLUE
+    if command.name.endswith("_YELLOW"):
+        return Team.YELLOW
+    return None
+
+
+_COMMAND_TEAM = {c: _command_team(c) for c in RefereeCommand}
+_COMMAND_KIND = {c: (c.name.rsplit("_", 1)[0] if _COMMAND_TEAM[c] is not None else c.name) for c in RefereeCommand}
 
 
 class Stage(IntEnum):

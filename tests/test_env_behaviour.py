@@ -265,3 +265,22 @@ def test_state_is_the_global_truth():
     s = env.state()
     assert s.shape == env.state_space.shape
     assert s[-4] == pytest.approx(env.match.world.ball[0])
+
+
+def test_same_seed_same_match_across_processes_and_hash_seeds():
+    """Determinism must not hang on the interpreter's string-hash seed or on memory layout."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "from experiments.match import play_match; "
+        "r = play_match(blue='scripted', yellow='ballchaser', minutes=0.5, seed=11, progress=False); "
+        "print(r.score_blue, r.score_yellow, r.kicks, r.events)"
+    )
+    outputs = set()
+    for hash_seed in ("1", "2", "3"):
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+        outputs.add(result.stdout)
+    assert len(outputs) == 1, outputs

@@ -258,8 +258,6 @@ def test_dribbler_keeps_ball_while_driving_forward_gently() -> None:
     assert world.robots[0, 0] > 0.7
 
 
-@pytest.mark.xfail(strict=True, reason="dribbler_max_accel has no effect: a ball lost to too much acceleration is "
-                                       "re-captured in the same step (world.py _ball_interactions)")
 @pytest.mark.parametrize("manoeuvre", ["spin", "reverse"])
 def test_dribbler_loses_ball_in_a_hard_manoeuvre(manoeuvre: str) -> None:
     world = _dribble_world()
@@ -447,8 +445,6 @@ def test_robots_driven_into_each_other_do_not_pass_through(speed_: float) -> Non
     assert worst < 0.09  # far less than a radius
 
 
-@pytest.mark.xfail(strict=True, reason="pymunk's default collision_slop (0.1, tuned for pixels) is left unset in "
-                                       "PhysicsWorld._build_space: 10 cm of overlap is tolerated")
 @pytest.mark.parametrize("speed_", [0.5, 2.0])
 def test_robots_driven_into_each_other_overlap_less_than_1cm(speed_: float) -> None:
     worst, _ = _head_on(speed_)

@@ -111,6 +111,7 @@ class PhysicsWorld:
         self.kicks = 0
         self.kicker = -1
         self._front_velocity = (0.0, 0.0)
+        self._rows_before: list[list[float]] = []
         self._cos_sin = np.zeros((2, n))
         self._decel_step = config.ball_rolling_decel * self.dt
         self._substep = self.dt / config.substeps
@@ -133,59 +134,40 @@ class PhysicsWorld:
         space = pymunk.Space()
         space.gravity = (0.0, 0.0)
         space.iterations = 10
+        # pymunk's default slop (0.1) is meant for pixels; in metres it would let bodies sink 10 cm deep
+        space.collision_slop = 0.001
+        # pymunk's restitution of a contact is the product of the two shapes' elasticities. Choose them so
+        # robot×robot, ball×robot and ball×wall come out as configured (robot×wall follows from those).
+        # Per-pair collision callbacks would do it exactly, but they made runs depend on the interpreter's
+        # hash seed, so same seed → same match would not hold across processes.
+        robot_e = math.sqrt(cfg.robot_restitution)
+        ball_e = cfg.ball_robot_restitution / robot_e if robot_e > 0 else 1.0
+        wall_e = cfg.ball_wall_restitution / ball_e if ball_e > 0 else 0.0
         self.robot_bodies: list[pymunk.Body] = []
         for i, spec in enumerate(self.specs):
             body = pymunk.Body(spec.mass, math.inf)
             body.position = (0.0, (i - self.n_robots / 2) * 0.25)
             shape = pymunk.Circle(body, spec.radius)
-            shape.elasticity = math.sqrt(cfg.robot_restitution)
+            shape.elasticity = robot_e
             shape.friction = 0.0
             shape.filter = pymunk.ShapeFilter(categories=_CAT_ROBOT)
             space.add(body, shape)
             self.robot_bodies.append(body)
         ball = pymunk.Body(cfg.ball_mass, math.inf)
         ball_shape = pymunk.Circle(ball, cfg.ball_radius)
-        # Elasticities multiply in pymunk: the ball's is chosen so that ball×robot and ball×wall come out as
-        # configured, given the robots' and walls' own values.
-        robot_e = math.sqrt(cfg.robot_restitution)
-        ball_shape.elasticity = 1.0
+        ball_shape.elasticity = ball_e
         ball_shape.friction = 0.0
         ball_shape.filter = pymunk.ShapeFilter(categories=_CAT_BALL)
-        self._ball_robot_scale = cfg.ball_robot_restitution / robot_e if robot_e > 0 else 0.0
         space.add(ball, ball_shape)
         self.ball_body = ball
         self.ball_shape = ball_shape
-        self._ball_wall_e = cfg.ball_wall_restitution
         for a, b in build_walls(self.field):
             seg = pymunk.Segment(space.static_body, a, b, _WALL_RADIUS)
-            seg.elasticity = cfg.ball_wall_restitution
+            seg.elasticity = wall_e
             seg.friction = 0.0
             seg.filter = pymunk.ShapeFilter(categories=_CAT_WALL)
             space.add(seg)
-        # Per-pair restitution: pymunk's default is the product of the two shapes' elasticities. Override
-        # for ball-robot and robot-wall contacts so each pair gets its configured value.
-        self._set_pair_elasticity(space, ball_shape)
         self.space = space
-
-    def _set_pair_elasticity(self, space: pymunk.Space, ball_shape: pymunk.Circle) -> None:
-        cfg = self.config
-        ball_shape.collision_type = 1
-        for body in self.robot_bodies:
-            for shape in body.shapes:
-                shape.collision_type = 2
-        for shape in space.static_body.shapes:
-            shape.collision_type = 3
-        ball_robot = cfg.ball_robot_restitution
-        robot_wall = cfg.robot_restitution
-
-        def ball_robot_begin(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: object) -> None:
-            arbiter.restitution = ball_robot
-
-        def robot_wall_begin(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: object) -> None:
-            arbiter.restitution = robot_wall
-
-        space.on_collision(1, 2, begin=ball_robot_begin)
-        space.on_collision(2, 3, begin=robot_wall_begin)
 
     # ----------------------------------------------------------------------------------------- state io
     def refresh(self) -> None:
@@ -246,6 +228,7 @@ class PhysicsWorld:
         records = self._records
         limits = self._limits
         rows = self.robots.tolist()
+        self._rows_before = rows
         cmds = commands.tolist()
         cos, sin, hypot = math.cos, math.sin, math.hypot
         for i in range(n):
@@ -289,7 +272,7 @@ class PhysicsWorld:
         holder = self.holder
         if holder >= 0:
             bx, by, bvx, bvy = self._held_ball_state(holder, records[3 * holder: 3 * holder + 3])
-            self.ball_body.position = (bx, by)
+            self.ball_body.position = self.clamp_ball_position(bx, by)
         else:
             bvx, bvy = float(self.ball[2]), float(self.ball[3])
             bspeed = math.hypot(bvx, bvy)
@@ -309,6 +292,16 @@ class PhysicsWorld:
         self.time += self.dt
         self.refresh()
         self._ball_interactions(commands, rng)
+
+    def clamp_ball_position(self, x: float, y: float) -> tuple[float, float]:
+        """The nearest point to (x, y) where the whole ball is inside the walls (the goals included), for
+        teleports by the kicker and dribbler, which must never put the ball into or through a wall."""
+        f = self.field
+        rb = self.config.ball_radius
+        lim_x, lim_y = f.boundary_half_length - rb, f.boundary_half_width - rb
+        if abs(y) < f.goal_width / 2 - rb:
+            lim_x = max(lim_x, f.half_length + f.goal_depth - rb)
+        return min(max(x, -lim_x), lim_x), min(max(y, -lim_y), lim_y)
 
     def _held_ball_state(self, i: int, robot_velocity: Sequence[float]) -> tuple[float, float, float, float]:
         x, y, th = self.robots[i, 0], self.robots[i, 1], self.robots[i, 2]
@@ -342,17 +335,14 @@ class PhysicsWorld:
         in_zone = near & (forward > 0) & (np.abs(lateral) <= forward * self._kick_tan)
 
         holder = self.holder
+        lost_now = False
         if holder >= 0:
             front_v = self._held_ball_state(holder, rob[holder, 3:6])[2:]
-            ax_w = (front_v[0] - self._front_velocity[0]) / self.dt
-            ay_w = (front_v[1] - self._front_velocity[1]) / self.dt
+            lost = self._front_accel(holder, front_v, self._front_velocity) > self.config.dribbler_max_accel
             self._front_velocity = front_v
-            ch, sh = c[holder], s[holder]
-            ax = ax_w * ch + ay_w * sh
-            ay = ay_w * ch - ax_w * sh
-            lost = math.hypot(min(ax, 0.0), ay) > self.config.dribbler_max_accel
             if lost or commands[holder, 4] <= 0.0 or not in_zone[holder]:
                 self.holder = -1
+                lost_now = True
 
         kicking = (commands[:, 3] > 0.0) & in_zone & (self.kick_ready_time <= self.time)
         if kicking.any():
@@ -362,7 +352,7 @@ class PhysicsWorld:
             hx, hy = float(c[i]), float(s[i])
             d = max(float(dist[i]), float(self.hold_distance[i]))
             ux, uy = rx[i] / max(dist[i], 1e-9), ry[i] / max(dist[i], 1e-9)
-            bx, by = float(rob[i, 0] + ux * d), float(rob[i, 1] + uy * d)
+            bx, by = self.clamp_ball_position(float(rob[i, 0] + ux * d), float(rob[i, 1] + uy * d))
             bvx, bvy = float(rob[i, 3] + speed * hx), float(rob[i, 4] + speed * hy)
             self.ball_body.position = (bx, by)
             self.ball_body.velocity = (bvx, bvy)
@@ -374,12 +364,29 @@ class PhysicsWorld:
             self.last_touch = i
             return
 
-        if self.holder < 0:
+        if self.holder < 0 and not lost_now:
             dribbling = (commands[:, 4] > 0.0) & in_zone
             if dribbling.any():
                 i = int(np.argmin(np.where(dribbling, dist, np.inf)))
                 front_v = self._held_ball_state(i, rob[i, 3:6])[2:]
-                if math.hypot(ball[2] - front_v[0], ball[3] - front_v[1]) <= self.config.dribbler_capture_speed:
+                slow = math.hypot(ball[2] - front_v[0], ball[3] - front_v[1]) <= self.config.dribbler_capture_speed
+                # the dribbler cannot catch a ball while its contact point accelerates beyond what it holds
+                _, _, th0, vx0, vy0, w0 = self._rows_before[i]
+                d = float(self.hold_distance[i])
+                front_before = (vx0 - w0 * d * math.sin(th0), vy0 + w0 * d * math.cos(th0))
+                calm = self._front_accel(i, front_v, front_before) <= self.config.dribbler_max_accel
+                if slow and calm:
                     self.holder = i
                     self._front_velocity = front_v
                     self.last_touch = i
+
+    def _front_accel(self, i: int, front_now: Sequence[float], front_before: Sequence[float]) -> float:
+        """Acceleration of robot ``i``'s dribbler contact that the ball would need the dribbler to supply:
+        pulling and sideways components only (pushing the ball forward needs no grip) (m/s²)."""
+        ax_w = (front_now[0] - front_before[0]) / self.dt
+        ay_w = (front_now[1] - front_before[1]) / self.dt
+        th = float(self.robots[i, 2])
+        ch, sh = math.cos(th), math.sin(th)
+        ax = ax_w * ch + ay_w * sh
+        ay = ay_w * ch - ax_w * sh
+        return math.hypot(min(ax, 0.0), ay)

@@ -32,6 +32,8 @@ class _TeamBase:
         self.rng = np.random.default_rng(0)
         self._index = {a: i for i, a in enumerate(context.agents)}
         self._setpiece: TeamCommand | None = None
+        f = context.field
+        self._bounds = (f.boundary_half_length, f.boundary_half_width)
 
     def reset(self, seed: int | None = None) -> None:
         """Start a new episode; re-seed if a seed is given."""
@@ -117,7 +119,7 @@ class BallChaserTeam(_TeamBase):
             elif keep_away:
                 out[agent] = self._action(_away_from_ball(ego, view, spec, (ego.x, ego.y)))
             else:
-                motion, kick = drive_and_kick_point(ego, view.ball, spec, goal)
+                motion, kick = drive_and_kick_point(ego, view.ball, spec, goal, bounds=self._bounds)
                 out[agent] = self._action(motion, kick)
         return out
 
@@ -216,11 +218,11 @@ class ScriptedTeam(_TeamBase):
             if i == attacker and view.game.command is TeamCommand.OUR_KICKOFF:
                 out[agent] = self._action(go_to(ego, spec, (bx - 0.2, by), 0.0, speed_limit=1.0))
             elif i == attacker and not in_our_area:
-                motion, kick = drive_and_kick_point(ego, view.ball, spec, goal_them)
+                motion, kick = drive_and_kick_point(ego, view.ball, spec, goal_them, bounds=self._bounds)
                 out[agent] = self._action(motion, kick)
             elif i == 0 and in_our_area and math.hypot(view.ball.vx, view.ball.vy) < 0.5:
                 # clear: kick the ball up-field from the defense area
-                motion, kick = drive_and_kick_point(ego, view.ball, spec, (0.0, by * 2.0))
+                motion, kick = drive_and_kick_point(ego, view.ball, spec, (0.0, by * 2.0), bounds=self._bounds)
                 out[agent] = self._action(motion, kick)
             else:
                 (tx, ty), heading = targets.get(i, ((ego.x, ego.y), ego.orientation))

@@ -89,17 +89,32 @@ def drive_and_kick_point(
     spec: RobotSpec,
     aim: tuple[float, float],
     ball_radius: float = 0.0215,
+    bounds: tuple[float, float] | None = None,
 ) -> tuple[np.ndarray, bool]:
     """Get behind the ball on the ball→``aim`` line and push through it; say when to kick.
+
+    Args:
+        bounds: (half-length, half-width) the robot's centre must stay within (m). When the point behind the
+            ball toward ``aim`` lies outside (a ball against a wall or in a corner), the robot aims at the
+            field centre instead, which it can get behind.
 
     Returns:
         (normalised (vx, vy, ω), kick now).
     """
     bx, by = predict(ball)
     ex, ey = predict(ego)
-    ux, uy = aim[0] - bx, aim[1] - by
-    n = math.hypot(ux, uy) or 1.0
-    ux, uy = ux / n, uy / n
+
+    def unit_toward(p: tuple[float, float]) -> tuple[float, float]:
+        dx, dy = p[0] - bx, p[1] - by
+        n = math.hypot(dx, dy) or 1.0
+        return dx / n, dy / n
+
+    ux, uy = unit_toward(aim)
+    if bounds is not None:
+        reach = spec.radius + ball_radius + 0.08
+        hx, hy = bounds[0] - spec.radius, bounds[1] - spec.radius
+        if abs(bx - ux * reach) > hx or abs(by - uy * reach) > hy:
+            ux, uy = unit_toward((0.0, 0.0))
     rx, ry = ex - bx, ey - by
     along = rx * ux + ry * uy  # < 0: behind the ball
     lateral = -rx * uy + ry * ux

@@ -366,6 +366,21 @@ class ObservationBuilder:
         self._oldest_time = -math.inf
         self._game_key = None
         self._unseen = True
+        # views used every step (slicing costs more than the arithmetic on arrays this small)
+        st = self.robot_state
+        robots = self._robot_view
+        self._v_state05 = st[:, 0:5]
+        self._v_state_xy = st[:, 0:2]
+        self._v_state_vxy = st[:, 2:4]
+        self._v_state_w = st[:, 4]
+        self._v_state_th = st[:, 5]
+        self._v_feat05 = robots[:, 0:5]
+        self._v_cos = robots[:, 5]
+        self._v_sin = robots[:, 6]
+        self._v_visible = robots[:, 7]
+        self._v_age = robots[:, 8]
+        self._v_flipped = self._pair[1]
+        self._v_pair_flat = self._pair.reshape(-1)
 
     @property
     def robot_pose(self) -> np.ndarray:
@@ -401,12 +416,16 @@ class ObservationBuilder:
                 inv = np.where((dt > fresh_s) | (dt <= 1e-9), 0.0, 1.0 / dt)
         else:
             inv = 1.0 / dt
-        np.subtract(pose[:, 0:2], st[:, 0:2], out=st[:, 2:4])
-        st[:, 2:4] *= inv[:, None]
-        np.subtract(pose[:, 2], st[:, 5], out=st[:, 4])
-        st[:, 4] *= inv
-        st[:, 0:2] = pose[:, 0:2]
-        st[:, 5] = pose[:, 2]
+        xy = pose[:, 0:2]
+        th = pose[:, 2]
+        vxy = self._v_state_vxy
+        np.subtract(xy, self._v_state_xy, out=vxy)
+        vxy *= inv[:, None]
+        w = self._v_state_w
+        np.subtract(th, self._v_state_th, out=w)
+        w *= inv
+        self._v_state_xy[...] = xy
+        self._v_state_th[...] = th
         rt.fill(t)
         if hidden:
             st[hidden] = kept_state
@@ -488,12 +507,12 @@ class ObservationBuilder:
         """
         base = self._base
         robots = self._robot_view
-        st = self.robot_state
-        np.multiply(st[:, 0:5], self._scale5, out=robots[:, 0:5])
-        np.cos(st[:, 5], out=robots[:, 5])
-        np.sin(st[:, 5], out=robots[:, 6])
-        robots[:, 7] = self.robot_visible
-        np.subtract(time, self.robot_time, out=robots[:, 8])
+        th = self._v_state_th
+        np.multiply(self._v_state05, self._scale5, out=self._v_feat05)
+        np.cos(th, out=self._v_cos)
+        np.sin(th, out=self._v_sin)
+        self._v_visible[...] = self.robot_visible
+        np.subtract(time, self.robot_time, out=self._v_age)
         if self._unseen:
             never = ~np.isfinite(self.robot_time)
             if never.any():
@@ -522,9 +541,8 @@ class ObservationBuilder:
         for g0 in self._g0.values():
             base[g0 + rest] = left
             base[g0 + rest + 3] = frame_age
-        pair = self._pair
-        np.multiply(base, self._flip, out=pair[1])
-        out = pair.ravel()[self._index[referee.blue_on_positive_half]]
+        np.multiply(base, self._flip, out=self._v_flipped)
+        out = self._v_pair_flat[self._index[referee.blue_on_positive_half]]
         np.maximum(out, self._low, out=out)
         np.minimum(out, self._high, out=out)
         return out
