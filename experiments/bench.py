@@ -12,7 +12,8 @@ from __future__ import annotations
 import platform
 import statistics
 import time
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -42,10 +43,17 @@ def _scene(field: str, realism: str, seed: int, steps: int) -> dict[str, Any]:
     for i in range(world.n_robots):
         world.place_robot(i, *env.match.world.robots[i, 0:3])
     scale = np.array([[s.max_speed, s.max_speed, s.max_angular_speed, world.kick_max_speed, 1.0] for s in env.specs])
-    commands = [np.maximum(np.clip(raw[k].astype(np.float64), -1, 1) * scale, [-np.inf, -np.inf, -np.inf, 0, 0])
-                for k in range(steps)]
-    return {"env": env, "actions": actions, "world": world, "commands": commands,
-            "physics_rng": np.random.default_rng(seed + 1)}
+    commands = [
+        np.maximum(np.clip(raw[k].astype(np.float64), -1, 1) * scale, [-np.inf, -np.inf, -np.inf, 0, 0])
+        for k in range(steps)
+    ]
+    return {
+        "env": env,
+        "actions": actions,
+        "world": world,
+        "commands": commands,
+        "physics_rng": np.random.default_rng(seed + 1),
+    }
 
 
 def _time_env(scene: dict[str, Any]) -> float:
@@ -127,12 +135,24 @@ def bench_env(repeats: int = 7, steps: int = 1500, seed: int = 0) -> dict[str, A
             "physics_inside_env_us_per_step": physics_in_env / steps * 1e6,
         }
     checks = [
-        check("6v6 division_b env control steps per second", results["6v6_division_b"]["env_steps_per_s"],
-              "steps/s", ">= 3000"),
-        check("6v6 division_b env time / bare-physics time", results["6v6_division_b"]["env_over_bare_physics"],
-              "ratio", "<= 3.0"),
-        check("5v5 cmdragons2002 env time / bare-physics time",
-              results["5v5_cmdragons2002"]["env_over_bare_physics"], "ratio", "<= 3.0"),
+        check(
+            "6v6 division_b env control steps per second",
+            results["6v6_division_b"]["env_steps_per_s"],
+            "steps/s",
+            ">= 3000",
+        ),
+        check(
+            "6v6 division_b env time / bare-physics time",
+            results["6v6_division_b"]["env_over_bare_physics"],
+            "ratio",
+            "<= 3.0",
+        ),
+        check(
+            "5v5 cmdragons2002 env time / bare-physics time",
+            results["5v5_cmdragons2002"]["env_over_bare_physics"],
+            "ratio",
+            "<= 3.0",
+        ),
     ]
     return {
         "benchmark": "env",
@@ -141,8 +161,9 @@ def bench_env(repeats: int = 7, steps: int = 1500, seed: int = 0) -> dict[str, A
         "repeats": repeats,
         "steps_per_repeat": steps,
         "statistic": "median over repeats, env and bare physics interleaved in one process",
-        "results": {k: {m: (round(v, 3) if isinstance(v, float) else v) for m, v in r.items()}
-                    for k, r in results.items()},
+        "results": {
+            k: {m: (round(v, 3) if isinstance(v, float) else v) for m, v in r.items()} for k, r in results.items()
+        },
         "checks": checks,
     }
 

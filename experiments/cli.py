@@ -11,7 +11,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from typing import Sequence
+from collections.abc import Sequence
 
 __all__ = ["main", "build_parser"]
 
@@ -51,14 +51,25 @@ def _cmd_match(args: argparse.Namespace) -> int:
     from experiments.match import play_match
 
     result = play_match(
-        blue=args.blue, yellow=args.yellow, field=args.field, realism=args.realism, minutes=args.minutes,
-        seed=args.seed, video=args.video, video_every_s=args.video_every, video_fps=args.video_fps,
+        blue=args.blue,
+        yellow=args.yellow,
+        field=args.field,
+        realism=args.realism,
+        minutes=args.minutes,
+        seed=args.seed,
+        video=args.video,
+        video_every_s=args.video_every,
+        video_fps=args.video_fps,
         progress=not args.no_progress,
     )
-    print(f"final score: {args.blue} (blue) {result.score_blue} : {result.score_yellow} {args.yellow} (yellow)"
-          f" — {result.winner if result.winner == 'draw' else result.winner + ' wins'}")
-    print(f"{result.steps} steps, {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s, "
-          f"{result.kicks} kicks, {sum(1 for _, e in result.events if e.startswith('goal'))} goals")
+    print(
+        f"final score: {args.blue} (blue) {result.score_blue} : {result.score_yellow} {args.yellow} (yellow)"
+        f" — {result.winner if result.winner == 'draw' else result.winner + ' wins'}"
+    )
+    print(
+        f"{result.steps} steps, {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s, "
+        f"{result.kicks} kicks, {sum(1 for _, e in result.events if e.startswith('goal'))} goals"
+    )
     if result.video:
         print(f"video: {result.video}")
     if args.json:

@@ -132,8 +132,9 @@ def play_match(
     obs, _ = env.reset(seed=seed)
     if recorder is not None:
         recorder.add(env.render())
-    total_steps = int(round((2 * env.referee_config.half_duration_s + env.referee_config.half_time_s)
-                            / env.physics_config.dt))
+    total_steps = int(
+        round((2 * env.referee_config.half_duration_s + env.referee_config.half_time_s) / env.physics_config.dt)
+    )
     bar = None
     if progress:
         from tqdm import tqdm
@@ -169,7 +170,17 @@ def play_match(
         path = str(recorder.save())
     env.close()
     return MatchResult(
-        blue=blue, yellow=yellow, score_blue=ref.score_blue, score_yellow=ref.score_yellow, steps=steps,
-        sim_time_s=round(env.match.time, 6), wall_time_s=round(wall, 3), seed=seed, field=env.field.name,
-        realism=env.realism.name, events=events, kicks=env.match.world.kicks, video=path,
+        blue=blue,
+        yellow=yellow,
+        score_blue=ref.score_blue,
+        score_yellow=ref.score_yellow,
+        steps=steps,
+        sim_time_s=round(env.match.time, 6),
+        wall_time_s=round(wall, 3),
+        seed=seed,
+        field=env.field.name,
+        realism=env.realism.name,
+        events=events,
+        kicks=env.match.world.kicks,
+        video=path,
     )

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from typing import Mapping, Sequence
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -110,6 +110,7 @@ class Match:
         physics_seq, radio_seq, vision_seq = seed_sequence.spawn(3)
         self._rng_physics = np.random.default_rng(physics_seq)
         self._rng_radio = np.random.default_rng(radio_seq)
+        self.world.dispose()
         self.world = PhysicsWorld(self.field, self.specs, self.physics_config, self.n_blue)
         self.referee.reset(self.world, kickoff_team, blue_on_positive_half, place=True, command=command)
         if robots:

@@ -20,12 +20,17 @@ from sslenv.types import RefereeCommand, RefereeState, Stage, Team
 
 __all__ = ["Referee", "kickoff_formation"]
 
-_RUNNING = (RefereeCommand.NORMAL_START, RefereeCommand.FORCE_START, RefereeCommand.DIRECT_FREE_BLUE,
-            RefereeCommand.DIRECT_FREE_YELLOW)
+_RUNNING = (
+    RefereeCommand.NORMAL_START,
+    RefereeCommand.FORCE_START,
+    RefereeCommand.DIRECT_FREE_BLUE,
+    RefereeCommand.DIRECT_FREE_YELLOW,
+)
 
 
-def kickoff_formation(field: FieldGeometry, n: int, kicking: bool, robot_radius: float = 0.09,
-                      ball_radius: float = 0.0215) -> list[tuple[float, float, float]]:
+def kickoff_formation(
+    field: FieldGeometry, n: int, kicking: bool, robot_radius: float = 0.09, ball_radius: float = 0.0215
+) -> list[tuple[float, float, float]]:
     """Legal kickoff poses in the team frame (own goal at −x): robot 0 is the goalie; with ``kicking``,
     robot 1 is the kicker behind the ball; everyone else in the own half, outside the centre circle.
 
@@ -118,13 +123,18 @@ class Referee:
 
     def _set_command(self, command: RefereeCommand, time: float, **changes: object) -> None:
         s = self._state
-        self._state = replace(s, command=command, command_counter=s.command_counter + 1, command_time=time,
-                             **changes)  # type: ignore[arg-type]
+        self._state = replace(s, command=command, command_counter=s.command_counter + 1, command_time=time, **changes)  # type: ignore[arg-type]
         self._command_start = time
 
     # ----------------------------------------------------------------------------------------- reset
-    def reset(self, world: PhysicsWorld, kickoff_team: Team = Team.BLUE, blue_on_positive_half: bool = False,
-              place: bool = True, command: RefereeCommand | None = None) -> None:
+    def reset(
+        self,
+        world: PhysicsWorld,
+        kickoff_team: Team = Team.BLUE,
+        blue_on_positive_half: bool = False,
+        place: bool = True,
+        command: RefereeCommand | None = None,
+    ) -> None:
         """Start a match: first half, score 0–0, a kickoff for ``kickoff_team``.
 
         Args:
@@ -141,8 +151,10 @@ class Referee:
         self._break_until = None
         self._first_kickoff = kickoff_team
         self._state = RefereeState(
-            command=RefereeCommand.HALT, stage=Stage.NORMAL_FIRST_HALF,
-            stage_time_left=self.config.half_duration_s, blue_on_positive_half=blue_on_positive_half,
+            command=RefereeCommand.HALT,
+            stage=Stage.NORMAL_FIRST_HALF,
+            stage_time_left=self.config.half_duration_s,
+            blue_on_positive_half=blue_on_positive_half,
         )
         self._time_left = self.config.half_duration_s
         self._cached = None
@@ -150,8 +162,12 @@ class Referee:
         if place:
             self._place_kickoff(world, kickoff_team)
         if command is None:
-            self._set_command(RefereeCommand.for_team("PREPARE_KICKOFF", kickoff_team), time,
-                              ball_in_play=False, designated_position=(0.0, 0.0))
+            self._set_command(
+                RefereeCommand.for_team("PREPARE_KICKOFF", kickoff_team),
+                time,
+                ball_in_play=False,
+                designated_position=(0.0, 0.0),
+            )
         else:
             in_play = command in (RefereeCommand.FORCE_START, RefereeCommand.NORMAL_START)
             self._set_command(command, time, ball_in_play=in_play)
@@ -236,9 +252,12 @@ class Referee:
                 events.append("half_time")
                 swap = cfg.swap_sides_at_half
                 self._time_left = cfg.half_time_s
-                self._state = replace(s, stage=Stage.NORMAL_HALF_TIME, stage_time_left=cfg.half_time_s,
-                                     blue_on_positive_half=(not s.blue_on_positive_half) if swap else
-                                     s.blue_on_positive_half)
+                self._state = replace(
+                    s,
+                    stage=Stage.NORMAL_HALF_TIME,
+                    stage_time_left=cfg.half_time_s,
+                    blue_on_positive_half=(not s.blue_on_positive_half) if swap else s.blue_on_positive_half,
+                )
                 self._set_command(RefereeCommand.HALT, time, ball_in_play=False)
                 self._pending = None
                 if cfg.half_time_s > 0:
@@ -336,24 +355,30 @@ class Referee:
                 self._pending = (time + cfg.stop_before_restart_s, "force_start", None, spot)
         return events
 
-    def _do_restart(self, world: PhysicsWorld, kind: str, team: Team | None, spot: tuple[float, float],
-                    time: float) -> None:
+    def _do_restart(
+        self, world: PhysicsWorld, kind: str, team: Team | None, spot: tuple[float, float], time: float
+    ) -> None:
         if kind == "kickoff":
             assert team is not None
             if self.config.place_robots:
                 self._place_kickoff(world, team)
             else:
                 world.place_ball(0.0, 0.0)
-            self._set_command(RefereeCommand.for_team("PREPARE_KICKOFF", team), time, ball_in_play=False,
-                              designated_position=(0.0, 0.0))
+            self._set_command(
+                RefereeCommand.for_team("PREPARE_KICKOFF", team),
+                time,
+                ball_in_play=False,
+                designated_position=(0.0, 0.0),
+            )
         else:
             world.place_ball(*spot)
             if self.config.place_robots:
                 self._clear_ball_surroundings(world, *spot)
             if kind == "free_kick":
                 assert team is not None
-                self._set_command(RefereeCommand.for_team("DIRECT_FREE", team), time, ball_in_play=False,
-                                  designated_position=spot)
+                self._set_command(
+                    RefereeCommand.for_team("DIRECT_FREE", team), time, ball_in_play=False, designated_position=spot
+                )
             else:
                 self._set_command(RefereeCommand.FORCE_START, time, ball_in_play=True, designated_position=None)
         self._restart_spot = (float(world.ball[0]), float(world.ball[1]))
@@ -367,8 +392,9 @@ class Referee:
             self._place_kickoff(world, second)
         else:
             world.place_ball(0.0, 0.0)
-        self._set_command(RefereeCommand.for_team("PREPARE_KICKOFF", second), time, ball_in_play=False,
-                          designated_position=(0.0, 0.0))
+        self._set_command(
+            RefereeCommand.for_team("PREPARE_KICKOFF", second), time, ball_in_play=False, designated_position=(0.0, 0.0)
+        )
         self._restart_spot = (0.0, 0.0)
         self._anchor, self._anchor_time = self._restart_spot, time
 

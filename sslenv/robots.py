@@ -8,8 +8,9 @@ wheel drives the robot counter-clockwise about its centre (omni) or forward (dif
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import Literal, Sequence
+from typing import Literal
 
 import numpy as np
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import bisect
 import math
+
 import numpy as np
 
 from sslenv.config import RealismConfig
@@ -40,12 +41,30 @@ class VisionFrame:
         ball_confidence: shape (K,).
     """
 
-    __slots__ = ("frame_number", "t_capture", "t_sent", "camera_id", "robot_pose", "robot_seen", "balls",
-                 "ball_confidence", "all_seen")
+    __slots__ = (
+        "frame_number",
+        "t_capture",
+        "t_sent",
+        "camera_id",
+        "robot_pose",
+        "robot_seen",
+        "balls",
+        "ball_confidence",
+        "all_seen",
+    )
 
-    def __init__(self, frame_number: int, t_capture: float, t_sent: float, camera_id: int, robot_pose: np.ndarray,
-                 robot_seen: np.ndarray, balls: np.ndarray, ball_confidence: np.ndarray,
-                 all_seen: bool | None = None) -> None:
+    def __init__(
+        self,
+        frame_number: int,
+        t_capture: float,
+        t_sent: float,
+        camera_id: int,
+        robot_pose: np.ndarray,
+        robot_seen: np.ndarray,
+        balls: np.ndarray,
+        ball_confidence: np.ndarray,
+        all_seen: bool | None = None,
+    ) -> None:
         self.frame_number = frame_number
         self.t_capture = t_capture
         self.t_sent = t_sent
@@ -114,8 +133,11 @@ class VisionSystem:
         self._radii = self.robot_radius.tolist()
         self._max_radius = float(self.robot_radius.max()) if self.robot_radius.size else 0.0
         h = field.camera_height
-        self._max_height_ratio = (float(self.robot_height.max()) - ball_radius) / max(h - ball_radius, 1e-6) \
-            if self.robot_height.size else 0.0
+        self._max_height_ratio = (
+            (float(self.robot_height.max()) - ball_radius) / max(h - ball_radius, 1e-6)
+            if self.robot_height.size
+            else 0.0
+        )
 
     def reset(self, rng: np.random.Generator, time: float = 0.0) -> None:
         """Clear the latency queue and restart the camera clock at ``time``."""
@@ -129,8 +151,9 @@ class VisionSystem:
         """True when a frame is captured at this control step."""
         return self.period is None or time >= self.next_capture - 1e-9
 
-    def capture(self, time: float, robots: np.ndarray, ball: np.ndarray,
-                ball_distance: np.ndarray | None = None) -> VisionFrame | None:
+    def capture(
+        self, time: float, robots: np.ndarray, ball: np.ndarray, ball_distance: np.ndarray | None = None
+    ) -> VisionFrame | None:
         """Capture a frame of the truth if one is due, and queue it for delivery.
 
         Args:
@@ -211,8 +234,9 @@ class VisionSystem:
         """Frames whose latency has passed by ``time``, oldest first."""
         return self.line.pop_ready(time)
 
-    def _occluded(self, bx: float, by: float, robots: np.ndarray, camera_id: int,
-                  ball_distance: np.ndarray | None = None) -> bool:
+    def _occluded(
+        self, bx: float, by: float, robots: np.ndarray, camera_id: int, ball_distance: np.ndarray | None = None
+    ) -> bool:
         """True when a robot stands between the camera and the ball's centre."""
         cx, cy = self._camera_xy[camera_id]
         h = self.field.camera_height

@@ -16,8 +16,24 @@ from experiments.cli import main  # noqa: E402
 def test_match_command_writes_video_and_json(tmp_path, capsys):
     video = tmp_path / "match.gif"
     result = tmp_path / "result.json"
-    code = main(["match", "--blue", "scripted", "--yellow", "ballchaser", "--minutes", "0.2", "--seed", "2",
-                 "--video", str(video), "--json", str(result), "--no-progress"])
+    code = main(
+        [
+            "match",
+            "--blue",
+            "scripted",
+            "--yellow",
+            "ballchaser",
+            "--minutes",
+            "0.2",
+            "--seed",
+            "2",
+            "--video",
+            str(video),
+            "--json",
+            str(result),
+            "--no-progress",
+        ]
+    )
     assert code == 0
     out = capsys.readouterr().out
     assert "final score" in out

@@ -38,8 +38,9 @@ def test_parallel_api(field, realism):
 @pytest.mark.parametrize("field", FIELDS)
 @pytest.mark.parametrize("realism", REALISMS)
 def test_parallel_seed(field, realism):
-    parallel_seed_test(lambda: ssl_soccer_v0.parallel_env(field=field, realism=realism, max_cycles=CYCLES),
-                       num_cycles=CYCLES)
+    parallel_seed_test(
+        lambda: ssl_soccer_v0.parallel_env(field=field, realism=realism, max_cycles=CYCLES), num_cycles=CYCLES
+    )
 
 
 @pytest.mark.parametrize("field", FIELDS)
@@ -69,8 +70,9 @@ def test_max_cycles(field, realism):
 
 @pytest.mark.parametrize("field", FIELDS)
 def test_render(field):
-    render_test(lambda render_mode=None: ssl_soccer_v0.env(field=field, render_mode=render_mode, max_cycles=5,
-                                                            render_width=240))
+    render_test(
+        lambda render_mode=None: ssl_soccer_v0.env(field=field, render_mode=render_mode, max_cycles=5, render_width=240)
+    )
 
 
 def test_registered_with_pettingzoo_and_gymnasium():

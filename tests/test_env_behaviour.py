@@ -18,7 +18,7 @@ def _rollout(seed: int, steps: int = 300, **kwargs):
     env = ssl_soccer_v0.parallel_env(**kwargs)
     obs, _ = env.reset(seed=seed)
     teams = {t: make_team("scripted", TeamContext.from_env(env, t)) for t in Team}
-    for t, p in teams.items():
+    for p in teams.values():
         p.reset(seed)
     trace = []
     for _ in range(steps):
@@ -69,8 +69,9 @@ def test_observations_are_finite_and_inside_their_space_under_random_play():
 
 def test_truth_observation_decodes_to_the_true_state_in_the_team_frame():
     env = ssl_soccer_v0.parallel_env(observe="truth")
-    env.reset(seed=0, options={"robots": {"blue_2": (0.5, -0.3, 0.4), "yellow_1": (-0.6, 0.2, 2.0)},
-                               "ball": (0.3, 0.25)})
+    env.reset(
+        seed=0, options={"robots": {"blue_2": (0.5, -0.3, 0.4), "yellow_1": (-0.6, 0.2, 2.0)}, "ball": (0.3, 0.25)}
+    )
     obs, *_ = env.step({})
     w = env.match.world
     blue = env.decode("blue_2", obs["blue_2"])
@@ -103,8 +104,10 @@ def test_decoder_rejects_wrong_sizes_and_ids():
 
 def test_goal_reward_and_end_on_goal():
     env = ssl_soccer_v0.parallel_env(end_on_goal=True, observe="truth")
-    env.reset(seed=0, options={"ball": (1.2, 0.0, 3.0, 0.0), "command": "FORCE_START",
-                               "robots": {"yellow_0": (0.0, 1.0, 0.0)}})
+    env.reset(
+        seed=0,
+        options={"ball": (1.2, 0.0, 3.0, 0.0), "command": "FORCE_START", "robots": {"yellow_0": (0.0, 1.0, 0.0)}},
+    )
     for _ in range(120):
         _, rewards, terms, _, infos = env.step({})
         if any(terms.values()):
@@ -120,7 +123,7 @@ def test_goal_reward_and_end_on_goal():
 def test_max_cycles_truncates():
     env = ssl_soccer_v0.parallel_env(max_cycles=5)
     env.reset(seed=0)
-    for k in range(5):
+    for _ in range(5):
         _, _, terms, truncs, _ = env.step({})
     assert all(truncs.values()) and not any(terms.values())
 

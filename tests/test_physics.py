@@ -18,8 +18,9 @@ DT = PhysicsConfig().dt
 RB = PhysicsConfig().ball_radius
 
 
-def make_world(field: str = "division_b", specs: list[RobotSpec] | None = None,
-               config: PhysicsConfig | None = None) -> PhysicsWorld:
+def make_world(
+    field: str = "division_b", specs: list[RobotSpec] | None = None, config: PhysicsConfig | None = None
+) -> PhysicsWorld:
     """A world with robot 0 under test (placed by the test) and a parked second robot far from everything."""
     specs = specs or [omnibot(), omnibot()]
     f = get_field(field)
@@ -165,8 +166,9 @@ def test_ball_comes_to_rest_and_stays() -> None:
 
 
 # ----------------------------------------------------------------------------------------- kicker
-def _kick(heading: float, kick_speed: float, seed: int, field: str = "cmdragons2002",
-          config: PhysicsConfig | None = None) -> tuple[PhysicsWorld, np.ndarray, float]:
+def _kick(
+    heading: float, kick_speed: float, seed: int, field: str = "cmdragons2002", config: PhysicsConfig | None = None
+) -> tuple[PhysicsWorld, np.ndarray, float]:
     world = make_world(field, config=config)
     world.place_robot(0, 0.0, 0.0, heading)
     d = world.specs[0].radius + RB + 0.005
@@ -349,8 +351,10 @@ def test_wheel_kinematics_round_trip(name: str, vx: float, vy: float, w: float) 
 
 
 @settings(max_examples=40, deadline=None)
-@given(name=st.sampled_from(["omni3", "diff"]),
-       wheels=st.lists(st.floats(-3.0, 3.0, allow_nan=False), min_size=3, max_size=3))
+@given(
+    name=st.sampled_from(["omni3", "diff"]),
+    wheels=st.lists(st.floats(-3.0, 3.0, allow_nan=False), min_size=3, max_size=3),
+)
 def test_wheel_kinematics_from_wheels_and_back(name: str, wheels: list[float]) -> None:
     # with as many wheels as (free) body velocities, every wheel vector is reachable
     spec = SPECS[name]

@@ -45,7 +45,8 @@ def test_random_team_is_seeded():
 
 def test_user_team_from_a_file(tmp_path):
     path = tmp_path / "my_team.py"
-    path.write_text(textwrap.dedent("""
+    path.write_text(
+        textwrap.dedent("""
         import numpy as np
 
         class Spinner:
@@ -57,7 +58,8 @@ def test_user_team_from_a_file(tmp_path):
 
             def act(self, observations):
                 return {a: np.array([0.0, 0.0, 1.0, 0.0, 0.0], dtype=np.float32) for a in observations}
-    """))
+    """)
+    )
     result = play_match(blue=f"{path}:Spinner", yellow="idle", minutes=0.05, progress=False, realism="ideal")
     assert result.steps > 100
     with pytest.raises(ValueError, match="no class"):

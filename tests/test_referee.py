@@ -23,8 +23,14 @@ C = RefereeCommand
 def make_match(field: str = "cmdragons2002", n: int | None = None, **referee: object) -> Match:
     f = get_field(field)
     n = f.robots_per_team if n is None else n
-    return Match(f, team_specs("omni", n), team_specs("omni", n), REALISM_PRESETS["ideal"], PhysicsConfig(),
-                 RefereeConfig(**referee))  # type: ignore[arg-type]
+    return Match(
+        f,
+        team_specs("omni", n),
+        team_specs("omni", n),
+        REALISM_PRESETS["ideal"],
+        PhysicsConfig(),
+        RefereeConfig(**referee),
+    )  # type: ignore[arg-type]
 
 
 def idle(match: Match) -> np.ndarray:
@@ -39,8 +45,9 @@ def run_until(match: Match, predicate, max_steps: int, cmd: np.ndarray | None = 
         seen += events
         if predicate(match, events):
             return seen
-    raise AssertionError(f"condition not reached in {max_steps} steps; events {seen}, "
-                         f"command {match.referee.state.command!r}")
+    raise AssertionError(
+        f"condition not reached in {max_steps} steps; events {seen}, command {match.referee.state.command!r}"
+    )
 
 
 def command_is(command: RefereeCommand):
@@ -101,9 +108,13 @@ def test_goal_scores_for_the_right_team_then_stop_then_kickoff_for_the_conceding
     n_blue = match.n_blue
     conceding = scorer.opponent
     goalie = 0 if conceding is Team.BLUE else n_blue
-    match.reset(np.random.SeedSequence(0), command=C.FORCE_START, blue_on_positive_half=blue_on_positive_half,
-                robots={goalie: (goal_x * 1.0, 0.9, 0.0)},  # the goalie steps aside
-                ball=(goal_x * 0.9, 0.1, goal_x * 3.0, 0.0))
+    match.reset(
+        np.random.SeedSequence(0),
+        command=C.FORCE_START,
+        blue_on_positive_half=blue_on_positive_half,
+        robots={goalie: (goal_x * 1.0, 0.9, 0.0)},  # the goalie steps aside
+        ball=(goal_x * 0.9, 0.1, goal_x * 3.0, 0.0),
+    )
     events = run_until(match, lambda m, e: bool(e), 60)
     t_goal = match.time
     assert events == [f"goal_{scorer.value}"]
@@ -170,8 +181,12 @@ def test_ball_beside_the_goal_is_no_goal_on_a_walled_field() -> None:
 def _kick_out(match: Match, kicker: int, pose: tuple[float, float, float]) -> None:
     x, y, th = pose
     d = R + RB + 0.005
-    match.reset(np.random.SeedSequence(0), command=C.FORCE_START, robots={kicker: pose},
-                ball=(x + d * math.cos(th), y + d * math.sin(th)))
+    match.reset(
+        np.random.SeedSequence(0),
+        command=C.FORCE_START,
+        robots={kicker: pose},
+        ball=(x + d * math.cos(th), y + d * math.sin(th)),
+    )
     cmd = idle(match)
     cmd[kicker, 3] = 3.0
     match.step(cmd)
@@ -187,8 +202,7 @@ def _kick_out(match: Match, kicker: int, pose: tuple[float, float, float]) -> No
         (Team.BLUE, (3.9, -0.7, 0.0)),  # over the +x goal line just beside the goal
     ],
 )
-def test_ball_out_gives_direct_free_kick_to_the_other_team(kicker_team: Team, pose: tuple[float, float, float]
-                                                           ) -> None:
+def test_ball_out_gives_direct_free_kick_to_the_other_team(kicker_team: Team, pose: tuple[float, float, float]) -> None:
     match = make_match("division_b", stop_before_restart_s=0.5)
     f = match.field
     kicker = 1 if kicker_team is Team.BLUE else match.n_blue + 1
@@ -225,9 +239,12 @@ def test_ball_out_last_touched_by_the_other_team() -> None:
     # blue kicks, a yellow robot in the way deflects it out: the free kick is blue's
     match = make_match("division_b", stop_before_restart_s=0.2)
     yellow = match.n_blue + 2
-    match.reset(np.random.SeedSequence(0), command=C.FORCE_START,
-                robots={1: (1.0, 2.0, math.pi / 2), yellow: (1.08, 2.5, 0.0)},  # a glancing hit
-                ball=(1.0, 2.0 + R + RB + 0.005))
+    match.reset(
+        np.random.SeedSequence(0),
+        command=C.FORCE_START,
+        robots={1: (1.0, 2.0, math.pi / 2), yellow: (1.08, 2.5, 0.0)},  # a glancing hit
+        ball=(1.0, 2.0 + R + RB + 0.005),
+    )
     cmd = idle(match)
     cmd[1, 3] = 2.0
     match.step(cmd)
@@ -272,8 +289,12 @@ def test_no_progress_triggers_stop_then_force_start() -> None:
 def test_no_restart_while_robots_keep_the_ball_moving() -> None:
     match = make_match("division_b", no_progress_s=2.0, stop_before_restart_s=0.5)
     carrier = 1
-    match.reset(np.random.SeedSequence(0), command=C.FORCE_START, robots={carrier: (0.0, -1.5, 0.0)},
-                ball=(R + RB + 0.005, -1.5))
+    match.reset(
+        np.random.SeedSequence(0),
+        command=C.FORCE_START,
+        robots={carrier: (0.0, -1.5, 0.0)},
+        ball=(R + RB + 0.005, -1.5),
+    )
     cmd = idle(match)
     positions = []
     for k in range(300):  # 5 s: the carrier dribbles the ball round a circle of 0.5 m radius
@@ -288,8 +309,12 @@ def test_no_restart_while_robots_keep_the_ball_moving() -> None:
     assert np.ptp(path[:, 0]) > 0.8 and np.ptp(path[:, 1]) > 0.8
     # control: the same start without the carrier moving is restarted
     still = make_match("division_b", no_progress_s=2.0)
-    still.reset(np.random.SeedSequence(0), command=C.FORCE_START, robots={carrier: (0.0, -1.5, 0.0)},
-                ball=(R + RB + 0.005, -1.5))
+    still.reset(
+        np.random.SeedSequence(0),
+        command=C.FORCE_START,
+        robots={carrier: (0.0, -1.5, 0.0)},
+        ball=(R + RB + 0.005, -1.5),
+    )
     assert "no_progress" in run_until(still, lambda m, e: bool(e), 150)
 
 
@@ -373,8 +398,12 @@ def test_stop_caps_robot_speed() -> None:
 
 def test_stop_cap_follows_the_config() -> None:
     match = make_match("division_b", n=3, stop_speed=0.8)
-    match.reset(np.random.SeedSequence(0), command=C.STOP,
-                robots={i: (-3.5, -2.0 + 0.8 * i, 0.0) for i in range(6)}, ball=(3.5, 2.8))
+    match.reset(
+        np.random.SeedSequence(0),
+        command=C.STOP,
+        robots={i: (-3.5, -2.0 + 0.8 * i, 0.0) for i in range(6)},
+        ball=(3.5, 2.8),
+    )
     cmd = idle(match)
     cmd[:, 1] = 2.0  # sideways this time
     for _ in range(60):

@@ -22,8 +22,9 @@ ROBOT_R = 0.09
 ROBOT_H = 0.15
 
 
-def vision(realism: RealismConfig, n: int = 4, field: str | FieldGeometry = "cmdragons2002",
-           seed: int = 0) -> VisionSystem:
+def vision(
+    realism: RealismConfig, n: int = 4, field: str | FieldGeometry = "cmdragons2002", seed: int = 0
+) -> VisionSystem:
     system = VisionSystem(get_field(field), realism, np.full(n, ROBOT_R), np.full(n, ROBOT_H), RB, DT)
     system.reset(np.random.default_rng(seed))
     return system
@@ -51,9 +52,14 @@ def capture_many(system: VisionSystem, robots: np.ndarray, ball: np.ndarray, n_f
     return frames
 
 
-def make_match(realism: str | RealismConfig, n: int = 2, field: str = "cmdragons2002",
-               robots: dict[int, tuple[float, float, float]] | None = None,
-               ball: tuple[float, ...] = (0.3, -0.6), seed: int = 0) -> Match:
+def make_match(
+    realism: str | RealismConfig,
+    n: int = 2,
+    field: str = "cmdragons2002",
+    robots: dict[int, tuple[float, float, float]] | None = None,
+    ball: tuple[float, ...] = (0.3, -0.6),
+    seed: int = 0,
+) -> Match:
     r = REALISM_PRESETS[realism] if isinstance(realism, str) else realism
     f = get_field(field)
     match = Match(f, team_specs("omni", n), team_specs("omni", n), r, PhysicsConfig(), RefereeConfig())
@@ -68,8 +74,11 @@ def make_match(realism: str | RealismConfig, n: int = 2, field: str = "cmdragons
 def test_cmdragons_frames_show_the_truth_of_100ms_ago() -> None:
     realism = REALISM_PRESETS["cmdragons2002"]
     sigma = realism.position_noise_m
-    match = make_match("cmdragons2002", robots={0: (-1.2, 0.0, 0.0), 1: (-1.0, 0.8, 0.0), 2: (1.0, 0.8, 0.0),
-                                                3: (1.0, -0.8, 0.0)}, ball=(0.0, -0.7))
+    match = make_match(
+        "cmdragons2002",
+        robots={0: (-1.2, 0.0, 0.0), 1: (-1.0, 0.8, 0.0), 2: (1.0, 0.8, 0.0), 3: (1.0, -0.8, 0.0)},
+        ball=(0.0, -0.7),
+    )
     history = {0: (match.world.robots[:, 0:3].copy(), match.world.ball[0:2].copy())}
     cmd = np.zeros((4, 5))
     cmd[0, 0] = 1.0  # robot 0 drives along +x at 1 m/s
@@ -148,8 +157,10 @@ def test_dropouts_match_their_rate(preset: str) -> None:
     robot_missing = np.mean([~f.robot_seen for f in frames])
     ball_missing = np.mean([f.balls.shape[0] == 0 for f in frames])
     n_robot_samples = n_frames * robots.shape[0]
-    for observed, p, n in ((robot_missing, realism.robot_dropout, n_robot_samples),
-                           (ball_missing, realism.ball_dropout, n_frames)):
+    for observed, p, n in (
+        (robot_missing, realism.robot_dropout, n_robot_samples),
+        (ball_missing, realism.ball_dropout, n_frames),
+    ):
         se = math.sqrt(p * (1 - p) / n)
         assert abs(observed - p) < 4 * se, (observed, p)
     # robots drop out independently of each other
@@ -221,7 +232,9 @@ def test_ideal_frames_are_exact_and_immediate() -> None:
         np.testing.assert_array_equal(frame.robot_pose[:, 0:2], match.world.robots[:, 0:2])
         np.testing.assert_allclose(
             np.remainder(frame.robot_pose[:, 2] - match.world.robots[:, 2] + math.pi, 2 * math.pi) - math.pi,
-            0.0, atol=1e-12)
+            0.0,
+            atol=1e-12,
+        )
         assert frame.balls.shape == (1, 2)
         np.testing.assert_array_equal(frame.balls[0], match.world.ball[0:2])
 
@@ -266,7 +279,7 @@ def test_occlusion_depends_on_the_camera_ray_not_just_on_distance() -> None:
     # a robot beside the ball (perpendicular to the camera ray) does not hide it
     field = get_field("cmdragons2002")
     realism = replace(REALISM_PRESETS["realistic"], ball_dropout=0.0, false_ball_rate=0.0)
-    (cx, cy), = field.camera_positions()
+    ((cx, cy),) = field.camera_positions()
     bx, by = 1.0, 0.0
     ball = np.array([bx, by, 0.0, 0.0])
     gap = ROBOT_R + RB + 0.005
@@ -343,8 +356,9 @@ def test_same_seed_same_frames_different_seed_different_noise() -> None:
 
 
 def test_reset_clears_the_latency_queue() -> None:
-    match = make_match("cmdragons2002", robots={0: (-1.0, 0.9, 0.0), 1: (-0.5, 0.9, 0.0), 2: (0.5, 0.9, 0.0),
-                                                3: (1.0, 0.9, 0.0)})
+    match = make_match(
+        "cmdragons2002", robots={0: (-1.0, 0.9, 0.0), 1: (-0.5, 0.9, 0.0), 2: (0.5, 0.9, 0.0), 3: (1.0, 0.9, 0.0)}
+    )
     for _ in range(4):  # two frames are in flight
         match.step(np.zeros((4, 5)))
     match.reset(np.random.SeedSequence(1), command=RefereeCommand.FORCE_START)  # kickoff formation

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import array
 import math
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import pymunk
@@ -28,7 +28,9 @@ from sslenv.robots import RobotSpec
 
 __all__ = ["PhysicsWorld", "build_walls"]
 
-_STATE_FIELDS = pmb.BodyFields.ANGLE | pmb.BodyFields.POSITION | pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
+_STATE_FIELDS = (
+    pmb.BodyFields.ANGLE | pmb.BodyFields.POSITION | pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
+)
 _VELOCITY_FIELDS = pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
 _RECORD_TO_STATE = np.array([1, 2, 0, 3, 4, 5])
 _WALL_RADIUS = 0.05  # thick enough that a 6.5 m/s ball cannot tunnel at 120 Hz
@@ -110,16 +112,32 @@ class PhysicsWorld:
         self.time = 0.0
         self.kicks = 0
         self.kicker = -1
+        self.wall_guard_hits = 0
+        """Times the ball had to be put back inside a wall pymunk let it through (a diagnostic)."""
         self._front_velocity = (0.0, 0.0)
         self._rows_before: list[list[float]] = []
         self._cos_sin = np.zeros((2, n))
         self._decel_step = config.ball_rolling_decel * self.dt
         self._substep = self.dt / config.substeps
+        rb = config.ball_radius
+        self._ball_limits = (
+            field.boundary_half_length - rb,
+            field.boundary_half_width - rb,
+            field.half_length + field.goal_depth - rb,
+            field.goal_width / 2 - rb,
+        )
         self._kick_tan = math.tan(config.kick_half_angle_rad)
         self._records = array.array("d", [0.0] * (3 * (n + 1)))
         self._limits = [
-            (s.max_speed, s.max_accel * self.dt, s.slip_factor * s.max_accel * self.dt, s.max_angular_speed,
-             s.max_turn_in_place_speed, s.max_angular_accel * self.dt, not s.is_diff)
+            (
+                s.max_speed,
+                s.max_accel * self.dt,
+                s.slip_factor * s.max_accel * self.dt,
+                s.max_angular_speed,
+                s.max_turn_in_place_speed,
+                s.max_angular_accel * self.dt,
+                not s.is_diff,
+            )
             for s in self.specs
         ]
         self._get_buffer = pmb.Buffer()
@@ -191,6 +209,7 @@ class PhysicsWorld:
         body.angle = float(orientation)
         body.velocity = (0.0, 0.0)
         body.angular_velocity = 0.0
+        self.space.reindex_shapes_for_body(body)
         if self.holder == index:
             self.holder = -1
         self.refresh()
@@ -200,6 +219,7 @@ class PhysicsWorld:
         """Teleport the ball; it is released from any dribbler."""
         self.ball_body.position = (float(x), float(y))
         self.ball_body.velocity = (float(vx), float(vy))
+        self.space.reindex_shapes_for_body(self.ball_body)
         self.holder = -1
         self.refresh()
         self._update_ball_distance()
@@ -271,7 +291,7 @@ class PhysicsWorld:
             records[base + 2] = w + dw
         holder = self.holder
         if holder >= 0:
-            bx, by, bvx, bvy = self._held_ball_state(holder, records[3 * holder: 3 * holder + 3])
+            bx, by, bvx, bvy = self._held_ball_state(holder, records[3 * holder : 3 * holder + 3])
             self.ball_body.position = self.clamp_ball_position(bx, by)
         else:
             bvx, bvy = float(self.ball[2]), float(self.ball[3])
@@ -291,7 +311,53 @@ class PhysicsWorld:
             space.step(sub)
         self.time += self.dt
         self.refresh()
+        self._keep_ball_inside()
         self._ball_interactions(commands, rng)
+
+    def _keep_ball_inside(self) -> None:
+        """Bounce the ball off a wall that pymunk's broad phase missed.
+
+        pymunk occasionally lets a fast ball through a wall it is already touching (seen at 3 m/s against
+        a 10 cm thick wall). The walls are axis-aligned, so the fix is exact and cheap: a ball whose centre
+        ends beyond a wall's surface (less its radius, plus a 5 mm tolerance for normal contact
+        penetration) is put back on the surface with its normal velocity reflected by the wall
+        restitution."""
+        x, y, vx, vy = self.ball.tolist()
+        lim_x, lim_y, goal_x, goal_y = self._ball_limits
+        e = self.config.ball_wall_restitution
+        tol = 0.005
+        changed = False
+        if abs(y) > lim_y + tol:  # through a touch-line (or boundary) wall
+            y = math.copysign(lim_y, y)
+            vy = -vy * e if vy * y > 0 else vy
+            changed = True
+        if abs(y) <= goal_y + tol:  # in front of or inside a goal
+            x_lim = max(lim_x, goal_x)
+            if abs(x) > x_lim + tol:  # through the goal's back wall
+                x = math.copysign(x_lim, x)
+                vx = -vx * e if vx * x > 0 else vx
+                changed = True
+        elif abs(x) > lim_x + tol:
+            if abs(x) <= goal_x + tol and abs(x) - lim_x > abs(y) - goal_y:
+                # inside a goal (walled field), through its side wall: back toward the goal mouth
+                y = math.copysign(goal_y, y)
+                vy = -vy * e if vy * y > 0 else vy
+            else:  # through a goal-line (or boundary) wall
+                x = math.copysign(lim_x, x)
+                vx = -vx * e if vx * x > 0 else vx
+            changed = True
+        if changed:
+            self.wall_guard_hits += 1
+            self.ball_body.position = (x, y)
+            self.ball_body.velocity = (vx, vy)
+            self.space.reindex_shapes_for_body(self.ball_body)
+            self.ball[:] = (x, y, vx, vy)
+
+    def dispose(self) -> None:
+        """Take every body and shape out of the pymunk space, so that the objects can be freed in any
+        order by the garbage collector (a space freed before its shapes must not be reached from them)."""
+        space = self.space
+        space.remove(*space.shapes, *space.bodies)
 
     def clamp_ball_position(self, x: float, y: float) -> tuple[float, float]:
         """The nearest point to (x, y) where the whole ball is inside the walls (the goals included), for

@@ -17,9 +17,10 @@ from __future__ import annotations
 import importlib
 import importlib.util
 import sys
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -68,8 +69,16 @@ class TeamContext:
         agents = tuple(a for a in base.possible_agents if a.startswith(team.value + "_"))
         offset = 0 if team is Team.BLUE else base.n_blue
         specs = tuple(base.specs[offset : offset + len(agents)])
-        return cls(team, agents, base.field, specs, base.physics_config.dt, base.layout(team), base.action_mode,
-                   base.match.world.kick_max_speed)
+        return cls(
+            team,
+            agents,
+            base.field,
+            specs,
+            base.physics_config.dt,
+            base.layout(team),
+            base.action_mode,
+            base.match.world.kick_max_speed,
+        )
 
 
 @runtime_checkable
@@ -138,5 +147,7 @@ def make_team(spec: str, context: TeamContext) -> TeamPolicy:
         raise ValueError(f"unknown team {spec!r}; expected one of {registered_teams()} or path/to/file.py:ClassName")
     policy = factory(context)
     if not isinstance(policy, TeamPolicy):
-        raise ValueError(f"team {spec!r} built a {type(policy).__name__}, which lacks reset(seed) and act(observations)")
+        raise ValueError(
+            f"team {spec!r} built a {type(policy).__name__}, which lacks reset(seed) and act(observations)"
+        )
     return policy

@@ -48,14 +48,19 @@ class _TeamBase:
 
     @staticmethod
     def _action(motion: np.ndarray, kick: bool = False, dribble: bool = False) -> np.ndarray:
-        return np.array([motion[0], motion[1], motion[2], 1.0 if kick else -1.0, 1.0 if dribble else -1.0],
-                        dtype=np.float32)
+        return np.array(
+            [motion[0], motion[1], motion[2], 1.0 if kick else -1.0, 1.0 if dribble else -1.0], dtype=np.float32
+        )
 
     def _their_restart(self, view: DecodedObservation) -> bool:
         """True while the rules make us keep away from the ball."""
         command = view.game.command
-        if command in (TeamCommand.OUR_KICKOFF, TeamCommand.THEIR_KICKOFF, TeamCommand.OUR_FREE_KICK,
-                       TeamCommand.THEIR_FREE_KICK):
+        if command in (
+            TeamCommand.OUR_KICKOFF,
+            TeamCommand.THEIR_KICKOFF,
+            TeamCommand.OUR_FREE_KICK,
+            TeamCommand.THEIR_FREE_KICK,
+        ):
             self._setpiece = command
         if command in _STOPPED:
             return True
@@ -103,8 +108,9 @@ class BallChaserTeam(_TeamBase):
         bx, by = predict(view.ball)
         nearest = min(self._index[a] for a in observations)
         if preparing:
-            nearest = min((self._index[a] for a in observations),
-                          key=lambda i: math.hypot(view.own[i].x - bx, view.own[i].y - by))
+            nearest = min(
+                (self._index[a] for a in observations), key=lambda i: math.hypot(view.own[i].x - bx, view.own[i].y - by)
+            )
         out: dict[str, np.ndarray] = {}
         for agent in observations:
             i = self._index[agent]
@@ -172,9 +178,11 @@ class ScriptedTeam(_TeamBase):
         # attacker: nearest to the ball, with a 0.15 m bias for the current one
         attacker = -1
         if field_robots:
+
             def cost(i: int) -> float:
                 r = view.own[i]
                 return math.hypot(r.x - bx, r.y - by) - (0.15 if i == self._attacker else 0.0)
+
             attacker = min(field_robots, key=cost)
         self._attacker = attacker
         others = [i for i in field_robots if i != attacker]

@@ -61,8 +61,9 @@ Version history
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import replace
-from typing import Any, Mapping
+from typing import Any
 
 import gymnasium
 import numpy as np
@@ -104,8 +105,12 @@ def parse_agent(agent: str) -> tuple[Team, int]:
 class SSLSoccerEnv(ParallelEnv):
     """The SSL soccer parallel environment (see the module docstring for the full card)."""
 
-    metadata = {"name": "ssl_soccer_v0", "render_modes": ["human", "rgb_array"], "render_fps": 30,
-                "is_parallelizable": True}
+    metadata = {
+        "name": "ssl_soccer_v0",
+        "render_modes": ["human", "rgb_array"],
+        "render_fps": 30,
+        "is_parallelizable": True,
+    }
 
     def __init__(
         self,
@@ -166,13 +171,19 @@ class SSLSoccerEnv(ParallelEnv):
         self.agents: list[str] = []
         self._index = {a: i for i, a in enumerate(self.possible_agents)}
         self._team_of = {a: (Team.BLUE if i < self.n_blue else Team.YELLOW) for a, i in self._index.items()}
-        self.builder = ObservationBuilder(self.field, len(blue), len(yellow),
-                                          np.array([s.is_diff for s in self.specs]), referee_config.half_duration_s)
+        self.builder = ObservationBuilder(
+            self.field,
+            len(blue),
+            len(yellow),
+            np.array([s.is_diff for s in self.specs]),
+            referee_config.half_duration_s,
+        )
         self.layouts = self.builder.layouts
         low_b, high_b = self.layouts[Team.BLUE].bounds()
         low_y, high_y = self.layouts[Team.YELLOW].bounds()
         self.observation_spaces = {
-            a: gymnasium.spaces.Box(low_b, high_b, dtype=np.float32) if self._team_of[a] is Team.BLUE
+            a: gymnasium.spaces.Box(low_b, high_b, dtype=np.float32)
+            if self._team_of[a] is Team.BLUE
             else gymnasium.spaces.Box(low_y, high_y, dtype=np.float32)
             for a in self.possible_agents
         }
@@ -390,8 +401,9 @@ class SSLSoccerEnv(ParallelEnv):
         if not math.isfinite(float(buf.sum())):
             bad_row = int(np.flatnonzero(~np.isfinite(buf).all(axis=1))[0])
             bad_agent = self.possible_agents[bad_row]
-            raise ValueError(f"action for {bad_agent} is not finite ({buf[bad_row].tolist()}); "
-                             f"expected numbers in [-1, 1]")
+            raise ValueError(
+                f"action for {bad_agent} is not finite ({buf[bad_row].tolist()}); expected numbers in [-1, 1]"
+            )
         cmd = self._commands
         if self.action_mode == "velocity":
             # clip to [-1, 1] (kick and dribble below 0 mean "off": clipped to 0) and scale to SI

@@ -82,8 +82,12 @@ class TeamCommand(IntEnum):
         if owner is None:
             return cls[kind]
         ours = owner is team
-        name = {"PREPARE_KICKOFF": "KICKOFF", "PREPARE_PENALTY": "PENALTY", "DIRECT_FREE": "FREE_KICK",
-                "TIMEOUT": "TIMEOUT"}[kind]
+        name = {
+            "PREPARE_KICKOFF": "KICKOFF",
+            "PREPARE_PENALTY": "PENALTY",
+            "DIRECT_FREE": "FREE_KICK",
+            "TIMEOUT": "TIMEOUT",
+        }[kind]
         return cls[("OUR_" if ours else "THEIR_") + name]
 
 
@@ -291,8 +295,9 @@ class ObservationBuilder:
         half_duration_s: Length of a half (s).
     """
 
-    def __init__(self, field: FieldGeometry, n_blue: int, n_yellow: int, is_diff: np.ndarray,
-                 half_duration_s: float) -> None:
+    def __init__(
+        self, field: FieldGeometry, n_blue: int, n_yellow: int, is_diff: np.ndarray, half_duration_s: float
+    ) -> None:
         self.n_blue = n_blue
         self.n_yellow = n_yellow
         n = n_blue + n_yellow
@@ -522,8 +527,12 @@ class ObservationBuilder:
         b0 = self._b0
         if self.ball_time > -math.inf:
             sx, sy = self._scale_xy.tolist()
-            base[b0 : b0 + 4] = (self.ball_pos[0] * sx, self.ball_pos[1] * sy,
-                                 self.ball_vel[0] / BALL_SPEED_SCALE, self.ball_vel[1] / BALL_SPEED_SCALE)
+            base[b0 : b0 + 4] = (
+                self.ball_pos[0] * sx,
+                self.ball_pos[1] * sy,
+                self.ball_vel[0] / BALL_SPEED_SCALE,
+                self.ball_vel[1] / BALL_SPEED_SCALE,
+            )
             base[b0 + 5] = time - self.ball_time
         else:
             base[b0 : b0 + 4] = 0.0

@@ -9,7 +9,8 @@ reward (+1 per goal scored, −1 per goal conceded) plus the weighted shaping te
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import gymnasium
 import numpy as np
@@ -46,8 +47,13 @@ class SingleTeamEnv(gymnasium.Env):
         **env_kwargs: Any,
     ) -> None:
         self.team = Team.parse(team)
-        self.env = SSLSoccerEnv(end_on_goal=end_on_goal, max_cycles=max_cycles, render_mode=render_mode,
-                                reward_shaping=reward_shaping, **env_kwargs)
+        self.env = SSLSoccerEnv(
+            end_on_goal=end_on_goal,
+            max_cycles=max_cycles,
+            render_mode=render_mode,
+            reward_shaping=reward_shaping,
+            **env_kwargs,
+        )
         self.render_mode = render_mode
         self.agents = tuple(a for a in self.env.possible_agents if a.startswith(self.team.value + "_"))
         self.opponent_agents = tuple(a for a in self.env.possible_agents if a not in self.agents)
