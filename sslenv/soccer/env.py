@@ -5,7 +5,7 @@ Import              ``from sslenv import ssl_soccer_v0`` — ``parallel_env``, `
 Agents              ``blue_0 … blue_{n-1}``, ``yellow_0 … yellow_{m-1}`` (5 a side on the 2002 field)
 Action shape        (5,) ``velocity`` mode; (6,) ``wheels`` mode
 Action values       [−1, 1]
-Observation shape   (10 + 6 + 9(n−1) + 9m + 21,) — 71 for 5 v 5, 89 for 6 v 6
+Observation shape   (10 + 6 + 9(n−1) + 9m + 21,) — 118 for 5 v 5, 136 for 6 v 6, 226 for 11 v 11
 Observation values  finite bounds, see :mod:`sslenv.soccer.observation`
 ==================  ================================================================================
 
