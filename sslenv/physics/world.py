@@ -31,7 +31,13 @@ __all__ = ["PhysicsWorld", "build_walls"]
 _STATE_FIELDS = (
     pmb.BodyFields.ANGLE | pmb.BodyFields.POSITION | pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
 )
-_VELOCITY_FIELDS = pmb.BodyFields.VELOCITY | pmb.BodyFields.ANGULAR_VELOCITY
+try:  # chipmunk's setters, called directly: a third of the cost of pymunk's property setters
+    from pymunk._chipmunk import lib as _cp
+
+    _SET_VELOCITY = _cp.cpBodySetVelocity
+    _SET_ANGULAR_VELOCITY = _cp.cpBodySetAngularVelocity
+except (ImportError, AttributeError):  # pragma: no cover - a pymunk without the cffi module layout
+    _SET_VELOCITY = _SET_ANGULAR_VELOCITY = None
 _RECORD_TO_STATE = np.array([1, 2, 0, 3, 4, 5])
 _WALL_RADIUS = 0.05  # thick enough that a 6.5 m/s ball cannot tunnel at 120 Hz
 _CAT_WALL = 0b001
@@ -141,7 +147,6 @@ class PhysicsWorld:
             for s in self.specs
         ]
         self._get_buffer = pmb.Buffer()
-        self._set_buffer = pmb.Buffer()
         self._build_space()
         self.refresh()
         self._update_ball_distance()
@@ -186,6 +191,14 @@ class PhysicsWorld:
             seg.filter = pymunk.ShapeFilter(categories=_CAT_WALL)
             space.add(seg)
         self.space = space
+        bodies = self.robot_bodies + [ball]
+        if _SET_VELOCITY is not None:
+            self._handles = [b._body for b in bodies]
+            self._set_velocity, self._set_angular_velocity = _SET_VELOCITY, _SET_ANGULAR_VELOCITY
+        else:  # pragma: no cover
+            self._handles = bodies
+            self._set_velocity = lambda body, v: setattr(body, "velocity", v)
+            self._set_angular_velocity = lambda body, w: setattr(body, "angular_velocity", w)
 
     # ----------------------------------------------------------------------------------------- state io
     def refresh(self) -> None:
@@ -246,6 +259,10 @@ class PhysicsWorld:
         # The drive model runs as plain Python over a dozen robots: for arrays this small it is several
         # times faster than NumPy's per-call overhead (measured: see the env benchmark).
         records = self._records
+        # Velocities go to chipmunk body by body. (pymunk.batch's bulk setter would be cheaper, but with it
+        # the same seed gave different matches in different processes.)
+        handles = self._handles
+        set_v, set_w = self._set_velocity, self._set_angular_velocity
         limits = self._limits
         rows = self.robots.tolist()
         self._rows_before = rows
@@ -289,6 +306,8 @@ class PhysicsWorld:
             records[base] = vx + dvx
             records[base + 1] = vy + dvy
             records[base + 2] = w + dw
+            set_v(handles[i], (vx + dvx, vy + dvy))
+            set_w(handles[i], w + dw)
         holder = self.holder
         if holder >= 0:
             bx, by, bvx, bvy = self._held_ball_state(holder, records[3 * holder : 3 * holder + 3])
@@ -299,12 +318,8 @@ class PhysicsWorld:
             if bspeed > 0.0:
                 k = max(0.0, bspeed - self._decel_step) / bspeed
                 bvx, bvy = bvx * k, bvy * k
-        records[3 * n] = bvx
-        records[3 * n + 1] = bvy
-        records[3 * n + 2] = 0.0
-
-        self._set_buffer.set_float_buf(records)
-        pmb.set_space_bodies(self.space, _VELOCITY_FIELDS, self._set_buffer)
+        set_v(handles[n], (bvx, bvy))
+        set_w(handles[n], 0.0)
         sub = self._substep
         space = self.space
         for _ in range(self.config.substeps):
@@ -315,37 +330,43 @@ class PhysicsWorld:
         self._ball_interactions(commands, rng)
 
     def _keep_ball_inside(self) -> None:
-        """Bounce the ball off a wall that pymunk's broad phase missed.
+        """Bounce the ball off a wall that pymunk's contact solver missed.
 
-        pymunk occasionally lets a fast ball through a wall it is already touching (seen at 3 m/s against
-        a 10 cm thick wall). The walls are axis-aligned, so the fix is exact and cheap: a ball whose centre
-        ends beyond a wall's surface (less its radius, plus a 5 mm tolerance for normal contact
-        penetration) is put back on the surface with its normal velocity reflected by the wall
-        restitution."""
+        A fast ball normally ends a substep a little inside a wall (up to its travel per substep) and is
+        pushed out over the next steps. Rarely, pymunk lets it carry on through. The walls are
+        axis-aligned, so the repair is exact and cheap: a ball that is past a wall's surface and still
+        moving into it (or more than 4 cm deep) is put back on the surface with its normal velocity
+        reflected by the wall restitution."""
         x, y, vx, vy = self.ball.tolist()
         lim_x, lim_y, goal_x, goal_y = self._ball_limits
         e = self.config.ball_wall_restitution
-        tol = 0.005
+
+        def missed(position: float, velocity: float, limit: float) -> bool:
+            depth = abs(position) - limit
+            return depth > 0.04 or (depth > 0.005 and velocity * position > 0)
+
         changed = False
-        if abs(y) > lim_y + tol:  # through a touch-line (or boundary) wall
+        if missed(y, vy, lim_y):  # a touch-line (or boundary) wall
             y = math.copysign(lim_y, y)
             vy = -vy * e if vy * y > 0 else vy
             changed = True
-        if abs(y) <= goal_y + tol:  # in front of or inside a goal
+        if abs(y) <= goal_y + 0.005:  # in front of or inside a goal
             x_lim = max(lim_x, goal_x)
-            if abs(x) > x_lim + tol:  # through the goal's back wall
+            if missed(x, vx, x_lim):  # the goal's back wall (or the boundary)
                 x = math.copysign(x_lim, x)
                 vx = -vx * e if vx * x > 0 else vx
                 changed = True
-        elif abs(x) > lim_x + tol:
-            if abs(x) <= goal_x + tol and abs(x) - lim_x > abs(y) - goal_y:
-                # inside a goal (walled field), through its side wall: back toward the goal mouth
-                y = math.copysign(goal_y, y)
-                vy = -vy * e if vy * y > 0 else vy
-            else:  # through a goal-line (or boundary) wall
+        elif abs(x) > lim_x + 0.005:
+            if abs(x) <= goal_x + 0.005 and abs(x) - lim_x > abs(y) - goal_y:
+                # inside a goal (walled field), against its side wall
+                if missed(y, vy, goal_y):
+                    y = math.copysign(goal_y, y)
+                    vy = -vy * e if vy * y > 0 else vy
+                    changed = True
+            elif missed(x, vx, lim_x):  # a goal-line (or boundary) wall
                 x = math.copysign(lim_x, x)
                 vx = -vx * e if vx * x > 0 else vx
-            changed = True
+                changed = True
         if changed:
             self.wall_guard_hits += 1
             self.ball_body.position = (x, y)
@@ -354,8 +375,8 @@ class PhysicsWorld:
             self.ball[:] = (x, y, vx, vy)
 
     def dispose(self) -> None:
-        """Take every body and shape out of the pymunk space, so that the objects can be freed in any
-        order by the garbage collector (a space freed before its shapes must not be reached from them)."""
+        """Take every body and shape out of the pymunk space (the world is not used after this): its
+        chipmunk objects are then released at once instead of whenever the cycle collector gets to them."""
         space = self.space
         space.remove(*space.shapes, *space.bodies)
 
