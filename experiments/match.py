@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 import time
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -167,6 +168,8 @@ def play_match(
     ref = env.match.referee.raw_state
     path = None
     if recorder is not None and len(recorder):
+        if progress:
+            print(f"writing {len(recorder)} frames to {recorder.path} ...", file=sys.stderr, flush=True)
         path = str(recorder.save())
     env.close()
     return MatchResult(

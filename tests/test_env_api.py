@@ -62,6 +62,17 @@ class _Module:
         return ssl_soccer_v0.env(**self.kwargs, **kw)
 
 
+@pytest.mark.parametrize("observe", ["frames", {"blue": "frames"}, {"yellow": "truth", "blue": "frames"}])
+def test_api_with_frame_observations(observe):
+    parallel_api_test(ssl_soccer_v0.parallel_env(observe=observe, realism="realistic", max_cycles=CYCLES),
+                      num_cycles=CYCLES)
+    if isinstance(observe, str):
+        # (the AEC checker compares every agent's observation with the first agent's as arrays, so it
+        # only applies when all agents observe the same kind of thing)
+        api_test(ssl_soccer_v0.env(observe=observe, max_cycles=CYCLES), num_cycles=CYCLES)
+    parallel_seed_test(lambda: ssl_soccer_v0.parallel_env(observe=observe, max_cycles=CYCLES), num_cycles=CYCLES)
+
+
 @pytest.mark.parametrize("field", FIELDS)
 @pytest.mark.parametrize("realism", REALISMS)
 def test_max_cycles(field, realism):

@@ -287,3 +287,34 @@ def test_same_seed_same_match_across_processes_and_hash_seeds():
         result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
         outputs.add(result.stdout)
     assert len(outputs) == 1, outputs
+
+
+def test_frame_observations_carry_delayed_detections_and_the_referee_state():
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"}, realism="cmdragons2002")
+    obs, _ = env.reset(seed=5, options={"command": "FORCE_START"})
+    history = {}
+    seen_frames = 0
+    for _ in range(60):
+        obs, *_ = env.step({"yellow_1": np.array([0.8, 0.0, 0.0, 0.0, 0.0])})
+        history[round(env.match.time, 6)] = env.match.world.robots[env.n_blue + 1, 0:2].copy()
+        view = obs["blue_0"]
+        assert view is obs["blue_4"] and view.team is Team.BLUE
+        assert view.referee.command.name == "FORCE_START"
+        assert obs["yellow_0"].shape == env.observation_space("yellow_0").shape
+        for frame in view.frames:
+            seen_frames += 1
+            assert frame.t_sent - frame.t_capture == pytest.approx(0.100, abs=1e-9)
+            truth = history.get(round(frame.t_capture, 6))
+            det = {r.robot_id: r for r in frame.robots_yellow}
+            if truth is not None and 1 in det:
+                assert math.hypot(det[1].x - truth[0], det[1].y - truth[1]) < 0.02
+    assert 20 <= seen_frames <= 31  # 30 Hz for 1 s, minus the first 0.1 s of latency
+
+
+def test_vector_and_truth_cannot_be_mixed():
+    with pytest.raises(ValueError, match="cannot be mixed"):
+        ssl_soccer_v0.parallel_env(observe={"blue": "vector", "yellow": "truth"})
+    from sslenv.wrappers import SingleTeamEnv
+
+    with pytest.raises(ValueError, match="vector observations"):
+        SingleTeamEnv(team="blue", observe="frames")

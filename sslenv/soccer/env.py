@@ -20,7 +20,10 @@ Observations
     ball, teammates, opponents and the referee/game block; layout, scales and bounds in
     :mod:`sslenv.soccer.observation`. :meth:`SSLSoccerEnv.decode` turns a vector back into structured
     detections so scripted teams can act from observations alone. ``observe="truth"`` gives the same
-    layout filled with the exact current state.
+    layout filled with the exact current state. ``observe="frames"`` gives each agent its team's
+    :class:`TeamFrames` instead — the raw detection frames delivered this step plus the referee state, what
+    a real team receives from SSL-Vision and the referee box (the playbook agent's input). A mapping sets
+    the mode per team, e.g. ``observe={"blue": "frames", "yellow": "vector"}``.
 
 Actions
     ``action_mode="velocity"`` (default): ``(vx, vy, ω, kick, dribble)`` — robot-frame velocity as a
@@ -50,7 +53,7 @@ Arguments
     ``field`` (``"cmdragons2002"``, ``"division_b"``, ``"division_a"`` or a ``FieldGeometry``),
     ``realism`` (preset name or ``RealismConfig``), ``blue_robots`` / ``yellow_robots`` (``"omni"``,
     ``"diff"``, ``"mixed"`` or a list of ``RobotSpec``), ``n_robots`` (per team; default the field's),
-    ``observe`` (``"vector"`` | ``"truth"``), ``action_mode``, ``end_on_goal``, ``max_cycles``,
+    ``observe`` (``"vector"`` | ``"truth"`` | ``"frames"``, or a mapping team → mode), ``action_mode``, ``end_on_goal``, ``max_cycles``,
     ``half_duration_s``, ``physics`` (``PhysicsConfig``), ``referee`` (``RefereeConfig``),
     ``reward_shaping``, ``render_mode`` (``"rgb_array"`` | ``"human"``), ``render_width`` (px).
 
@@ -62,7 +65,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import gymnasium
@@ -74,14 +77,81 @@ from sslenv.field import FieldGeometry, get_field
 from sslenv.match import Match
 from sslenv.robots import RobotSpec, team_specs
 from sslenv.soccer.observation import DecodedObservation, ObservationBuilder, ObservationLayout
-from sslenv.types import RefereeCommand, Team
+from sslenv.types import DetectionFrame, RefereeCommand, RefereeState, Team
 
-__all__ = ["SSLSoccerEnv", "SHAPING_TERMS", "agent_name", "parse_agent"]
+__all__ = ["SSLSoccerEnv", "SHAPING_TERMS", "TeamFrames", "FramesSpace", "agent_name", "parse_agent"]
 
 SHAPING_TERMS = ("ball_progress", "ball_approach", "kicks")
-_OBSERVE = ("vector", "truth")
+_OBSERVE = ("vector", "truth", "frames")
 _ACTION_MODES = ("velocity", "wheels")
 _OPTION_KEYS = ("robots", "ball", "kickoff", "command", "formation")
+
+
+def _observe_modes(observe: str | Mapping[str, str]) -> dict[Team, str]:
+    """Per-team observation modes from ``observe`` (one mode, or a mapping team → mode)."""
+    if isinstance(observe, str):
+        modes = {team: observe for team in Team}
+    elif isinstance(observe, Mapping):
+        modes = {Team.parse(team): mode for team, mode in observe.items()}
+        for team in Team:
+            modes.setdefault(team, "vector")
+    else:
+        raise ValueError(f"observe must be a mode or a mapping team → mode, got {type(observe).__name__}")
+    for mode in modes.values():
+        if mode not in _OBSERVE:
+            raise ValueError(f"unknown observe mode {mode!r}; expected one of {_OBSERVE}")
+    vector_modes = {mode for mode in modes.values() if mode != "frames"}
+    if len(vector_modes) > 1:
+        raise ValueError("observe: 'vector' and 'truth' cannot be mixed between the teams (use one of them, "
+                         "or 'frames' for a team)")
+    return modes
+
+
+@dataclass(frozen=True)
+class TeamFrames:
+    """The observation of a team in ``observe="frames"`` mode (the same object for all its agents).
+
+    Attributes:
+        team: The observing team.
+        time: Simulation time of this step (s).
+        frames: Detection frames delivered during this step (league frame), oldest first; often one,
+            sometimes none (camera rate below the control rate) or several (latency jitter).
+        referee: The referee state now.
+    """
+
+    team: Team
+    time: float
+    frames: tuple[DetectionFrame, ...]
+    referee: RefereeState
+
+    dtype = None  # like its space: not an array (PettingZoo's checks compare the two)
+
+
+class FramesSpace(gymnasium.spaces.Space):
+    """Observation space of ``observe="frames"`` agents: :class:`TeamFrames` values."""
+
+    def __init__(self, team: Team, seed: int | None = None) -> None:
+        super().__init__(shape=None, dtype=None, seed=seed)
+        self.team = team
+
+    def sample(self, mask: Any = None, probability: Any = None) -> TeamFrames:
+        """An observation with no frames (there is no meaningful random detection stream)."""
+        return TeamFrames(self.team, 0.0, (), RefereeState())
+
+    def contains(self, x: Any) -> bool:
+        """True for this team's :class:`TeamFrames`."""
+        return isinstance(x, TeamFrames) and x.team is self.team
+
+    @property
+    def is_np_flattenable(self) -> bool:
+        """Frames are not a fixed-size vector."""
+        return False
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, FramesSpace) and other.team is self.team
+
+    def __repr__(self) -> str:
+        return f"FramesSpace({self.team.value})"
 
 
 def agent_name(team: Team, index: int) -> str:
@@ -119,7 +189,7 @@ class SSLSoccerEnv(ParallelEnv):
         blue_robots: str | list[RobotSpec] = "omni",
         yellow_robots: str | list[RobotSpec] = "omni",
         n_robots: int | None = None,
-        observe: str = "vector",
+        observe: str | Mapping[str, str] = "vector",
         action_mode: str = "velocity",
         end_on_goal: bool = False,
         max_cycles: int | None = None,
@@ -132,8 +202,7 @@ class SSLSoccerEnv(ParallelEnv):
     ) -> None:
         self.field = get_field(field)
         self.realism = get_realism(realism)
-        if observe not in _OBSERVE:
-            raise ValueError(f"unknown observe mode {observe!r}; expected one of {_OBSERVE}")
+        self.observe_modes = _observe_modes(observe)
         if action_mode not in _ACTION_MODES:
             raise ValueError(f"unknown action_mode {action_mode!r}; expected one of {_ACTION_MODES}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -152,7 +221,8 @@ class SSLSoccerEnv(ParallelEnv):
         if half_duration_s is not None:
             referee_config = replace(referee_config, half_duration_s=half_duration_s)
         self.referee_config = referee_config
-        self.observe = observe
+        self.observe = observe if isinstance(observe, str) else dict(observe)
+        self._truth_vectors = Team.BLUE in self.observe_modes and "truth" in self.observe_modes.values()
         self.action_mode = action_mode
         self.end_on_goal = end_on_goal
         self.max_cycles = max_cycles
@@ -181,12 +251,18 @@ class SSLSoccerEnv(ParallelEnv):
         self.layouts = self.builder.layouts
         low_b, high_b = self.layouts[Team.BLUE].bounds()
         low_y, high_y = self.layouts[Team.YELLOW].bounds()
+        frames_spaces = {team: FramesSpace(team) for team in Team}
+        vector_spaces = {
+            Team.BLUE: gymnasium.spaces.Box(low_b, high_b, dtype=np.float32),
+            Team.YELLOW: gymnasium.spaces.Box(low_y, high_y, dtype=np.float32),
+        }
         self.observation_spaces = {
-            a: gymnasium.spaces.Box(low_b, high_b, dtype=np.float32)
-            if self._team_of[a] is Team.BLUE
-            else gymnasium.spaces.Box(low_y, high_y, dtype=np.float32)
+            a: frames_spaces[self._team_of[a]] if self.observe_modes[self._team_of[a]] == "frames"
+            else vector_spaces[self._team_of[a]]
             for a in self.possible_agents
         }
+        self._frames_teams = tuple(t for t in Team if self.observe_modes[t] == "frames")
+        self._vector_teams = tuple(t for t in Team if self.observe_modes[t] != "frames")
         self._action_dim = 5 if action_mode == "velocity" else 6
         self.action_spaces = {
             a: gymnasium.spaces.Box(-1.0, 1.0, shape=(self._action_dim,), dtype=np.float32)
@@ -420,17 +496,32 @@ class SSLSoccerEnv(ParallelEnv):
     # ----------------------------------------------------------------------------------------- observations
     def _observe_now(self) -> None:
         match = self.match
-        if self.observe == "truth" or self.realism.is_ideal:
+        if not self._vector_teams:
+            return
+        if self._truth_vectors or self.realism.is_ideal:
             w = match.world
             self.builder.update_truth(w.robots, w.ball, w.time)
         else:
             for frame in match.frames:
                 self.builder.update_frame(frame)
 
-    def _observations(self) -> dict[str, np.ndarray]:
-        ref = self.match.referee
-        rows = self.builder.build(self.match.time, ref.raw_state, ref.time_left)
-        return {a: rows[i] for i, a in enumerate(self.possible_agents)} if self.agents else {}
+    def _observations(self) -> dict[str, Any]:
+        if not self.agents:
+            return {}
+        match = self.match
+        ref = match.referee
+        if not self._frames_teams:
+            rows = self.builder.build(match.time, ref.raw_state, ref.time_left)
+            return {a: rows[i] for i, a in enumerate(self.possible_agents)}
+        frames = tuple(f.to_detection_frame(self.n_blue) for f in match.frames)
+        state = ref.state
+        per_team = {t: TeamFrames(t, match.time, frames, state) for t in self._frames_teams}
+        rows = self.builder.build(match.time, ref.raw_state, ref.time_left) if self._vector_teams else None
+        team_of = self._team_of
+        return {
+            a: per_team[team_of[a]] if team_of[a] in per_team else rows[i]  # type: ignore[index]
+            for i, a in enumerate(self.possible_agents)
+        }
 
     def _shaping_states(self) -> dict[Team, tuple[float, float]]:
         """(ball x toward the opponents' goal, nearest robot's distance to the ball) per team (m)."""
