@@ -64,8 +64,9 @@ class _Module:
 
 @pytest.mark.parametrize("observe", ["frames", {"blue": "frames"}, {"yellow": "truth", "blue": "frames"}])
 def test_api_with_frame_observations(observe):
-    parallel_api_test(ssl_soccer_v0.parallel_env(observe=observe, realism="realistic", max_cycles=CYCLES),
-                      num_cycles=CYCLES)
+    parallel_api_test(
+        ssl_soccer_v0.parallel_env(observe=observe, realism="realistic", max_cycles=CYCLES), num_cycles=CYCLES
+    )
     if isinstance(observe, str):
         # (the AEC checker compares every agent's observation with the first agent's as arrays, so it
         # only applies when all agents observe the same kind of thing)

@@ -53,9 +53,10 @@ Arguments
     ``field`` (``"cmdragons2002"``, ``"division_b"``, ``"division_a"`` or a ``FieldGeometry``),
     ``realism`` (preset name or ``RealismConfig``), ``blue_robots`` / ``yellow_robots`` (``"omni"``,
     ``"diff"``, ``"mixed"`` or a list of ``RobotSpec``), ``n_robots`` (per team; default the field's),
-    ``observe`` (``"vector"`` | ``"truth"`` | ``"frames"``, or a mapping team → mode), ``action_mode``, ``end_on_goal``, ``max_cycles``,
-    ``half_duration_s``, ``physics`` (``PhysicsConfig``), ``referee`` (``RefereeConfig``),
-    ``reward_shaping``, ``render_mode`` (``"rgb_array"`` | ``"human"``), ``render_width`` (px).
+    ``observe`` (``"vector"`` | ``"truth"`` | ``"frames"``, or a mapping team → mode), ``action_mode``,
+    ``end_on_goal``, ``max_cycles``, ``half_duration_s``, ``physics`` (``PhysicsConfig``),
+    ``referee`` (``RefereeConfig``), ``reward_shaping``, ``render_mode`` (``"rgb_array"`` | ``"human"``),
+    ``render_width`` (px).
 
 Version history
     v0: first release.
@@ -102,8 +103,9 @@ def _observe_modes(observe: str | Mapping[str, str]) -> dict[Team, str]:
             raise ValueError(f"unknown observe mode {mode!r}; expected one of {_OBSERVE}")
     vector_modes = {mode for mode in modes.values() if mode != "frames"}
     if len(vector_modes) > 1:
-        raise ValueError("observe: 'vector' and 'truth' cannot be mixed between the teams (use one of them, "
-                         "or 'frames' for a team)")
+        raise ValueError(
+            "observe: 'vector' and 'truth' cannot be mixed between the teams (use one of them, or 'frames' for a team)"
+        )
     return modes
 
 
@@ -257,7 +259,8 @@ class SSLSoccerEnv(ParallelEnv):
             Team.YELLOW: gymnasium.spaces.Box(low_y, high_y, dtype=np.float32),
         }
         self.observation_spaces = {
-            a: frames_spaces[self._team_of[a]] if self.observe_modes[self._team_of[a]] == "frames"
+            a: frames_spaces[self._team_of[a]]
+            if self.observe_modes[self._team_of[a]] == "frames"
             else vector_spaces[self._team_of[a]]
             for a in self.possible_agents
         }

@@ -55,8 +55,10 @@ class SingleTeamEnv(gymnasium.Env):
             **env_kwargs,
         )
         if self.env.observe_modes[self.team] == "frames":
-            raise ValueError("the learner's team needs vector observations; give 'frames' only to the opponent, "
-                             f"e.g. observe={{'{self.team.opponent.value}': 'frames'}}")
+            raise ValueError(
+                "the learner's team needs vector observations; give 'frames' only to the opponent, "
+                f"e.g. observe={{'{self.team.opponent.value}': 'frames'}}"
+            )
         self.render_mode = render_mode
         self.agents = tuple(a for a in self.env.possible_agents if a.startswith(self.team.value + "_"))
         self.opponent_agents = tuple(a for a in self.env.possible_agents if a not in self.agents)
