@@ -141,24 +141,18 @@ class Match:
             raise ValueError(f"robot index {index} out of range 0..{self.n_robots - 1}")
         if len(pose) != 3 or not all(math.isfinite(float(v)) for v in pose):
             raise ValueError(f"a robot pose is (x, y, orientation) with finite numbers, got {pose!r}")
-        r = self.specs[index].radius
-        x, y = float(pose[0]), float(pose[1])
-        lim_x, lim_y = self.field.boundary_half_length - r, self.field.boundary_half_width - r
-        if abs(x) > lim_x or abs(y) > lim_y:
-            raise ValueError(
-                f"robot position ({x:.3f}, {y:.3f}) m is outside the field: expected |x| <= {lim_x:.3f} and "
-                f"|y| <= {lim_y:.3f} m on the {self.field.name} field"
-            )
+        self._check_inside("robot", float(pose[0]), float(pose[1]), self.specs[index].radius)
 
     def _check_ball(self, ball: tuple[float, ...]) -> None:
         if len(ball) not in (2, 4) or not all(math.isfinite(float(v)) for v in ball):
             raise ValueError(f"a ball state is (x, y) or (x, y, vx, vy) with finite numbers, got {ball!r}")
-        rb = self.physics_config.ball_radius
-        x, y = float(ball[0]), float(ball[1])
-        lim_x, lim_y = self.field.boundary_half_length - rb, self.field.boundary_half_width - rb
+        self._check_inside("ball", float(ball[0]), float(ball[1]), self.physics_config.ball_radius)
+
+    def _check_inside(self, what: str, x: float, y: float, radius: float) -> None:
+        lim_x, lim_y = self.field.boundary_half_length - radius, self.field.boundary_half_width - radius
         if abs(x) > lim_x or abs(y) > lim_y:
             raise ValueError(
-                f"ball position ({x:.3f}, {y:.3f}) m is outside the field: expected |x| <= {lim_x:.3f} and "
+                f"{what} position ({x:.3f}, {y:.3f}) m is outside the field: expected |x| <= {lim_x:.3f} and "
                 f"|y| <= {lim_y:.3f} m on the {self.field.name} field"
             )
 

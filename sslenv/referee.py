@@ -162,12 +162,7 @@ class Referee:
         if place:
             self._place_kickoff(world, kickoff_team)
         if command is None:
-            self._set_command(
-                RefereeCommand.for_team("PREPARE_KICKOFF", kickoff_team),
-                time,
-                ball_in_play=False,
-                designated_position=(0.0, 0.0),
-            )
+            self._announce_kickoff(kickoff_team, time)
         else:
             in_play = command in (RefereeCommand.FORCE_START, RefereeCommand.NORMAL_START)
             self._set_command(command, time, ball_in_play=in_play)
@@ -364,12 +359,7 @@ class Referee:
                 self._place_kickoff(world, team)
             else:
                 world.place_ball(0.0, 0.0)
-            self._set_command(
-                RefereeCommand.for_team("PREPARE_KICKOFF", team),
-                time,
-                ball_in_play=False,
-                designated_position=(0.0, 0.0),
-            )
+            self._announce_kickoff(team, time)
         else:
             world.place_ball(*spot)
             if self.config.place_robots:
@@ -384,19 +374,16 @@ class Referee:
         self._restart_spot = (float(world.ball[0]), float(world.ball[1]))
         self._anchor, self._anchor_time = self._restart_spot, time
 
+    def _announce_kickoff(self, team: Team, time: float) -> None:
+        self._set_command(
+            RefereeCommand.for_team("PREPARE_KICKOFF", team), time, ball_in_play=False, designated_position=(0.0, 0.0)
+        )
+
     def _start_second_half(self, world: PhysicsWorld, time: float) -> None:
         self._time_left = self.config.half_duration_s
         self._state = replace(self._state, stage=Stage.NORMAL_SECOND_HALF, stage_time_left=self._time_left)
         second = self._first_kickoff.opponent
-        if self.config.place_robots:
-            self._place_kickoff(world, second)
-        else:
-            world.place_ball(0.0, 0.0)
-        self._set_command(
-            RefereeCommand.for_team("PREPARE_KICKOFF", second), time, ball_in_play=False, designated_position=(0.0, 0.0)
-        )
-        self._restart_spot = (0.0, 0.0)
-        self._anchor, self._anchor_time = self._restart_spot, time
+        self._do_restart(world, "kickoff", second, (0.0, 0.0), time)
 
     # ----------------------------------------------------------------------------------------- motion rules
     def motion_limits(self) -> tuple[float | None, bool]:
