@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from sslenv.policies import TeamContext, make_team
+from sslenv.policies import TeamContext, make_team, team_observation
 from sslenv.soccer.env import SSLSoccerEnv
 from sslenv.types import Team
 
@@ -108,6 +108,8 @@ def play_match(
     """
     if not minutes > 0:
         raise ValueError(f"minutes must be > 0, got {minutes!r}")
+    observe = {"blue": team_observation(blue), "yellow": team_observation(yellow)}
+    env_kwargs.setdefault("observe", observe)
     env = SSLSoccerEnv(
         field=field,
         realism=realism,

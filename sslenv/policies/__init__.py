@@ -1,6 +1,13 @@
 """Team policies: the protocol, the registry and the shipped baseline teams."""
 
-from sslenv.policies.base import TeamContext, TeamPolicy, make_team, register_team, registered_teams
+from sslenv.policies.base import (
+    TeamContext,
+    TeamPolicy,
+    make_team,
+    register_team,
+    registered_teams,
+    team_observation,
+)
 from sslenv.policies.baselines import BallChaserTeam, IdleTeam, RandomTeam, ScriptedTeam
 
 __all__ = [
@@ -9,6 +16,7 @@ __all__ = [
     "make_team",
     "register_team",
     "registered_teams",
+    "team_observation",
     "IdleTeam",
     "RandomTeam",
     "BallChaserTeam",

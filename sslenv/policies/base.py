@@ -7,9 +7,12 @@ A team policy is built for one team and acts for all of its robots from their ob
         def reset(self, seed: int | None = None) -> None: ...
         def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]: ...
 
-``observations`` holds the vectors of the team's live agents (``blue_0`` …); ``act`` returns an action for
-each of them. Teams are named in the registry (``idle``, ``random``, ``ballchaser``, ``scripted``, and
-what upper layers add), or given as ``path/to/file.py:ClassName``.
+``observations`` holds the observations of the team's live agents (``blue_0`` …); ``act`` returns an action
+for each of them. A class attribute ``observation`` says what the team wants to see: ``"vector"`` (the
+default: the documented float vectors) or ``"frames"`` (raw detection frames, :class:`~sslenv.soccer.env.
+TeamFrames`); match runners build the environment accordingly (:func:`team_observation`). Teams are named in
+the registry (``idle``, ``random``, ``ballchaser``, ``scripted``, and what upper layers add), or given as
+``path/to/file.py:ClassName``.
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from sslenv.robots import RobotSpec
 from sslenv.soccer.observation import ObservationLayout
 from sslenv.types import Team
 
-__all__ = ["TeamContext", "TeamPolicy", "register_team", "make_team", "registered_teams"]
+__all__ = ["TeamContext", "TeamPolicy", "register_team", "make_team", "registered_teams", "team_observation"]
 
 
 @dataclass(frozen=True)
@@ -45,6 +48,9 @@ class TeamContext:
         layout: Its observation layout (and decoder).
         action_mode: ``"velocity"`` or ``"wheels"``.
         kick_max_speed: Kick speed of an action's kick = 1 (m/s).
+        latency_s: The system's total latency a controller must see through (s): vision latency plus the
+            radio's command delay — the figure a real team calibrates for its own setup.
+        ball_decel: The ball's rolling deceleration (m/s²), for prediction.
     """
 
     team: Team
@@ -55,6 +61,8 @@ class TeamContext:
     layout: ObservationLayout
     action_mode: str = "velocity"
     kick_max_speed: float = 4.0
+    latency_s: float = 0.0
+    ball_decel: float = 0.3
 
     @property
     def n_robots(self) -> int:
@@ -131,21 +139,35 @@ def _resolve(factory: str | Callable[[TeamContext], TeamPolicy]) -> Callable[[Te
     return getattr(importlib.import_module(module_name), attr)
 
 
+def _factory(spec: str) -> Callable[[TeamContext], TeamPolicy]:
+    if spec in _REGISTRY:
+        return _resolve(_REGISTRY[spec])
+    if spec.endswith(".py") or ".py:" in spec:
+        if ":" not in spec or spec.endswith(".py"):
+            raise ValueError(f"team {spec!r}: give the class too, as path/to/file.py:ClassName")
+        return _load_file_class(spec)
+    raise ValueError(f"unknown team {spec!r}; expected one of {registered_teams()} or path/to/file.py:ClassName")
+
+
+def team_observation(spec: str) -> str:
+    """What the team ``spec`` wants to observe: ``"vector"`` (default) or ``"frames"``.
+
+    Raises:
+        ValueError: for an unknown team, or an ``observation`` attribute that is neither.
+    """
+    wanted = getattr(_factory(spec), "observation", "vector")
+    if wanted not in ("vector", "frames"):
+        raise ValueError(f"team {spec!r} asks for observation {wanted!r}; expected 'vector' or 'frames'")
+    return wanted
+
+
 def make_team(spec: str, context: TeamContext) -> TeamPolicy:
     """Build a team from a registered name or ``path/to/file.py:ClassName``.
 
     Raises:
         ValueError: for an unknown name, a missing file or class, or an object that is not a team policy.
     """
-    if spec in _REGISTRY:
-        factory = _resolve(_REGISTRY[spec])
-    elif spec.endswith(".py") or ".py:" in spec:
-        if ":" not in spec or spec.endswith(".py"):
-            raise ValueError(f"team {spec!r}: give the class too, as path/to/file.py:ClassName")
-        factory = _load_file_class(spec)
-    else:
-        raise ValueError(f"unknown team {spec!r}; expected one of {registered_teams()} or path/to/file.py:ClassName")
-    policy = factory(context)
+    policy = _factory(spec)(context)
     if not isinstance(policy, TeamPolicy):
         raise ValueError(
             f"team {spec!r} built a {type(policy).__name__}, which lacks reset(seed) and act(observations)"
