@@ -168,4 +168,21 @@ def bench_env(repeats: int = 7, steps: int = 1500, seed: int = 0) -> dict[str, A
     }
 
 
-BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {"env": bench_env}
+def _bench_tracker(**kwargs: Any) -> dict[str, Any]:
+    from experiments.bench_tracker import bench_tracker
+
+    return bench_tracker(**kwargs)
+
+
+def _bench_motion(**kwargs: Any) -> dict[str, Any]:
+    from experiments.bench_motion import bench_motion
+
+    return bench_motion(**kwargs)
+
+
+BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
+    "env": bench_env,
+    "tracker": _bench_tracker,
+    "motion": _bench_motion,
+}
+"""Benchmark name → function returning the JSON record (keyword arguments: see each benchmark)."""

@@ -38,10 +38,13 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", choices=["env"], help="which benchmark")
+    b.add_argument("name", choices=["env", "tracker", "motion"], help="which benchmark")
     b.add_argument("--json", action="store_true", help="print only the JSON record")
-    b.add_argument("--repeats", type=int, default=7)
-    b.add_argument("--steps", type=int, default=1500)
+    b.add_argument("--repeats", type=int, help="env: repeats per scene (default 7)")
+    b.add_argument("--steps", type=int, help="env: control steps per repeat (default 1500)")
+    b.add_argument("--seconds", type=float, help="tracker: simulated seconds per preset (default 60)")
+    b.add_argument("--moves", type=int, help="motion: point-to-point moves in the suite (default 200)")
+    b.add_argument("--seed", type=int, help="seed (default 0)")
 
     sub.add_parser("teams", help="list the registered teams")
     return parser
@@ -80,7 +83,19 @@ def _cmd_match(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from experiments.bench import BENCHMARKS
 
-    record = BENCHMARKS[args.name](repeats=args.repeats, steps=args.steps)
+    options = {k: getattr(args, k) for k in ("repeats", "steps", "seconds", "moves", "seed")}
+    accepted = {
+        "env": ("repeats", "steps", "seed"),
+        "tracker": ("seconds", "seed"),
+        "motion": ("moves", "seed"),
+    }[args.name]
+    given = {k: v for k, v in options.items() if v is not None}
+    wrong = sorted(set(given) - set(accepted))
+    if wrong:
+        raise ValueError(
+            f"bench {args.name} takes {', '.join('--' + a for a in accepted)}, not {', '.join('--' + w for w in wrong)}"
+        )
+    record = BENCHMARKS[args.name](**given)
     if args.json:
         print(json.dumps(record, indent=2))
         return 0

@@ -75,3 +75,17 @@ def test_bench_env_record_has_the_issue_checks():
 def test_check_direction():
     assert check("x", 2.0, "u", "<= 3.0")["met"] and not check("x", 4.0, "u", "<= 3.0")["met"]
     assert check("y", 5000.0, "u", ">= 3000")["met"] and not check("y", 10.0, "u", ">= 3000")["met"]
+
+
+def test_bench_tracker_command_prints_checks(capsys):
+    assert main(["bench", "tracker", "--seconds", "2", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)
+    assert record["benchmark"] == "tracker"
+    names = [c["name"] for c in record["checks"]]
+    assert any("their robots" in n for n in names) and any("ball" in n for n in names)
+    assert all(isinstance(c["met"], bool) for c in record["checks"])
+
+
+def test_bench_rejects_options_of_another_benchmark(capsys):
+    assert main(["bench", "env", "--moves", "3"]) == 2
+    assert "takes --repeats" in capsys.readouterr().err
