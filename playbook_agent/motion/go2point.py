@@ -1,0 +1,447 @@
+"""Go2Point: the velocity command that drives a robot to a target pose as fast as its limits allow (SPEC §8).
+
+After the paper's section 2.1. Every call replans from the robot's state (closed loop; the caller passes a
+latency-compensated state): a synchronised 2D trapezoid (:mod:`playbook_agent.motion.sync_2d`) planned with
+the traction limit divided by the safety factor (1.1), and the profile's velocity at ``t = dt`` — the
+velocity the robot should have at the end of the next control period — is the command.
+
+* **Omnibots** get that world velocity rotated into the robot frame, and the rotation that finishes with the
+  translation using the least angular acceleration that does.
+* **Diffbots** cannot move sideways. The plan is the same point-mass plan; the forward speed is its velocity
+  along the heading, and the heading follows the planned path: toward where the plan will be a look-ahead
+  (0.3 s) from now, by a time-optimal 1D correction of the heading error on top of the curvature feed-forward
+  ``ω = a_lateral / v`` from the plan (blended in with speed: at low speed ``a_lateral / v`` is
+  ill-conditioned and made the heading overshoot), all within the lateral share of the traction limit. When
+  stopped and facing away from the direction of travel they turn in place first (at most
+  ``spec.max_turn_in_place_speed``), then drive. They may drive backwards when that needs less turning in all,
+  now and at the target (``Go2PointConfig.diff_reverse``). ``vy`` is always 0.
+* Near the target (within ``arrive_distance``, slow enough to stop within one period) the robot holds its
+  position and finishes the rotation.
+
+Time estimates (``MotionCommand.eta``) are what higher layers use, never robot parameters.
+
+The hot path is plain ``math`` on floats: for two-element vectors that is several times faster than NumPy.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from playbook_agent.motion.sync_2d import (
+    DEFAULT_SYNC_TOLERANCE_S,
+    SyncMethod,
+    _plan_2d,
+    _plan_rotation,
+    wrap_angle,
+)
+from playbook_agent.motion.trapezoid import DEFAULT_SAFETY_FACTOR, _build, _time
+from sslenv.field import FieldGeometry
+from sslenv.robots import RobotSpec
+
+__all__ = ["Go2Point", "Go2PointConfig", "MotionCommand", "MotionTarget"]
+
+_PI = math.pi
+_TARGET_SPEED_SHARE = 0.99  # the target speed stays below the bound, leaving the lateral axis some speed
+
+
+@dataclass(frozen=True, slots=True)
+class MotionTarget:
+    """Where Go2Point should take the robot (world frame).
+
+    Attributes:
+        x: Target x (m).
+        y: Target y (m).
+        theta: Target orientation (rad).
+        speed: Desired speed at the target (m/s, >= 0), along the direction of travel; 0 stops there. It is
+            held below 0.99 of the speed bound (at the bound, a start velocity across the line could not be
+            cancelled).
+    """
+
+    x: float
+    y: float
+    theta: float
+    speed: float = 0.0
+
+
+@dataclass(frozen=True, slots=True)
+class MotionCommand:
+    """One control period's command.
+
+    Attributes:
+        vx: Robot-frame velocity toward the kicker (m/s).
+        vy: Robot-frame velocity to the robot's left (m/s); always 0 for a diffbot.
+        omega: Angular velocity, counter-clockwise (rad/s).
+        wheel_speeds: Wheel rim speeds for (vx, vy, omega) (m/s), as ``RobotSpec.wheel_speeds`` gives them.
+        eta: Estimated time to arrive at the target pose (s).
+        target: The target actually used (after clamping into the field).
+        clamped: True when the requested target was outside the field and was moved inside.
+        turning_in_place: A diffbot turning toward its direction of travel before driving.
+        holding: At the target: holding position and finishing the rotation.
+    """
+
+    vx: float
+    vy: float
+    omega: float
+    wheel_speeds: tuple[float, ...]
+    eta: float
+    target: MotionTarget
+    clamped: bool = False
+    turning_in_place: bool = False
+    holding: bool = False
+
+    def to_action(self, spec: RobotSpec, kick: float = 0.0, dribble: float = 0.0) -> np.ndarray:
+        """The command as an ``sslenv`` velocity action: fractions of ``spec``'s limits, clipped to [-1, 1].
+
+        Args:
+            spec: The robot's spec (the env scales actions by its ``max_speed`` and ``max_angular_speed``).
+            kick: Kick action (0 for none).
+            dribble: Dribbler action (0 for off).
+        """
+        action = np.array(
+            [self.vx / spec.max_speed, self.vy / spec.max_speed, self.omega / spec.max_angular_speed, kick, dribble]
+        )
+        return np.clip(action, -1.0, 1.0)
+
+
+@dataclass(frozen=True)
+class Go2PointConfig:
+    """Parameters of Go2Point.
+
+    Attributes:
+        safety_factor: Plans use the traction limit divided by this (the command may use the full limit).
+        max_speed: Cap on the planned speed (m/s), e.g. 1.3 for cruising; ``None`` uses the spec's bound.
+        sync_method: ``"exact"`` (binary search on the split) or ``"one_shot"`` (the 2002 split).
+        sync_tolerance: The exact split's agreement of the axis times (s).
+        angular_safety_factor: Rotations plan with the angular acceleration bound divided by this.
+        arrive_distance: Within this of the target, and slow, the robot holds position and turns (m).
+        diff_stopped_speed: A diffbot slower than this counts as stopped: it may turn in place (m/s).
+        diff_turn_first_angle: A stopped diffbot facing more than this away from its direction of travel
+            turns in place before driving (rad).
+        diff_reverse: Diffbots may drive backwards when that needs less turning (to the direction of travel
+            now and to the target orientation at the end).
+        diff_creep_distance: A stopped diffbot this close to the target (m) with the target within
+            ``arrive_distance`` of its heading line drives along its heading instead of turning toward it.
+        diff_lookahead_s: A diffbot heads for where the plan will be this far ahead (s).
+        diff_feed_speed: The curvature feed-forward ``a_lateral / v`` is off below this planned speed and
+            fully on from twice it (m/s): at low speed it is ill-conditioned.
+    """
+
+    safety_factor: float = DEFAULT_SAFETY_FACTOR
+    max_speed: float | None = None
+    sync_method: SyncMethod = "exact"
+    sync_tolerance: float = DEFAULT_SYNC_TOLERANCE_S
+    angular_safety_factor: float = 1.0
+    arrive_distance: float = 0.01
+    diff_stopped_speed: float = 0.2
+    diff_turn_first_angle: float = math.radians(45.0)
+    diff_reverse: bool = True
+    diff_creep_distance: float = 0.05
+    diff_lookahead_s: float = 0.3
+    diff_feed_speed: float = 0.3
+
+    def __post_init__(self) -> None:
+        for name in ("safety_factor", "angular_safety_factor"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 1.0):
+                raise ValueError(f"Go2PointConfig.{name} must be a finite number >= 1, got {value!r}")
+        if self.max_speed is not None and not (math.isfinite(self.max_speed) and self.max_speed > 0):
+            raise ValueError(f"Go2PointConfig.max_speed must be a finite speed > 0 m/s or None, got {self.max_speed!r}")
+        if self.sync_method not in ("exact", "one_shot"):
+            raise ValueError(f"Go2PointConfig.sync_method must be 'exact' or 'one_shot', got {self.sync_method!r}")
+        for name in (
+            "sync_tolerance",
+            "arrive_distance",
+            "diff_stopped_speed",
+            "diff_creep_distance",
+            "diff_lookahead_s",
+            "diff_feed_speed",
+        ):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"Go2PointConfig.{name} must be a finite number > 0, got {value!r}")
+        if not 0 <= self.diff_turn_first_angle <= math.pi:
+            raise ValueError(
+                f"Go2PointConfig.diff_turn_first_angle must be in [0, π] rad, got {self.diff_turn_first_angle!r}"
+            )
+
+
+@dataclass(frozen=True)
+class _Limits:
+    """The limits Go2Point works with, derived once from the spec and the config (SI units)."""
+
+    accel: float  # traction limit, for the command (m/s²)
+    accel_plan: float  # traction limit / safety factor, for the plans (m/s²)
+    speed: float  # speed bound of the plans and the command (m/s)
+    target_speed: float  # largest speed at the target (m/s)
+    alpha: float  # angular acceleration of the rotation plans (rad/s²)
+    omega: float  # angular speed bound while moving (rad/s)
+    omega_in_place: float  # angular speed bound turning in place (rad/s)
+    wheel_rows: tuple[tuple[float, ...], ...]  # rows of the spec's wheel matrix
+
+
+class Go2Point:
+    """Go2Point for one robot.
+
+    Args:
+        spec: The robot's spec (limits, drive type, wheel geometry).
+        dt: Control period (s): the command is the planned velocity ``dt`` from now.
+        config: Parameters; the defaults are the 2002 team's.
+        field: When given, targets outside it are clamped inside (a robot radius from the boundary, which is
+            on the lines of a walled field) and the command reports it.
+
+    Example:
+        >>> from sslenv.robots import omnibot
+        >>> go = Go2Point(omnibot(), dt=1 / 60)
+        >>> cmd = go(MotionTarget(1.0, 0.0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        >>> round(cmd.vx, 4), cmd.vy, round(cmd.eta, 3)
+        (0.053, 0.0, 1.121)
+    """
+
+    def __init__(
+        self, spec: RobotSpec, dt: float, config: Go2PointConfig | None = None, field: FieldGeometry | None = None
+    ) -> None:
+        if not isinstance(spec, RobotSpec):
+            raise TypeError(f"spec must be a RobotSpec, got {type(spec).__name__}")
+        if not (isinstance(dt, (int, float)) and math.isfinite(dt) and dt > 0):
+            raise ValueError(f"dt must be a finite control period > 0 s, got {dt!r}")
+        self.spec = spec
+        self.dt = float(dt)
+        self.config = config or Go2PointConfig()
+        self.field = field
+        cfg = self.config
+        speed = spec.max_speed if cfg.max_speed is None else min(spec.max_speed, cfg.max_speed)
+        rows = tuple(tuple(float(v) for v in row) for row in spec.wheel_matrix())
+        self._limits = _Limits(
+            accel=spec.max_accel,
+            accel_plan=spec.max_accel / cfg.safety_factor,
+            speed=speed,
+            target_speed=_TARGET_SPEED_SHARE * speed,
+            alpha=spec.max_angular_accel / cfg.angular_safety_factor,
+            omega=spec.max_angular_speed,
+            omega_in_place=max(spec.max_turn_in_place_speed, spec.max_angular_speed),
+            wheel_rows=rows,
+        )
+        if field is not None:
+            self._bounds: tuple[float, float] | None = (
+                field.boundary_half_length - spec.radius,
+                field.boundary_half_width - spec.radius,
+            )
+        else:
+            self._bounds = None
+
+    # ------------------------------------------------------------------------------------------ input
+    def _target(self, target: MotionTarget | Sequence[float]) -> tuple[MotionTarget, bool]:
+        if isinstance(target, MotionTarget):
+            tx, ty, tth, vt = target.x, target.y, target.theta, target.speed
+        else:
+            values = list(target)
+            if len(values) not in (3, 4):
+                raise ValueError(f"a target is (x, y, theta[, speed]), got {len(values)} values: {target!r}")
+            tx, ty, tth = float(values[0]), float(values[1]), float(values[2])
+            vt = float(values[3]) if len(values) == 4 else 0.0
+        if not math.isfinite(tx + ty + tth + vt):
+            raise ValueError(f"target must be finite (x, y, theta, speed), got {(tx, ty, tth, vt)!r}")
+        if vt < 0:
+            raise ValueError(f"target speed must be >= 0 m/s, got {vt!r}")
+        clamped = False
+        if self._bounds is not None:
+            lim_x, lim_y = self._bounds
+            cx = min(max(tx, -lim_x), lim_x)
+            cy = min(max(ty, -lim_y), lim_y)
+            if cx != tx or cy != ty:
+                clamped = True
+                tx, ty = cx, cy
+        if clamped or not isinstance(target, MotionTarget):
+            target = MotionTarget(tx, ty, tth, vt)
+        return target, clamped
+
+    @staticmethod
+    def _state(state: Sequence[float] | np.ndarray) -> list[float]:
+        values = state.tolist() if isinstance(state, np.ndarray) else [float(v) for v in state]
+        if len(values) != 6:
+            raise ValueError(f"a robot state is (x, y, theta, vx, vy, omega), got {len(values)} values")
+        if not math.isfinite(sum(values)):
+            raise ValueError(f"robot state must be finite (x, y, theta, vx, vy, omega), got {values!r}")
+        return values
+
+    def _wheels(self, vx: float, vy: float, omega: float) -> tuple[float, ...]:
+        """``spec.wheel_speeds(vx, vy, omega)`` with the matrix rows cached as floats (a fifth of the cost)."""
+        return tuple(r0 * vx + r1 * vy + r2 * omega for r0, r1, r2 in self._limits.wheel_rows)
+
+    # ------------------------------------------------------------------------------------------ command
+    def command(self, target: MotionTarget | Sequence[float], state: Sequence[float] | np.ndarray) -> MotionCommand:
+        """The command for the next control period.
+
+        Args:
+            target: A :class:`MotionTarget` or ``(x, y, theta[, speed])`` (world frame; m, rad, m/s).
+            state: ``(x, y, theta, vx, vy, omega)`` of the robot, world frame, latency-compensated by the
+                caller (m, rad, m/s, rad/s).
+
+        Raises:
+            ValueError: for a NaN/infinite target or state, a negative target speed or wrong lengths.
+        """
+        goal, clamped = self._target(target)
+        x, y, th, vx, vy, w = self._state(state)
+        if self.spec.is_diff:
+            return self._diff(goal, clamped, x, y, th, vx, vy, w)
+        return self._omni(goal, clamped, x, y, th, vx, vy, w)
+
+    __call__ = command
+
+    def _omni(
+        self, goal: MotionTarget, clamped: bool, x: float, y: float, th: float, vx: float, vy: float, w: float
+    ) -> MotionCommand:
+        lim, cfg, dt = self._limits, self.config, self.dt
+        dx, dy = goal.x - x, goal.y - y
+        dist = math.hypot(dx, dy)
+        vt = goal.speed if goal.speed < lim.target_speed else lim.target_speed
+        step = lim.accel * dt
+        holding = vt == 0.0 and dist <= cfg.arrive_distance and math.hypot(vx, vy) <= step
+        if holding:
+            wx = wy = 0.0
+            t_move = 0.0
+        else:
+            ux, uy = (dx / dist, dy / dist) if dist > 1e-9 else (0.0, 0.0)
+            plan = _plan_2d(
+                x, y, vx, vy, goal.x, goal.y, vt * ux, vt * uy, lim.accel_plan, lim.speed,
+                cfg.sync_method, cfg.sync_tolerance, 60,
+            )  # fmt: skip
+            wx, wy = plan.state(dt)[2:4]
+            t_move = plan.duration
+            # never ask for more than the speed bound (the plan can exceed it for a moment when an axis
+            # starts above its share) or the traction limit in one period
+            speed = math.hypot(wx, wy)
+            if speed > lim.speed:
+                wx, wy = wx * lim.speed / speed, wy * lim.speed / speed
+            ex, ey = wx - vx, wy - vy
+            need = math.hypot(ex, ey)
+            if need > step:
+                k = step * 0.999 / need
+                wx, wy = vx + ex * k, vy + ey * k
+        rotation = _plan_rotation(th, w, goal.theta, t_move, lim.alpha, lim.omega, 1e-4)
+        omega = rotation.state(dt)[1]
+        c, s = math.cos(th), math.sin(th)
+        cvx, cvy = c * wx + s * wy, c * wy - s * wx
+        eta = t_move if t_move > rotation.duration else rotation.duration
+        return MotionCommand(cvx, cvy, omega, self._wheels(cvx, cvy, omega), eta, goal, clamped, False, holding)
+
+    def _diff(
+        self, goal: MotionTarget, clamped: bool, x: float, y: float, th: float, vx: float, vy: float, w: float
+    ) -> MotionCommand:
+        lim, cfg, dt = self._limits, self.config, self.dt
+        c, s = math.cos(th), math.sin(th)
+        v_fwd = c * vx + s * vy
+        speed = math.hypot(vx, vy)
+        dx, dy = goal.x - x, goal.y - y
+        dist = math.hypot(dx, dy)
+        vt = goal.speed if goal.speed < lim.target_speed else lim.target_speed
+        step = lim.accel * dt * 0.999
+        # forward speeds reachable within the traction limit in one period: |v_cmd·h − v| <= step
+        lateral = c * vy - s * vx
+        reach = math.sqrt(step * step - lateral * lateral) if abs(lateral) < step else 0.0
+        v_lo, v_hi = v_fwd - reach, v_fwd + reach
+        stopped = speed < cfg.diff_stopped_speed
+        final_turn = 0.0
+
+        if vt == 0.0 and dist <= cfg.arrive_distance and speed <= step:
+            # at the target: stop and turn in place to the target orientation
+            turn = _plan_rotation(th, w, goal.theta, 0.0, lim.alpha, lim.omega_in_place, 1e-4)
+            omega = turn.state(dt)[1]
+            wheels = self._wheels(0.0, 0.0, omega)
+            return MotionCommand(0.0, 0.0, omega, wheels, turn.duration, goal, clamped, False, True)
+
+        along = c * dx + s * dy
+        across = c * dy - s * dx
+        if stopped and dist <= cfg.diff_creep_distance and abs(across) < cfg.arrive_distance * 0.9 and vt == 0.0:
+            # nearly there and the target on the heading line: drive straight to it, no turning
+            creep = _build(0.0, v_fwd, along, 0.0, lim.accel_plan, lim.speed)
+            v_cmd = min(max(creep.state(dt)[1], v_lo), v_hi)
+            turn = _build(0.0, w, 0.0, 0.0, lim.alpha, lim.omega_in_place)
+            omega = turn.state(dt)[1]
+            final_turn = _time(wrap_angle(goal.theta - th), 0.0, 0.0, lim.alpha, lim.omega_in_place)
+            eta = creep.duration + final_turn
+            return MotionCommand(v_cmd, 0.0, omega, self._wheels(v_cmd, 0.0, omega), eta, goal, clamped, False, False)
+
+        ux, uy = (dx / dist, dy / dist) if dist > 1e-9 else (0.0, 0.0)
+        plan = _plan_2d(
+            x, y, vx, vy, goal.x, goal.y, vt * ux, vt * uy, lim.accel_plan, lim.speed,
+            cfg.sync_method, cfg.sync_tolerance, 60,
+        )  # fmt: skip
+        _, _, pvx, pvy, pax, pay = plan.state(dt)
+        p_speed = math.hypot(pvx, pvy)
+        # the direction of travel: toward where the plan will be a look-ahead from now (at the end of the
+        # plan, the target itself)
+        if plan.duration > cfg.diff_lookahead_s:
+            ax_, ay_ = plan.state(cfg.diff_lookahead_s)[0:2]
+            aim_x, aim_y = ax_ - x, ay_ - y
+        else:
+            aim_x, aim_y = dx, dy
+        if math.hypot(aim_x, aim_y) < 1e-6:
+            aim_x, aim_y = (pvx, pvy) if p_speed > 1e-6 else (c, s)
+        psi = math.atan2(aim_y, aim_x)
+
+        # drive forwards or backwards: keep the way it moves; when stopped, the way that turns less in all
+        if stopped:
+            e_fwd = wrap_angle(psi - th)
+            e_back = wrap_angle(psi + _PI - th)
+            sign = 1.0
+            if cfg.diff_reverse:
+                cost_fwd = abs(e_fwd)
+                cost_back = abs(e_back)
+                if vt == 0.0:
+                    cost_fwd += abs(wrap_angle(goal.theta - psi))
+                    cost_back += abs(wrap_angle(goal.theta - psi - _PI))
+                if cost_back < cost_fwd:
+                    sign = -1.0
+            error = e_fwd if sign > 0 else e_back
+        else:
+            sign = 1.0 if v_fwd >= 0.0 else -1.0
+            error = wrap_angle(psi - th) if sign > 0 else wrap_angle(psi + _PI - th)
+        heading_end = th + error  # the heading of travel
+        if vt == 0.0:
+            final_turn = _time(wrap_angle(goal.theta - heading_end), 0.0, 0.0, lim.alpha, lim.omega_in_place)
+
+        if stopped and abs(error) > cfg.diff_turn_first_angle:
+            # stopped and facing away: turn in place first
+            turn = _build(0.0, w, error, 0.0, lim.alpha, lim.omega_in_place)
+            omega = turn.state(dt)[1]
+            v_cmd = min(max(0.0, v_lo), v_hi)
+            eta = turn.duration + plan.duration + final_turn
+            return MotionCommand(v_cmd, 0.0, omega, self._wheels(v_cmd, 0.0, omega), eta, goal, clamped, True, False)
+
+        v_cmd = c * pvx + s * pvy  # the plan's velocity along the heading
+        if abs(error) > 0.5 * _PI:
+            # the plan points behind the way it moves: brake along the heading, stop turning
+            error = 0.0
+            feed = 0.0
+        else:
+            # steer by curvature: the plan's turn rate a_lateral / v (blended in with speed), plus a
+            # time-optimal correction of the heading error
+            feed = (pvx * pay - pvy * pax) / (p_speed * p_speed) if p_speed > 1e-3 else 0.0
+            blend = (p_speed - cfg.diff_feed_speed) / cfg.diff_feed_speed
+            feed *= 0.0 if blend <= 0.0 else (1.0 if blend >= 1.0 else blend)
+        v_cmd = min(max(v_cmd, v_lo), v_hi)
+        cap = lim.omega if abs(v_cmd) >= cfg.diff_stopped_speed else lim.omega_in_place
+        moving = abs(v_cmd) if abs(v_cmd) > abs(v_fwd) else abs(v_fwd)
+        if moving > 1e-3:
+            tangential = (v_cmd - v_fwd) / dt
+            spare = lim.accel * lim.accel - tangential * tangential
+            lateral_cap = math.sqrt(spare) / moving if spare > 0.0 else 0.0
+            if lateral_cap < cap:
+                cap = lateral_cap
+        if feed > cap:
+            feed = cap
+        elif feed < -cap:
+            feed = -cap
+        correction = _build(0.0, w - feed, error, 0.0, lim.alpha, cap if cap > 1e-6 else 1e-6)
+        omega = feed + correction.state(dt)[1]
+        if omega > cap:
+            omega = cap
+        elif omega < -cap:
+            omega = -cap
+        eta = plan.duration + final_turn
+        return MotionCommand(v_cmd, 0.0, omega, self._wheels(v_cmd, 0.0, omega), eta, goal, clamped, False, False)

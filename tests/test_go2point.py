@@ -1,0 +1,268 @@
+"""Go2Point (SPEC §8): driving omni- and diffbots to target poses in the real environment, and its contract.
+
+The environment runs with the ``ideal`` realism (true state, no command latency); each move is simulated by
+the motion benchmark's runner, so the tests and ``experiments/bench_motion.py`` measure the same thing.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import numpy as np
+import pytest
+
+from experiments.bench_motion import BALL, Move, bench_motion, bystander_poses, run_move
+from playbook_agent.motion import Go2Point, Go2PointConfig, MotionTarget, plan_2d, time_1d, wrap_angle
+from sslenv import ssl_soccer_v0
+from sslenv.field import get_field
+from sslenv.robots import diffbot, omnibot
+
+DT = 1.0 / 60.0
+REST = (0.0, 0.0, 0.0)
+
+
+@pytest.fixture(scope="module")
+def envs():
+    made = {d: ssl_soccer_v0.parallel_env(realism="ideal", observe="truth", blue_robots=d) for d in ("omni", "diff")}
+    yield made
+    for env in made.values():
+        env.close()
+
+
+def _clear_field(env, pose: tuple[float, float, float]) -> None:
+    """Reset with blue_1 at ``pose``, the other robots along the touch lines and the ball in a corner."""
+    env.reset(seed=0, options={"command": "FORCE_START", "robots": {"blue_1": pose, **bystander_poses()}, "ball": BALL})
+
+
+def _run(envs, move: Move, config: Go2PointConfig | None = None) -> dict:
+    return run_move(envs[move.drive], move, config or Go2PointConfig(), seed=0)
+
+
+# ---------------------------------------------------------------------------------------------- in the env
+@pytest.mark.parametrize(
+    "move",
+    [
+        Move("omni", (-0.8, -0.3, 0.0), REST, (0.6, 0.4, 1.0)),
+        Move("omni", (0.9, 0.5, 2.0), REST, (-0.7, -0.6, -2.5)),
+        Move("omni", (0.2, 0.0, 0.0), (-1.0, 0.0, 2.0), (0.9, 0.0, 0.5)),  # moving away: brake, come back
+        Move("omni", (-0.8, -0.3, 0.0), (0.0, 1.0, 0.0), (0.6, 0.4, 1.0)),  # moving across the line
+    ],
+)
+def test_omnibot_reaches_the_pose_within_1_10_of_the_bound(envs, move):
+    result = _run(envs, move)
+    assert result["arrived"], result
+    assert result["final_error_m"] <= 0.02
+    # arrival: inside 2 cm and 2° for good, against the lower bound
+    assert result["arrival_s"] <= 1.10 * result["bound_s"], result
+    # settle: also at rest. From rest, or moving along the line, the bound is the exact optimum. Moving
+    # across the line it is the projection bound, below the optimum: there the reference is the best
+    # feasible plan (the synchronised trapezoid with the full limits); the optimum lies between the two.
+    spec = envs["omni"].specs[1]
+    reference = result["bound_s"]
+    if move.velocity[1] != 0.0:
+        feasible = plan_2d(move.start[0:2], move.velocity[0:2], move.target[0:2], (0.0, 0.0), spec.max_accel, 2.0)
+        assert reference <= feasible.duration
+        reference = max(reference, feasible.duration)
+    assert result["settle_s"] <= 1.10 * reference, result
+
+
+@pytest.mark.parametrize(
+    "move",
+    [
+        # 20° off the line to the target, target orientation along the line
+        Move("diff", (-0.8, -0.3, 0.0), REST, (0.6, 0.2, math.atan2(0.5, 1.4))),
+        # already rolling forward, 25° off the line; the target orientation along the line
+        Move("diff", (0.8, 0.5, math.pi + 0.8), (-0.6 * math.cos(0.8), -0.6 * math.sin(0.8), 0.0), (-0.6, 0.0, -2.8)),
+    ],
+)
+def test_diffbot_reaches_the_pose_within_1_25_of_the_bound(envs, move):
+    result = _run(envs, move)
+    assert result["arrived"], result
+    assert result["final_error_m"] <= 0.02
+    assert result["arrival_s"] <= 1.25 * result["bound_s"], result
+    assert result["max_command_vy"] == 0.0
+
+
+def test_diffbot_facing_away_turns_in_place_first_and_never_moves_sideways(envs):
+    env = envs["diff"]
+    move = Move("diff", (-0.8, -0.3, 2.5), REST, (0.6, 0.2, 0.0))
+    go = Go2Point(env.specs[1], DT)
+    first = go(MotionTarget(*move.target), (*move.start, *REST))
+    assert first.turning_in_place and first.vx == 0.0 and first.vy == 0.0
+    assert first.omega < 0.0  # the shorter way round to the target direction (2.5 → 0.34 rad)
+    result = _run(envs, move)
+    assert result["arrived"], result
+    assert result["final_error_m"] <= 0.02
+    assert result["max_command_vy"] == 0.0
+    # the velocity follows the heading: only the drive model's one-step lag shows sideways
+    assert result["max_lateral_speed"] < 0.05, result
+    # turning first costs time the holonomic bound does not count; it still arrives in good time
+    assert result["arrival_s"] <= 2.0 * result["bound_s"], result
+
+
+def test_target_outside_the_field_is_clamped_and_reported(envs):
+    field = get_field("cmdragons2002")
+    spec = omnibot()
+    go = Go2Point(spec, DT, field=field)
+    cmd = go(MotionTarget(5.0, -3.0, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    assert cmd.clamped
+    assert cmd.target.x == pytest.approx(field.boundary_half_length - spec.radius)
+    assert cmd.target.y == pytest.approx(-(field.boundary_half_width - spec.radius))
+    assert not go(MotionTarget(0.5, 0.5, 0.0), (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)).clamped
+    assert not Go2Point(spec, DT)(MotionTarget(5.0, -3.0, 0.0), (0.0,) * 6).clamped  # no field, no clamping
+    # in the env the robot drives to the clamped target and stops there, a radius from the wall
+    env = envs["omni"]
+    _clear_field(env, (0.5, 0.0, 0.0))
+    world = env.match.world
+    go = Go2Point(env.specs[1], DT, field=env.field)
+    for _ in range(180):
+        env.step({"blue_1": go(MotionTarget(3.0, 0.0, 0.0), world.robots[1]).to_action(env.specs[1])})
+    x, y = world.robots[1, 0:2]
+    assert x == pytest.approx(field.boundary_half_length - spec.radius, abs=0.02)
+    assert abs(y) < 0.02
+
+
+def test_speed_cap_is_respected(envs):
+    config = Go2PointConfig(max_speed=1.3)
+    go = Go2Point(omnibot(), DT, config)
+    cmd = go(MotionTarget(1.2, 0.0, 0.0), (-1.2, 0.0, 0.0, 1.29, 0.0, 0.0))
+    assert math.hypot(cmd.vx, cmd.vy) <= 1.3 + 1e-9
+    env = envs["omni"]
+    _clear_field(env, (-1.1, 0.0, 0.0))
+    world = env.match.world
+    go = Go2Point(env.specs[1], DT, config)
+    top = 0.0
+    for _ in range(120):
+        env.step({"blue_1": go(MotionTarget(1.1, 0.0, 0.0), world.robots[1]).to_action(env.specs[1])})
+        top = max(top, math.hypot(*world.robots[1, 3:5]))
+    assert 1.25 < top <= 1.3 + 1e-6
+
+
+# ---------------------------------------------------------------------------------------------- contract
+def test_command_is_robot_centric_with_matching_wheel_speeds():
+    spec = omnibot()
+    go = Go2Point(spec, DT)
+    # facing +y, the target straight along +x is to the robot's right: vy < 0, no forward part
+    cmd = go(MotionTarget(1.0, 0.0, math.pi / 2), (0.0, 0.0, math.pi / 2, 0.0, 0.0, 0.0))
+    assert cmd.vy < 0.0 and abs(cmd.vx) < 1e-12
+    assert cmd.vy == pytest.approx(-spec.max_accel / 1.1 * DT)  # the plan's velocity one period ahead
+    assert cmd.wheel_speeds == pytest.approx(tuple(spec.wheel_speeds(cmd.vx, cmd.vy, cmd.omega)))
+    diff = diffbot()
+    cmd = Go2Point(diff, DT)(MotionTarget(1.0, 0.3, 0.0), (0.0, 0.0, 0.1, 0.3, 0.0, 0.0))
+    assert cmd.vy == 0.0
+    assert cmd.wheel_speeds == pytest.approx(tuple(diff.wheel_speeds(cmd.vx, 0.0, cmd.omega)))
+
+
+def test_rotation_finishes_with_the_translation_using_less_than_the_limit():
+    spec = omnibot()
+    cmd = Go2Point(spec, DT)(MotionTarget(2.0, 0.0, 0.3), (-0.5, 0.0, 0.0, 0.0, 0.0, 0.0))
+    # a long move and a small turn: the turn is stretched over the move, far below max_angular_accel·dt
+    assert 0.0 < cmd.omega < 0.2 * spec.max_angular_accel * DT
+    assert cmd.eta == pytest.approx(Go2Point(spec, DT)(MotionTarget(2.0, 0.0, 0.0), (-0.5,) + (0.0,) * 5).eta)
+
+
+def test_holding_at_the_target_finishes_the_rotation():
+    go = Go2Point(omnibot(), DT)
+    cmd = go(MotionTarget(0.0, 0.0, 1.0), (0.004, -0.003, 0.0, 0.01, 0.0, 0.0))
+    assert cmd.holding and cmd.vx == 0.0 and cmd.vy == 0.0
+    assert cmd.omega > 0.0
+    diff = Go2Point(diffbot(), DT)(MotionTarget(0.0, 0.0, -1.0), (0.004, 0.0, 0.0, 0.0, 0.0, 0.0))
+    assert diff.holding and diff.vx == 0.0 and diff.omega < 0.0
+
+
+def test_eta_estimates_the_arrival(envs):
+    move = Move("omni", (-0.8, -0.3, 0.0), REST, (0.6, 0.4, 1.0))
+    eta = Go2Point(envs["omni"].specs[1], DT)(MotionTarget(*move.target), (*move.start, *REST)).eta
+    result = _run(envs, move)
+    assert eta == pytest.approx(result["settle_s"], rel=0.1)
+
+
+def test_target_speed_is_reached_at_the_target(envs):
+    spec = omnibot()
+    go = Go2Point(spec, DT)
+    cmd = go(MotionTarget(0.3, 0.0, 0.0, speed=1.0), (0.0,) * 6)
+    assert cmd.eta == pytest.approx(time_1d(0.0, 0.0, 0.3, 1.0, spec.max_accel / 1.1, spec.max_speed))
+    # in the env the robot passes the target at the desired speed
+    env = envs["omni"]
+    _clear_field(env, (-0.8, 0.0, 0.0))
+    world = env.match.world
+    go = Go2Point(env.specs[1], DT)
+    closest = (math.inf, 0.0)
+    for _ in range(90):
+        env.step({"blue_1": go(MotionTarget(0.2, 0.0, 0.0, speed=1.0), world.robots[1]).to_action(env.specs[1])})
+        x, y, _, vx, vy, _ = world.robots[1].tolist()
+        closest = min(closest, (math.hypot(x - 0.2, y), math.hypot(vx, vy)))
+    assert closest[0] < 0.02
+    assert closest[1] == pytest.approx(1.0, abs=0.1)
+
+
+@pytest.mark.parametrize(
+    ("target", "state"),
+    [
+        (MotionTarget(math.nan, 0.0, 0.0), (0.0,) * 6),
+        (MotionTarget(0.0, math.inf, 0.0), (0.0,) * 6),
+        ((0.0, 0.0, math.nan), (0.0,) * 6),
+        (MotionTarget(0.0, 0.0, 0.0, speed=-1.0), (0.0,) * 6),
+        (MotionTarget(0.0, 0.0, 0.0, speed=math.nan), (0.0,) * 6),
+        ((1.0, 0.0), (0.0,) * 6),  # too short
+        (MotionTarget(1.0, 0.0, 0.0), (0.0, 0.0, math.nan, 0.0, 0.0, 0.0)),
+        (MotionTarget(1.0, 0.0, 0.0), np.array([0.0, 0.0, 0.0, math.inf, 0.0, 0.0])),
+        (MotionTarget(1.0, 0.0, 0.0), (0.0,) * 5),
+    ],
+)
+def test_bad_input_raises_value_error(target, state):
+    for spec in (omnibot(), diffbot()):
+        with pytest.raises(ValueError):
+            Go2Point(spec, DT)(target, state)
+
+
+def test_bad_configuration_raises_value_error():
+    with pytest.raises(ValueError):
+        Go2Point(omnibot(), 0.0)
+    with pytest.raises(ValueError):
+        Go2Point(omnibot(), math.nan)
+    with pytest.raises(ValueError):
+        Go2PointConfig(safety_factor=0.9)
+    with pytest.raises(ValueError):
+        Go2PointConfig(max_speed=-1.0)
+    with pytest.raises(ValueError):
+        Go2PointConfig(sync_method="bisect")  # type: ignore[arg-type]
+
+
+def test_one_call_takes_well_under_0_2_ms():
+    rng = np.random.default_rng(0)
+    for spec in (omnibot(), diffbot()):
+        go = Go2Point(spec, DT)
+        cases = [
+            (
+                MotionTarget(*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi)),
+                (*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi), *rng.uniform(-1.0, 1.0, 2), 0.5),
+            )
+            for _ in range(1000)
+        ]
+        times = []
+        for target, state in cases:
+            start = time.perf_counter()
+            go(target, state)
+            times.append(time.perf_counter() - start)
+        assert statistics.median(times) < 0.2e-3, f"{spec.drive}: median {statistics.median(times) * 1e3:.3f} ms"
+
+
+# ---------------------------------------------------------------------------------------------- benchmark
+def test_motion_benchmark_runs_a_tiny_suite():
+    result = bench_motion(moves=4, seed=1)
+    assert set(result["results"]) == {"omni_exact", "diff_exact", "omni_one_shot", "diff_one_shot"}
+    assert result["results"]["diff_exact"]["max_command_vy"] == 0.0
+    for c in result["checks"]:
+        assert set(c) == {"name", "value", "unit", "target", "met"}
+        assert isinstance(c["met"], bool) and isinstance(c["value"], float)
+    names = [c["name"] for c in result["checks"]]
+    assert any("median" in n for n in names) and any("final position error" in n for n in names)
+    with pytest.raises(ValueError):
+        bench_motion(moves=2, realism="cmdragons2002")  # needs a state source (a tracker)
+
+
+def test_wrapped_heading_error_helper_agrees():
+    assert wrap_angle(3 * math.pi / 2) == pytest.approx(-math.pi / 2)
