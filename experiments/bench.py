@@ -42,7 +42,7 @@ def _scene(field: str, realism: str, seed: int, steps: int) -> dict[str, Any]:
     world = PhysicsWorld(env.field, env.specs, env.physics_config, env.n_blue)
     for i in range(world.n_robots):
         world.place_robot(i, *env.match.world.robots[i, 0:3])
-    scale = np.array([[s.max_speed, s.max_speed, s.max_angular_speed, world.kick_max_speed, 1.0] for s in env.specs])
+    scale = np.array([[s.max_speed, s.max_speed, s.peak_angular_speed, world.kick_max_speed, 1.0] for s in env.specs])
     commands = [
         np.maximum(np.clip(raw[k].astype(np.float64), -1, 1) * scale, [-np.inf, -np.inf, -np.inf, 0, 0])
         for k in range(steps)

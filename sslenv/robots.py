@@ -74,6 +74,12 @@ class RobotSpec:
         return self.drive == "diff"
 
     @property
+    def peak_angular_speed(self) -> float:
+        """The largest rotation speed the robot can reach (rad/s): turning in place for a diffbot. An action's
+        ω = 1 commands this; the drive caps it at ``max_angular_speed`` while translating."""
+        return max(self.max_angular_speed, self.max_turn_in_place_speed)
+
+    @property
     def n_wheels(self) -> int:
         """Number of driven wheels."""
         return 2 if self.is_diff else len(self.wheel_angles)

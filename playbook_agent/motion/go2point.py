@@ -97,12 +97,12 @@ class MotionCommand:
         """The command as an ``sslenv`` velocity action: fractions of ``spec``'s limits, clipped to [-1, 1].
 
         Args:
-            spec: The robot's spec (the env scales actions by its ``max_speed`` and ``max_angular_speed``).
+            spec: The robot's spec (the env scales actions by its ``max_speed`` and ``peak_angular_speed``).
             kick: Kick action (0 for none).
             dribble: Dribbler action (0 for off).
         """
         action = np.array(
-            [self.vx / spec.max_speed, self.vy / spec.max_speed, self.omega / spec.max_angular_speed, kick, dribble]
+            [self.vx / spec.max_speed, self.vy / spec.max_speed, self.omega / spec.peak_angular_speed, kick, dribble]
         )
         return np.clip(action, -1.0, 1.0)
 

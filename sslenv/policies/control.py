@@ -73,7 +73,7 @@ def go_to(
         wx, wy = (dx / d * speed, dy / d * speed) if d > 1e-9 else (0.0, 0.0)
         vx, vy = c * wx + s * wy, -s * wx + c * wy
         omega = 5.0 * wrap_angle(want_heading - th)
-    w_lim = spec.max_angular_speed
+    w_lim = spec.peak_angular_speed
     return np.array(
         [
             max(-1.0, min(1.0, vx / spec.max_speed)),

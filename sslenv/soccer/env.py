@@ -27,7 +27,7 @@ Observations
 
 Actions
     ``action_mode="velocity"`` (default): ``(vx, vy, ω, kick, dribble)`` — robot-frame velocity as a
-    fraction of the robot's ``max_speed`` (the norm of (vx, vy) is capped there) and ``max_angular_speed``;
+    fraction of the robot's ``max_speed`` (the norm of (vx, vy) is capped there) and ``peak_angular_speed``;
     ``kick > 0`` arms the kicker at ``kick × kick_max_speed`` (it fires when the ball is on the kicker);
     ``dribble > 0`` runs the dribbler. Diffbots ignore ``vy``. ``action_mode="wheels"``:
     ``(w1, w2, w3, w4, kick, dribble)`` — wheel rim speeds as fractions of the robot's largest wheel speed
@@ -276,7 +276,7 @@ class SSLSoccerEnv(ParallelEnv):
         self.state_space = gymnasium.spaces.Box(-100.0, 100.0, shape=(state_size,), dtype=np.float32)
 
         kick_max = self.match.world.kick_max_speed
-        self._scale = np.array([[s.max_speed, s.max_speed, s.max_angular_speed, kick_max, 1.0] for s in self.specs])
+        self._scale = np.array([[s.max_speed, s.max_speed, s.peak_angular_speed, kick_max, 1.0] for s in self.specs])
         if action_mode == "wheels":
             forward = np.zeros((n_all, 3, 4))
             wheel_max = np.zeros(n_all)
