@@ -56,7 +56,17 @@ from playbook_agent.motion import (
     wrap_angle,
 )
 
-__all__ = ["bench_motion", "Move", "make_moves", "run_move", "bystander_poses", "StateSource", "BALL"]
+__all__ = [
+    "bench_motion",
+    "run_suite",
+    "Move",
+    "make_moves",
+    "run_move",
+    "bystander_poses",
+    "StateSource",
+    "TrackerStateSource",
+    "BALL",
+]
 
 StateSource = Callable[[Any, int, "MotionCommand | None"], Sequence[float]]
 """``(env, robot_index, previous_command) -> (x, y, θ, vx, vy, ω)``, world frame, for Go2Point."""
@@ -136,15 +146,79 @@ def _true_state(env: Any, index: int, previous: MotionCommand | None) -> Sequenc
     return env.match.world.robots[index]
 
 
+class TrackerStateSource:
+    """Go2Point's state from the tracker: the env's delayed, noisy frames and our sent commands in, the
+    robot's state predicted to when the next command takes effect out (a :data:`StateSource`).
+
+    ``warmup_s``: before a move the robot drives at its start velocity for this long, so that the tracker
+    has seen it (with the real latency) when the move starts.
+    """
+
+    __name__ = "tracker"
+
+    def __init__(self, warmup_s: float = 0.3) -> None:
+        self.warmup_s = warmup_s
+        self.tracker: Any = None
+
+    def reset(self, env: Any) -> None:
+        """A new move: a fresh tracker matched to the env's realism and physics."""
+        from sslenv.tracking import Tracker, TrackerConfig
+        from sslenv.types import Team
+
+        config = TrackerConfig.matching(env.realism, env.physics_config)
+        offset = env.n_blue
+        self.tracker = Tracker(config, Team.BLUE, env.field, env.specs[:offset])
+        self._n_blue = offset
+
+    def feed(self, env: Any, sent: Sequence[float] | None) -> None:
+        """Take the frames the env delivered in its last step and the command sent before it."""
+        tracker = self.tracker
+        now = env.match.time
+        if sent is not None:
+            commands = np.zeros((self._n_blue, 3))
+            commands[ROBOT_INDEX] = sent[:3]
+            tracker.add_commands(now - env.physics_config.dt, commands)
+        tracker.update([f.to_detection_frame(self._n_blue) for f in env.match.frames], now=now)
+
+    def __call__(self, env: Any, index: int, previous: MotionCommand | None) -> Sequence[float]:
+        from sslenv.types import Team
+
+        if previous is not None:
+            self.feed(env, (previous.vx, previous.vy, previous.omega))
+        dt = env.physics_config.dt
+        snapshot = self.tracker.state_at(env.match.time + env.realism.command_latency_steps * dt)
+        robot = snapshot.robot(Team.BLUE, index)
+        if robot is None:
+            return env.match.world.robots[index]  # pragma: no cover - the warm-up makes it visible first
+        return (robot.x, robot.y, robot.orientation, robot.vx, robot.vy, robot.omega)
+
+
 def run_move(
     env: Any, move: Move, config: Go2PointConfig, seed: int, state_source: StateSource | None = None
 ) -> dict[str, Any]:
     """Simulate one move driven by Go2Point; returns its measurements (see the module docstring)."""
     spec = env.specs[ROBOT_INDEX]
-    options = {"command": "FORCE_START", "robots": {ROBOT: move.start, **bystander_poses()}, "ball": BALL}
+    warmup = float(getattr(state_source, "warmup_s", 0.0))
+    vx0, vy0 = move.velocity[0], move.velocity[1]
+    start = (move.start[0] - vx0 * warmup, move.start[1] - vy0 * warmup, move.start[2])
+    options = {"command": "FORCE_START", "robots": {ROBOT: start, **bystander_poses()}, "ball": BALL}
     env.reset(seed=seed, options=options)
     world = env.match.world
     world.set_robot_velocity(ROBOT_INDEX, *move.velocity)
+    if isinstance(state_source, TrackerStateSource):
+        state_source.reset(env)
+        state_source.feed(env, None)
+        th = move.start[2]
+        hold = (math.cos(th) * vx0 + math.sin(th) * vy0, -math.sin(th) * vx0 + math.cos(th) * vy0, move.velocity[2])
+        action = np.array(
+            [hold[0] / spec.max_speed, hold[1] / spec.max_speed, hold[2] / spec.peak_angular_speed, 0.0, 0.0]
+        )
+        for _ in range(int(round(warmup / env.physics_config.dt))):
+            env.step({ROBOT: action})
+            state_source.feed(env, hold)
+        # the move starts from wherever the warm-up left the robot
+        x0, y0, th0, vxa, vya, wa = world.robots[ROBOT_INDEX].tolist()
+        move = Move(move.drive, (x0, y0, th0), (vxa, vya, wa), move.target)
     others = [i for i in range(world.n_robots) if i != ROBOT_INDEX]
     others_at = world.robots[others, 0:2].copy()
     dt = env.physics_config.dt
@@ -250,7 +324,39 @@ def _rounded(value: Any) -> Any:
     return value
 
 
-def bench_motion(
+def bench_motion(moves: int = 200, seed: int = 0, config: Go2PointConfig | None = None) -> dict[str, Any]:
+    """The motion benchmark: the suite with the true state in the ``ideal`` realism (target mean ratio
+    <= 1.10), then with the tracker in the ``cmdragons2002`` realism (latency + noise; target <= 1.25).
+
+    Returns:
+        One JSON-ready record: ``results`` and ``checks`` of both runs, names prefixed by the realism.
+    """
+    ideal = run_suite(moves, seed, realism="ideal", config=config)
+    tracked = run_suite(moves, seed, realism="cmdragons2002", state_source=TrackerStateSource(), config=config)
+    # the issue's targets are the mean ratio, the final error and the compute time; p90 and settle ratios
+    # stay in the results as figures
+    keep = ("mean arrival", "final position error", "never arrived", "compute time")
+    checks = [
+        dict(c, name=f"ideal, true state: {c['name']}") for c in ideal["checks"] if any(k in c["name"] for k in keep)
+    ]
+    for c in (c for c in tracked["checks"] if any(k in c["name"] for k in keep)):
+        if "ratio" in c["unit"]:
+            c = check(c["name"], c["value"], c["unit"], c["target"].replace("1.10", "1.25"))
+        checks.append(dict(c, name=f"cmdragons2002, tracker: {c['name']}"))
+    return {
+        "benchmark": "motion",
+        "python": ideal["python"],
+        "machine": ideal["machine"],
+        "moves": moves,
+        "seed": seed,
+        "arrive_window": ideal["arrive_window"],
+        "ideal": {k: ideal[k] for k in ("results", "go2point_compute_ms", "wall_time_s")},
+        "cmdragons2002": {k: tracked[k] for k in ("results", "go2point_compute_ms", "wall_time_s")},
+        "checks": checks,
+    }
+
+
+def run_suite(
     moves: int = 200,
     seed: int = 0,
     *,
@@ -258,7 +364,7 @@ def bench_motion(
     state_source: StateSource | None = None,
     config: Go2PointConfig | None = None,
 ) -> dict[str, Any]:
-    """Run the motion benchmark (see the module docstring) and return the JSON-ready result.
+    """Run the suite once (see the module docstring) and return the JSON-ready result.
 
     Args:
         moves: Moves in the suite (half omni, half diff); each runs with both splits.

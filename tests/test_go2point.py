@@ -13,7 +13,7 @@ import time
 import numpy as np
 import pytest
 
-from experiments.bench_motion import BALL, Move, bench_motion, bystander_poses, run_move
+from experiments.bench_motion import BALL, Move, bench_motion, bystander_poses, run_move, run_suite
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionTarget, plan_2d, time_1d, wrap_angle
 from sslenv import ssl_soccer_v0
 from sslenv.field import get_field
@@ -252,7 +252,7 @@ def test_one_call_takes_well_under_0_2_ms():
 
 # ---------------------------------------------------------------------------------------------- benchmark
 def test_motion_benchmark_runs_a_tiny_suite():
-    result = bench_motion(moves=4, seed=1)
+    result = run_suite(moves=4, seed=1)
     assert set(result["results"]) == {"omni_exact", "diff_exact", "omni_one_shot", "diff_one_shot"}
     assert result["results"]["diff_exact"]["max_command_vy"] == 0.0
     for c in result["checks"]:
@@ -261,7 +261,22 @@ def test_motion_benchmark_runs_a_tiny_suite():
     names = [c["name"] for c in result["checks"]]
     assert any("median" in n for n in names) and any("final position error" in n for n in names)
     with pytest.raises(ValueError):
-        bench_motion(moves=2, realism="cmdragons2002")  # needs a state source (a tracker)
+        run_suite(moves=2, realism="cmdragons2002")  # needs a state source (a tracker)
+
+
+def test_motion_benchmark_with_the_tracker_under_latency_and_noise():
+    record = bench_motion(moves=4, seed=2)
+    tracked = record["cmdragons2002"]["results"]
+    assert tracked["omni_exact"]["not_arrived"] == 0
+    assert tracked["omni_exact"]["max_final_error_m"] <= 0.02
+    # latency and noise cost time, but the tracker keeps the robot close to the ideal run
+    assert tracked["omni_exact"]["mean_settle_ratio"] < 1.6
+    names = [c["name"] for c in record["checks"]]
+    assert any(
+        n.startswith("cmdragons2002, tracker:") and "1.25" in c["target"]
+        for n, c in zip(names, record["checks"])
+        if "mean arrival" in n
+    )
 
 
 def test_wrapped_heading_error_helper_agrees():
