@@ -1,1 +1,9 @@
-"""Orchestration and reporting: matches, benchmarks and the ``ssl-soccer`` command line."""
+"""Orchestration and reporting: matches, benchmarks and the ``ssl-soccer`` command line.
+
+Importing it registers the teams of the layers above ``sslenv`` by name (lazily: nothing is imported until a
+team is built).
+"""
+
+from sslenv.policies import register_team
+
+register_team("formation", "playbook_agent.formation:FormationTeam")
