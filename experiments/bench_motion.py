@@ -200,7 +200,14 @@ def run_move(
     spec = env.specs[ROBOT_INDEX]
     warmup = float(getattr(state_source, "warmup_s", 0.0))
     vx0, vy0 = move.velocity[0], move.velocity[1]
-    start = (move.start[0] - vx0 * warmup, move.start[1] - vy0 * warmup, move.start[2])
+    # the warm-up run-up starts behind the start point, inside the field
+    lim_x = env.field.boundary_half_length - spec.radius - 0.05
+    lim_y = env.field.boundary_half_width - spec.radius - 0.05
+    start = (
+        min(max(move.start[0] - vx0 * warmup, -lim_x), lim_x),
+        min(max(move.start[1] - vy0 * warmup, -lim_y), lim_y),
+        move.start[2],
+    )
     options = {"command": "FORCE_START", "robots": {ROBOT: start, **bystander_poses()}, "ball": BALL}
     env.reset(seed=seed, options=options)
     world = env.match.world
