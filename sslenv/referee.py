@@ -316,11 +316,7 @@ class Referee:
         # ---- ball beyond the boundary walls: cannot happen in play, but if the physics ever lets it
         # through, restart rather than leave the ball lost
         if abs(bx) > f.boundary_half_length + f.goal_depth + 0.1 or abs(by) > f.boundary_half_width + 0.1:
-            spot = self.restart_position(bx, by)
-            self._state = replace(s, last_event="ball_escaped")
-            events.append("ball_escaped")
-            self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
-            self._pending = (time + cfg.stop_before_restart_s, "force_start", None, spot)
+            self._stop_for_restart(events, "ball_escaped", "force_start", None, bx, by, time)
             return events
 
         # ---- ball out of the field (fields without walls)
@@ -331,11 +327,7 @@ class Referee:
             else:
                 # nobody touched it: the team defending that end gets the ball
                 free_team = Team.BLUE if (bx > 0) == s.blue_on_positive_half else Team.YELLOW
-            spot = self.restart_position(bx, by)
-            self._state = replace(s, last_event="ball_out")
-            events.append("ball_out")
-            self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
-            self._pending = (time + cfg.stop_before_restart_s, "free_kick", free_team, spot)
+            self._stop_for_restart(events, "ball_out", "free_kick", free_team, bx, by, time)
             return events
 
         # ---- no progress
@@ -343,12 +335,18 @@ class Referee:
             if math.hypot(bx - self._anchor[0], by - self._anchor[1]) > cfg.no_progress_radius:
                 self._anchor, self._anchor_time = (bx, by), time
             elif time - self._anchor_time >= cfg.no_progress_s:
-                spot = self.restart_position(bx, by)
-                self._state = replace(s, last_event="no_progress")
-                events.append("no_progress")
-                self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
-                self._pending = (time + cfg.stop_before_restart_s, "force_start", None, spot)
+                self._stop_for_restart(events, "no_progress", "force_start", None, bx, by, time)
         return events
+
+    def _stop_for_restart(
+        self, events: list[str], event: str, kind: str, team: Team | None, bx: float, by: float, time: float
+    ) -> None:
+        """STOP now; after ``stop_before_restart_s`` the restart ``kind`` near where the ball is."""
+        spot = self.restart_position(bx, by)
+        self._state = replace(self._state, last_event=event)
+        events.append(event)
+        self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
+        self._pending = (time + self.config.stop_before_restart_s, kind, team, spot)
 
     def _do_restart(
         self, world: PhysicsWorld, kind: str, team: Team | None, spot: tuple[float, float], time: float
