@@ -62,7 +62,9 @@ class _Module:
         return ssl_soccer_v0.env(**self.kwargs, **kw)
 
 
-@pytest.mark.parametrize("observe", ["frames", {"blue": "frames"}, {"yellow": "truth", "blue": "frames"}])
+@pytest.mark.parametrize(
+    "observe", ["frames", "tracked", {"blue": "frames"}, {"yellow": "truth", "blue": "frames"}, {"blue": "tracked"}]
+)
 def test_api_with_frame_observations(observe):
     parallel_api_test(
         ssl_soccer_v0.parallel_env(observe=observe, realism="realistic", max_cycles=CYCLES), num_cycles=CYCLES

@@ -318,3 +318,28 @@ def test_vector_and_truth_cannot_be_mixed():
 
     with pytest.raises(ValueError, match="vector observations"):
         SingleTeamEnv(team="blue", observe="frames")
+
+
+def test_tracked_observations_are_closer_to_the_truth_than_raw_finite_differences():
+    """observe="tracked": the tracker's velocities beat the raw vector's finite differences, and its positions
+    are predicted through the latency instead of being 100 ms old."""
+    errors = {}
+    for mode in ("vector", "tracked"):
+        env = ssl_soccer_v0.parallel_env(observe=mode, realism="cmdragons2002")
+        obs, _ = env.reset(seed=9, options={"command": "FORCE_START"})
+        rng = np.random.default_rng(1)
+        pos, vel = [], []
+        action = np.zeros(5)
+        for k in range(360):
+            if k % 30 == 0:
+                action = np.array([rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-0.3, 0.3), 0, 0])
+            obs, *_ = env.step({"blue_2": action})
+            if k < 60:
+                continue
+            d = env.decode("blue_2", obs["blue_2"]).ego
+            x, y, _, vx, vy, _ = env.match.world.robots[2]
+            pos.append(math.hypot(d.x - x, d.y - y))
+            vel.append(math.hypot(d.vx - vx, d.vy - vy))
+        errors[mode] = (float(np.sqrt(np.mean(np.square(pos)))), float(np.sqrt(np.mean(np.square(vel)))))
+    assert errors["tracked"][0] < errors["vector"][0] / 2, errors
+    assert errors["tracked"][1] < errors["vector"][1], errors

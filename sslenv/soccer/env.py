@@ -20,7 +20,9 @@ Observations
     ball, teammates, opponents and the referee/game block; layout, scales and bounds in
     :mod:`sslenv.soccer.observation`. :meth:`SSLSoccerEnv.decode` turns a vector back into structured
     detections so scripted teams can act from observations alone. ``observe="truth"`` gives the same
-    layout filled with the exact current state. ``observe="frames"`` gives each agent its team's
+    layout filled with the exact current state; ``observe="tracked"`` fills it from a Kalman tracker of
+    each team's own (:mod:`sslenv.tracking`, told the commands that team sent), predicted to when the next
+    command takes effect — filtered velocities, no finite differences. ``observe="frames"`` gives each agent its team's
     :class:`TeamFrames` instead — the raw detection frames delivered this step plus the referee state, what
     a real team receives from SSL-Vision and the referee box (the playbook agent's input). A mapping sets
     the mode per team, e.g. ``observe={"blue": "frames", "yellow": "vector"}``.
@@ -53,7 +55,7 @@ Arguments
     ``field`` (``"cmdragons2002"``, ``"division_b"``, ``"division_a"`` or a ``FieldGeometry``),
     ``realism`` (preset name or ``RealismConfig``), ``blue_robots`` / ``yellow_robots`` (``"omni"``,
     ``"diff"``, ``"mixed"`` or a list of ``RobotSpec``), ``n_robots`` (per team; default the field's),
-    ``observe`` (``"vector"`` | ``"truth"`` | ``"frames"``, or a mapping team → mode), ``action_mode``,
+    ``observe`` (``"vector"`` | ``"truth"`` | ``"tracked"`` | ``"frames"``, or a mapping team → mode), ``action_mode``,
     ``end_on_goal``, ``max_cycles``, ``half_duration_s``, ``physics`` (``PhysicsConfig``),
     ``referee`` (``RefereeConfig``), ``reward_shaping``, ``render_mode`` (``"rgb_array"`` | ``"human"``),
     ``render_width`` (px).
@@ -83,7 +85,7 @@ from sslenv.types import DetectionFrame, RefereeCommand, RefereeState, Team
 __all__ = ["SSLSoccerEnv", "SHAPING_TERMS", "TeamFrames", "FramesSpace", "agent_name", "parse_agent"]
 
 SHAPING_TERMS = ("ball_progress", "ball_approach", "kicks")
-_OBSERVE = ("vector", "truth", "frames")
+_OBSERVE = ("vector", "truth", "tracked", "frames")
 _ACTION_MODES = ("velocity", "wheels")
 _OPTION_KEYS = ("robots", "ball", "kickoff", "command", "formation")
 
@@ -101,7 +103,7 @@ def _observe_modes(observe: str | Mapping[str, str]) -> dict[Team, str]:
     for mode in modes.values():
         if mode not in _OBSERVE:
             raise ValueError(f"unknown observe mode {mode!r}; expected one of {_OBSERVE}")
-    vector_modes = {mode for mode in modes.values() if mode != "frames"}
+    vector_modes = {mode for mode in modes.values() if mode in ("vector", "truth")}
     if len(vector_modes) > 1:
         raise ValueError(
             "observe: 'vector' and 'truth' cannot be mixed between the teams (use one of them, or 'frames' for a team)"
@@ -265,7 +267,16 @@ class SSLSoccerEnv(ParallelEnv):
             for a in self.possible_agents
         }
         self._frames_teams = tuple(t for t in Team if self.observe_modes[t] == "frames")
-        self._vector_teams = tuple(t for t in Team if self.observe_modes[t] != "frames")
+        self._vector_teams = tuple(t for t in Team if self.observe_modes[t] in ("vector", "truth"))
+        self._tracked_teams = tuple(t for t in Team if self.observe_modes[t] == "tracked")
+        self._trackers: dict[Team, Any] = {}
+        self._tracked_builders: dict[Team, ObservationBuilder] = {}
+        if self._tracked_teams:
+            is_diff = np.array([s.is_diff for s in self.specs])
+            for team in self._tracked_teams:
+                self._tracked_builders[team] = ObservationBuilder(
+                    self.field, len(blue), len(yellow), is_diff, referee_config.half_duration_s
+                )
         self._action_dim = 5 if action_mode == "velocity" else 6
         self.action_spaces = {
             a: gymnasium.spaces.Box(-1.0, 1.0, shape=(self._action_dim,), dtype=np.float32)
@@ -361,6 +372,8 @@ class SSLSoccerEnv(ParallelEnv):
         self._live_rows = np.array([self._index[a] for a in self.agents], dtype=np.intp)
         self._cycles = 0
         self.builder.reset()
+        if self._tracked_teams:
+            self._new_trackers()
         self._observe_now()
         self._shaping_prev = self._shaping_states()
         obs = self._observations()
@@ -499,6 +512,8 @@ class SSLSoccerEnv(ParallelEnv):
     # ----------------------------------------------------------------------------------------- observations
     def _observe_now(self) -> None:
         match = self.match
+        if self._tracked_teams:
+            self._track_now()
         if not self._vector_teams:
             return
         if self._truth_vectors or self.realism.is_ideal:
@@ -508,23 +523,56 @@ class SSLSoccerEnv(ParallelEnv):
             for frame in match.frames:
                 self.builder.update_frame(frame)
 
+    def _new_trackers(self) -> None:
+        from sslenv.tracking import Tracker, TrackerConfig
+
+        config = TrackerConfig.matching(self.realism, self.physics_config)
+        for team in self._tracked_teams:
+            specs = self.specs[: self.n_blue] if team is Team.BLUE else self.specs[self.n_blue :]
+            self._trackers[team] = Tracker(config, team, self.field, specs)
+            self._tracked_builders[team].reset()
+
+    def _track_now(self) -> None:
+        """Each tracked team's tracker takes this step's frames and the commands the team sent; its estimate
+        for when the next command takes effect fills the team's observation."""
+        match = self.match
+        now = match.time
+        frames = [f.to_detection_frame(self.n_blue) for f in match.frames]
+        sent_at = now - self.physics_config.dt
+        ahead = now + self.realism.command_latency_steps * self.physics_config.dt
+        for team in self._tracked_teams:
+            tracker = self._trackers[team]
+            if self._cycles > 0:
+                rows = self._commands[: self.n_blue] if team is Team.BLUE else self._commands[self.n_blue :]
+                tracker.add_commands(sent_at, rows)
+            tracker.update(frames, now=now)
+            self._tracked_builders[team].update_estimate(tracker.state_at(ahead), self.n_blue)
+
     def _observations(self) -> dict[str, Any]:
         if not self.agents:
             return {}
         match = self.match
         ref = match.referee
-        if not self._frames_teams:
+        if not self._frames_teams and not self._tracked_teams:
             rows = self.builder.build(match.time, ref.raw_state, ref.time_left)
             return {a: rows[i] for i, a in enumerate(self.possible_agents)}
-        frames = tuple(f.to_detection_frame(self.n_blue) for f in match.frames)
-        state = ref.state
-        per_team = {t: TeamFrames(t, match.time, frames, state) for t in self._frames_teams}
-        rows = self.builder.build(match.time, ref.raw_state, ref.time_left) if self._vector_teams else None
+        raw = ref.raw_state
+        per_team: dict[Team, Any] = {}
+        if self._vector_teams:
+            rows = self.builder.build(match.time, raw, ref.time_left)
+            per_team.update((t, rows) for t in self._vector_teams)
+        for t, builder in self._tracked_builders.items():
+            per_team[t] = builder.build(match.time, raw, ref.time_left)
         team_of = self._team_of
-        return {
-            a: per_team[team_of[a]] if team_of[a] in per_team else rows[i]  # type: ignore[index]
-            for i, a in enumerate(self.possible_agents)
-        }
+        if self._frames_teams:
+            frames = tuple(f.to_detection_frame(self.n_blue) for f in match.frames)
+            state = ref.state
+            views = {t: TeamFrames(t, match.time, frames, state) for t in self._frames_teams}
+            return {
+                a: views[team_of[a]] if team_of[a] in views else per_team[team_of[a]][i]
+                for i, a in enumerate(self.possible_agents)
+            }
+        return {a: per_team[team_of[a]][i] for i, a in enumerate(self.possible_agents)}
 
     def _shaping_states(self) -> dict[Team, tuple[float, float]]:
         """(ball x toward the opponents' goal, nearest robot's distance to the ball) per team (m)."""

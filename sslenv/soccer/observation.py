@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from enum import IntEnum
+from typing import Any
 
 import numpy as np
 
@@ -481,6 +482,37 @@ class ObservationBuilder:
         self.ball_time = time
         self.ball_visible = True
         self.frame_time = time
+
+    def update_estimate(self, snapshot: Any, n_blue: int) -> None:
+        """Replace every sighting by a tracker's estimate (``observe="tracked"``).
+
+        Args:
+            snapshot: A :class:`~sslenv.tracking.TrackerSnapshot` (league frame) at the query time.
+            n_blue: Blue team size (robot rows: blue first).
+        """
+        st = self.robot_state
+        rt = self.robot_time
+        visible = np.zeros(self.n, dtype=bool)
+        vision_time = snapshot.vision_time
+        for offset, robots in ((0, snapshot.blue), (n_blue, snapshot.yellow)):
+            for r in robots:
+                i = offset + r.robot_id
+                if i >= self.n or (offset == 0 and r.robot_id >= n_blue):
+                    continue
+                st[i] = (r.x, r.y, r.vx, r.vy, r.omega, r.orientation)
+                rt[i] = vision_time - r.time_since_seen
+                visible[i] = r.visible
+        self.robot_visible = visible
+        self._oldest_time = float(rt.min())
+        ball = snapshot.ball
+        if ball is not None:
+            self.ball_pos = (ball.x, ball.y)
+            self.ball_vel = (ball.vx, ball.vy)
+            self.ball_time = vision_time - ball.time_since_seen
+            self.ball_visible = bool(ball.visible)
+        else:
+            self.ball_visible = False
+        self.frame_time = vision_time
 
     @property
     def _all_visible(self) -> np.ndarray:
