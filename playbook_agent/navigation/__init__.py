@@ -1,0 +1,44 @@
+"""Nav2Point's path planner core (SPEC §9): obstacles, ERRT with a waypoint cache, plain RRT, smoothing.
+
+Example:
+    >>> from playbook_agent.navigation import ERRTPlanner, Obstacles
+    >>> obs = Obstacles.from_circles([(0.0, 0.0)], [0.2], bounds=(-1.0, -1.0, 1.0, 1.0))
+    >>> result = ERRTPlanner(seed=0).plan((-0.5, 0.0), (0.5, 0.0), obs)
+    >>> result.status, result.path[-1]
+    ('reached', (0.5, 0.0))
+"""
+
+from __future__ import annotations
+
+from playbook_agent.navigation.errt import ERRTConfig, ERRTPlanner, PlanResult, PlanStatus, RRTPlanner, path_length
+from playbook_agent.navigation.obstacles import (
+    Obstacles,
+    Rect,
+    ball_clearance,
+    defense_area_boxes,
+    field_bounds,
+    goal_boxes,
+    meeting_point,
+    obstacles_from_world,
+)
+from playbook_agent.navigation.smoothing import farthest_visible, greedy_waypoint, shortcut_path
+
+__all__ = [
+    "ERRTConfig",
+    "ERRTPlanner",
+    "Obstacles",
+    "PlanResult",
+    "PlanStatus",
+    "RRTPlanner",
+    "Rect",
+    "ball_clearance",
+    "defense_area_boxes",
+    "farthest_visible",
+    "field_bounds",
+    "goal_boxes",
+    "greedy_waypoint",
+    "meeting_point",
+    "obstacles_from_world",
+    "path_length",
+    "shortcut_path",
+]

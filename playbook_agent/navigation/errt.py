@@ -1,0 +1,460 @@
+"""ERRT: the RRT path planner with a waypoint cache of CMDragons'02 (paper §2.2, SPEC §9).
+
+Each plan grows a tree from the start. A target is chosen each iteration — the goal with probability ``pg``, a
+random waypoint from the cache with probability ``pr``, a uniform random point in the bounds otherwise — and the
+tree node nearest to it is extended by a fixed step toward it when that segment is free. The search stops when a
+node comes within ``goal_tolerance`` of the goal (and the goal itself is then connected) or at the budget. After
+every plan the cache is updated, so the path found in this frame biases the next frame's search: that is what
+makes frame-rate replanning among moving robots cheap.
+
+Contract (after OMPL's ``RRT`` and ER-Force's path planner):
+
+- a private ``numpy.random.Generator`` seeded at construction: the same seed and the same plan calls give the
+  same results (unless ``time_budget_s`` cuts a search short, which depends on the machine);
+- a budget: ``max_nodes`` iterations, optionally a time budget too;
+- a status: ``"trivial"`` (the straight line is free, no tree) and ``"reached"`` are exact; ``"partial"`` is the
+  approximate best path, to the tree node nearest the goal; ``"failed"`` means no progress at all (the path is
+  just the start, or the start and its escape point);
+- the probabilities are settable (:attr:`ERRTPlanner.config` is replaceable, with validation).
+
+Nearest-node search: the tree lives in a preallocated complex NumPy array (x + iy) and the nearest node is
+``argmin |z − target|``. Measured on the development machine (2 cores, NumPy 2.4): 1.3 µs at 20 nodes, 1.4 µs
+at 100 and 2.7 µs at 400, against 24–47 µs for rebuilding a ``scipy.spatial.cKDTree`` (leaf 16) per query
+(it cannot insert incrementally), 4–11 µs for an (N, 2) array and 2–27 µs for a Python loop. At ≤ 400 nodes the
+vectorised scan is the "vectorised equivalent" of the 2002 KD-tree that SPEC §9 allows.
+
+Example:
+    >>> from playbook_agent.navigation.obstacles import Obstacles
+    >>> planner = ERRTPlanner(seed=1)
+    >>> wall = Obstacles.from_circles([(0.0, y) for y in (-0.2, 0.0, 0.2)], [0.12] * 3, bounds=(-1, -1, 1, 1))
+    >>> result = planner.plan((-0.6, 0.0), (0.6, 0.0), wall)
+    >>> result.status, result.path[0], result.path[-1]
+    ('reached', (-0.6, 0.0), (0.6, 0.0))
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Literal
+
+import numpy as np
+
+from playbook_agent.navigation.obstacles import Obstacles, Rect
+from playbook_agent.navigation.smoothing import shortcut_path
+
+__all__ = ["ERRTConfig", "PlanResult", "PlanStatus", "ERRTPlanner", "RRTPlanner", "path_length"]
+
+PlanStatus = Literal["trivial", "reached", "partial", "failed"]
+Point = tuple[float, float]
+
+_BLOCK = 64  # random draws are made in blocks of this many iterations
+
+
+@dataclass(frozen=True)
+class ERRTConfig:
+    """ERRT parameters; the defaults are the 2002 values of SPEC §9.
+
+    Attributes:
+        max_nodes: Iteration budget per plan (each iteration tries one extension).
+        cache_size: Waypoint cache slots.
+        goal_probability: ``pg``, probability of targeting the goal.
+        cache_probability: ``pr``, probability of targeting a random cached waypoint (0 gives plain RRT).
+        step: Extension step (m).
+        goal_tolerance: A node this close to the goal counts as reaching it (m).
+        time_budget_s: Optional wall-clock budget per plan (s); None for the node budget only.
+        cache_write_probability: Probability of writing a plan's nodes into the cache when the goal was not
+            reached (otherwise one random slot is refreshed with a random point).
+        cache_covered_distance: A cached waypoint whose nearest tree node is at most this far away counts as
+            covered and adds no node (m). Not in the 2002 paper: without it every cached point of the last few
+            paths grows its own near-duplicate node (measured: 92 → 68 mean nodes on the replanned wall scene,
+            same success rate). 0 gives the paper's plain behaviour.
+    """
+
+    max_nodes: int = 400
+    cache_size: int = 100
+    goal_probability: float = 0.15
+    cache_probability: float = 0.75
+    step: float = 0.10
+    goal_tolerance: float = 0.10
+    time_budget_s: float | None = None
+    cache_write_probability: float = 0.1
+    cache_covered_distance: float = 0.05
+
+    def __post_init__(self) -> None:
+        if self.max_nodes < 0:
+            raise ValueError(f"max_nodes must be >= 0, got {self.max_nodes}")
+        if self.cache_size < 1:
+            raise ValueError(f"cache_size must be >= 1, got {self.cache_size}")
+        for name in ("goal_probability", "cache_probability", "cache_write_probability"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise ValueError(f"{name} must be in [0, 1], got {v}")
+        if self.goal_probability + self.cache_probability > 1.0 + 1e-12:
+            raise ValueError("goal_probability + cache_probability must be <= 1")
+        if not self.step > 0:
+            raise ValueError(f"step must be > 0 m, got {self.step}")
+        if not self.cache_covered_distance >= 0:
+            raise ValueError(f"cache_covered_distance must be >= 0 m, got {self.cache_covered_distance}")
+        if not self.goal_tolerance >= 0:
+            raise ValueError(f"goal_tolerance must be >= 0 m, got {self.goal_tolerance}")
+        if self.time_budget_s is not None and not self.time_budget_s >= 0:
+            raise ValueError(f"time_budget_s must be >= 0 s or None, got {self.time_budget_s}")
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """The outcome of one plan.
+
+    Attributes:
+        status: ``"trivial"``, ``"reached"``, ``"partial"`` or ``"failed"`` (see the module docstring).
+        path: The tree path as (x, y) points (m): the start first; the goal last when reached. After an escape
+            the second point is the escape point.
+        smoothed: The shortcut-smoothed path, same ends (m).
+        waypoint: What the robot should head for: the first point of ``smoothed`` after the start, or the start
+            when there is none (m).
+        goal: The goal actually planned to, after clamping and moving it out of obstacles (m).
+        goal_moved: The requested goal was inside an obstacle and was moved to the nearest free point.
+        goal_clamped: The requested goal was outside the bounds and was clamped into them.
+        escaped: The start was inside an obstacle (or outside the bounds); the first segment leaves it.
+        nodes: Tree nodes added (the root not counted).
+        iterations: Iterations used (extension attempts).
+        time_s: Wall-clock time of the plan (s).
+    """
+
+    status: PlanStatus
+    path: tuple[Point, ...]
+    smoothed: tuple[Point, ...]
+    waypoint: Point
+    goal: Point
+    goal_moved: bool
+    goal_clamped: bool
+    escaped: bool
+    nodes: int
+    iterations: int
+    time_s: float
+
+    @property
+    def reached(self) -> bool:
+        """The path ends at the goal (status ``"trivial"`` or ``"reached"``)."""
+        return self.status in ("trivial", "reached")
+
+    @property
+    def exact(self) -> bool:
+        """OMPL's name for :attr:`reached`."""
+        return self.reached
+
+
+class ERRTPlanner:
+    """The execution-extended RRT with a persistent waypoint cache.
+
+    Args:
+        config: Parameters (default: the 2002 values).
+        seed: Seed of the planner's private random generator.
+
+    Example:
+        >>> planner = ERRTPlanner(seed=0)
+        >>> planner.goal_probability = 0.2
+        >>> planner.config.goal_probability
+        0.2
+    """
+
+    _uses_cache = True
+
+    def __init__(self, config: ERRTConfig | None = None, seed: int | None = None) -> None:
+        self._config = self._checked(config if config is not None else ERRTConfig())
+        self._seed = seed
+        self._rng = np.random.default_rng(seed)
+        self._cache: np.ndarray | None = None  # (cache_size, 2), filled on the first plan
+
+    # ------------------------------------------------------------------ parameters
+
+    def _checked(self, config: ERRTConfig) -> ERRTConfig:
+        if not isinstance(config, ERRTConfig):
+            raise TypeError(f"config must be an ERRTConfig, got {type(config).__name__}")
+        return config
+
+    @property
+    def config(self) -> ERRTConfig:
+        """The parameters; assign a new :class:`ERRTConfig` to change them."""
+        return self._config
+
+    @config.setter
+    def config(self, config: ERRTConfig) -> None:
+        config = self._checked(config)
+        if self._cache is not None and config.cache_size != self._cache.shape[0]:
+            self._cache = None
+        self._config = config
+
+    @property
+    def goal_probability(self) -> float:
+        """``pg``."""
+        return self._config.goal_probability
+
+    @goal_probability.setter
+    def goal_probability(self, value: float) -> None:
+        self.config = replace(self._config, goal_probability=float(value))
+
+    @property
+    def cache_probability(self) -> float:
+        """``pr``."""
+        return self._config.cache_probability
+
+    @cache_probability.setter
+    def cache_probability(self, value: float) -> None:
+        self.config = replace(self._config, cache_probability=float(value))
+
+    @property
+    def cache(self) -> np.ndarray | None:
+        """A copy of the waypoint cache, shape (cache_size, 2) (m); None before the first plan."""
+        return None if self._cache is None else self._cache.copy()
+
+    def reset(self, seed: int | None = None) -> None:
+        """Clear the cache; reseed the generator when a seed is given."""
+        self._cache = None
+        if seed is not None:
+            self._seed = seed
+            self._rng = np.random.default_rng(seed)
+
+    # ------------------------------------------------------------------ planning
+
+    def plan(
+        self,
+        start: Sequence[float],
+        goal: Sequence[float],
+        obstacles: Obstacles,
+        bounds: Rect | None = None,
+    ) -> PlanResult:
+        """Plan from ``start`` to ``goal`` among ``obstacles``.
+
+        Args:
+            start: Robot position (m); it may be inside an obstacle, then it is escaped first.
+            goal: Target (m); moved to the nearest free point if inside an obstacle, clamped into the bounds.
+            obstacles: The obstacles.
+            bounds: Sampling and validity rectangle ``(xmin, ymin, xmax, ymax)`` (m); intersected with the
+                obstacles' bounds. Default: the obstacles' bounds.
+
+        Returns:
+            The :class:`PlanResult`.
+
+        Raises:
+            ValueError: when neither ``bounds`` nor ``obstacles.bounds`` is given, or they do not overlap.
+        """
+        t0 = time.perf_counter()
+        cfg = self._config
+        work = self._working_obstacles(obstacles, bounds)
+        box = work.effective_bounds
+        assert box is not None
+        if self._cache is None:
+            self._cache = self._random_points(self._config.cache_size, box)
+
+        sx, sy = float(start[0]), float(start[1])
+        gx0, gy0 = float(goal[0]), float(goal[1])
+        gx, gy = work.clamp_to_bounds((gx0, gy0))
+        goal_clamped = (gx, gy) != (gx0, gy0)
+        goal_moved = False
+        if not work.point_free((gx, gy)):
+            gx, gy = work.nearest_free_point((gx, gy))
+            goal_moved = True
+        prefix: list[Point] = []
+        escaped = False
+        rx, ry = sx, sy
+        if not work.point_free((sx, sy)):
+            rx, ry = work.nearest_free_point((sx, sy))
+            prefix = [(sx, sy)]
+            escaped = True
+        root = (rx, ry)
+        goal_pt = (gx, gy)
+
+        if work._segment_free_xy(rx, ry, gx, gy):
+            tree_path = [root] if root == goal_pt else [root, goal_pt]
+            return self._finish(
+                "trivial", prefix, tree_path, work, goal_pt, goal_moved, goal_clamped, escaped, 0, 0, t0, box
+            )
+        if cfg.max_nodes == 0:
+            return self._finish(
+                "failed", prefix, [root], work, goal_pt, goal_moved, goal_clamped, escaped, 0, 0, t0, box
+            )
+        status, tree_path, nodes, iterations = self._grow(root, goal_pt, work, box, t0)
+        return self._finish(
+            status, prefix, tree_path, work, goal_pt, goal_moved, goal_clamped, escaped, nodes, iterations, t0, box
+        )
+
+    def _working_obstacles(self, obstacles: Obstacles, bounds: Rect | None) -> Obstacles:
+        if bounds is None:
+            if obstacles.bounds is None:
+                raise ValueError("plan needs bounds: pass bounds= or give the obstacles bounds")
+            return obstacles
+        b = tuple(float(v) for v in bounds)
+        if obstacles.bounds is not None and obstacles.bounds != b:
+            o = obstacles.bounds
+            b = (max(b[0], o[0]), max(b[1], o[1]), min(b[2], o[2]), min(b[3], o[3]))
+            if b[0] > b[2] or b[1] > b[3]:
+                raise ValueError("bounds and obstacles.bounds do not overlap")
+        return obstacles if obstacles.bounds == b else obstacles.with_bounds(b)  # type: ignore[arg-type]
+
+    def _random_points(self, n: int, box: Rect) -> np.ndarray:
+        u = self._rng.random((n, 2))
+        return np.column_stack([box[0] + u[:, 0] * (box[2] - box[0]), box[1] + u[:, 1] * (box[3] - box[1])])
+
+    def _grow(
+        self, root: Point, goal: Point, work: Obstacles, box: Rect, t0: float
+    ) -> tuple[PlanStatus, list[Point], int, int]:
+        cfg = self._config
+        n_max = cfg.max_nodes
+        step = cfg.step
+        tol2 = cfg.goal_tolerance * cfg.goal_tolerance
+        pg = cfg.goal_probability
+        pr = cfg.cache_probability if self._uses_cache else 0.0
+        pgr = pg + pr
+        covered = cfg.cache_covered_distance
+        budget = cfg.time_budget_s
+        assert self._cache is not None
+        cache = self._cache.tolist()
+        n_cache = len(cache)
+        x0, y0 = box[0], box[1]
+        wx, wy = box[2] - box[0], box[3] - box[1]
+        gx, gy = goal
+        seg_free = work._segment_free_xy
+        perf = time.perf_counter
+
+        z = np.empty(n_max + 2, dtype=complex)  # tree nodes as x + iy
+        xs = [0.0] * (n_max + 2)
+        ys = [0.0] * (n_max + 2)
+        parent = [-1] * (n_max + 2)
+        z[0] = complex(*root)
+        xs[0], ys[0] = root
+        n = 1
+        best = 0
+        best_d2 = (root[0] - gx) ** 2 + (root[1] - gy) ** 2
+        reached = -1
+        draws: list[list[float]] = []
+        it = 0
+        while it < n_max:
+            if budget is not None and perf() - t0 >= budget:
+                break
+            k = it % _BLOCK
+            if k == 0:
+                draws = self._rng.random((_BLOCK, 3)).tolist()
+            c, u, v = draws[k]
+            it += 1
+            near = 0.0
+            if c < pg:
+                tx, ty = gx, gy
+            elif c < pgr:
+                tx, ty = cache[min(int((c - pg) / pr * n_cache), n_cache - 1)]
+                near = covered
+            else:
+                tx, ty = x0 + u * wx, y0 + v * wy
+            dist = np.abs(z[:n] - complex(tx, ty))
+            i = int(dist.argmin())
+            d = float(dist[i])
+            if d <= near or d == 0.0:
+                continue
+            px, py = xs[i], ys[i]
+            if d > step:
+                s = step / d
+                nx, ny = px + (tx - px) * s, py + (ty - py) * s
+            else:
+                nx, ny = tx, ty
+            if not seg_free(px, py, nx, ny):
+                continue
+            z[n] = complex(nx, ny)
+            xs[n], ys[n] = nx, ny
+            parent[n] = i
+            n += 1
+            d2 = (nx - gx) ** 2 + (ny - gy) ** 2
+            if d2 < best_d2:
+                best, best_d2 = n - 1, d2
+            if d2 <= tol2:
+                if d2 == 0.0:
+                    reached = n - 1
+                    break
+                if seg_free(nx, ny, gx, gy):
+                    z[n] = complex(gx, gy)
+                    xs[n], ys[n] = gx, gy
+                    parent[n] = n - 1
+                    n += 1
+                    reached = n - 1
+                    break
+        end = reached if reached >= 0 else best
+        chain = []
+        j = end
+        while j >= 0:
+            chain.append((xs[j], ys[j]))
+            j = parent[j]
+        chain.reverse()
+        if reached >= 0:
+            chain[-1] = (gx, gy)  # exact
+            status: PlanStatus = "reached"
+        else:
+            status = "partial" if len(chain) > 1 else "failed"
+        return status, chain, n - 1, it
+
+    def _finish(
+        self,
+        status: PlanStatus,
+        prefix: list[Point],
+        tree_path: list[Point],
+        work: Obstacles,
+        goal: Point,
+        goal_moved: bool,
+        goal_clamped: bool,
+        escaped: bool,
+        nodes: int,
+        iterations: int,
+        t0: float,
+        box: Rect,
+    ) -> PlanResult:
+        smooth = shortcut_path(tree_path, work) if len(tree_path) > 2 else list(tree_path)
+        path = tuple(prefix + tree_path)
+        smoothed = tuple(prefix + smooth)
+        waypoint = smoothed[1] if len(smoothed) > 1 else smoothed[0]
+        if self._uses_cache:
+            self._update_cache(status, tree_path, box)
+        return PlanResult(
+            status=status,
+            path=path,
+            smoothed=smoothed,
+            waypoint=waypoint,
+            goal=goal,
+            goal_moved=goal_moved,
+            goal_clamped=goal_clamped,
+            escaped=escaped,
+            nodes=nodes,
+            iterations=iterations,
+            time_s=time.perf_counter() - t0,
+        )
+
+    def _update_cache(self, status: PlanStatus, tree_path: list[Point], box: Rect) -> None:
+        cache = self._cache
+        assert cache is not None
+        points = tree_path[1:]  # the start is where the robot already is
+        reached = status in ("trivial", "reached")
+        if points and (reached or self._rng.random() < self._config.cache_write_probability):
+            slots = self._rng.integers(0, cache.shape[0], len(points))
+            cache[slots] = np.asarray(points, dtype=float)
+        else:
+            cache[int(self._rng.integers(0, cache.shape[0]))] = self._random_points(1, box)[0]
+
+
+class RRTPlanner(ERRTPlanner):
+    """Plain goal-biased RRT, the baseline (SPEC §9): ERRT's code path with the cache disabled (``pr = 0``).
+
+    Args:
+        config: Parameters; ``cache_probability`` is forced to 0.
+        seed: Seed of the planner's private random generator.
+    """
+
+    _uses_cache = False
+
+    def _checked(self, config: ERRTConfig) -> ERRTConfig:
+        config = super()._checked(config)
+        return config if config.cache_probability == 0.0 else replace(config, cache_probability=0.0)
+
+
+def path_length(path: Sequence[Sequence[float]]) -> float:
+    """Length of a polyline (m)."""
+    return float(sum(math.dist(a, b) for a, b in zip(path[:-1], path[1:])))

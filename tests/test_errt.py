@@ -1,0 +1,386 @@
+"""ERRT / RRT path planner core (SPEC §9): obstacles, planning contract, waypoint cache, smoothing, speed."""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from playbook_agent.navigation import (
+    ERRTConfig,
+    ERRTPlanner,
+    Obstacles,
+    PlanResult,
+    RRTPlanner,
+    ball_clearance,
+    field_bounds,
+    goal_boxes,
+    greedy_waypoint,
+    meeting_point,
+    obstacles_from_world,
+    path_length,
+    shortcut_path,
+)
+from playbook_agent.world import BallState, RobotState, WorldModel
+from sslenv.field import get_field
+from sslenv.types import Team
+
+FIELD = get_field("cmdragons2002")
+BOUNDS = field_bounds(FIELD)
+
+
+def wall_scene(gap_y: float = 0.8, gap: float = 0.25) -> Obstacles:
+    """A wall of circles across the field at x = 0 with one gap: the hard replanning scene."""
+    ys = [y for y in np.arange(-1.2, 1.21, 0.12) if abs(y - gap_y) > gap / 2 + 0.1]
+    return Obstacles.from_circles([(0.0, y) for y in ys], [0.1] * len(ys), goal_boxes(FIELD), BOUNDS)
+
+
+def crowded_scene(seed: int) -> Obstacles:
+    """Nine other robots and the ball in the middle of the 2002 field (a 10-robot scene)."""
+    rng = np.random.default_rng(seed)
+    centres = np.column_stack([rng.uniform(-0.6, 0.6, 9), rng.uniform(-0.6, 0.6, 9)])
+    radii = np.array([0.11] * 4 + [0.10] * 4 + [0.14])
+    centres = np.vstack([centres, [[0.1, 0.05]]])
+    return Obstacles.from_circles(centres, np.append(radii, 0.06), goal_boxes(FIELD), BOUNDS)
+
+
+def dense_points_free(obstacles: Obstacles, a, b, n: int = 60, tol: float = 1e-9) -> bool:
+    """Independent oracle: sample the segment densely and check clearances with a tiny tolerance."""
+    t = np.linspace(0.0, 1.0, n)[:, None]
+    p = np.asarray(a, float)[None, :] * (1 - t) + np.asarray(b, float)[None, :] * t
+    if obstacles.radii.size:
+        d = np.hypot(p[:, None, 0] - obstacles.centers[None, :, 0], p[:, None, 1] - obstacles.centers[None, :, 1])
+        if np.any(d < obstacles.radii[None, :] + obstacles.margin - tol):
+            return False
+    if obstacles.bounds is not None:
+        x0, y0, x1, y1 = obstacles.effective_bounds
+        if np.any((p[:, 0] < x0 - tol) | (p[:, 0] > x1 + tol) | (p[:, 1] < y0 - tol) | (p[:, 1] > y1 + tol)):
+            return False
+    return True
+
+
+def assert_path_valid(result: PlanResult, obstacles: Obstacles, start, goal=None) -> None:
+    """Every segment free (bar the escape segment, which must end free); the ends where they belong."""
+    for path in (result.path, result.smoothed):
+        assert path[0] == (float(start[0]), float(start[1]))
+        segs = list(zip(path[:-1], path[1:]))
+        if result.escaped:
+            assert obstacles.point_free(path[1]), "the escape segment must end outside every obstacle"
+            segs = segs[1:]
+        for a, b in segs:
+            assert obstacles.segment_free(a, b), (a, b)
+            assert bool(obstacles.segments_free(a, b)[0]), (a, b)
+            assert dense_points_free(obstacles, a, b), (a, b)
+        if result.reached:
+            assert path[-1] == result.goal
+    if result.reached and goal is not None and not (result.goal_moved or result.goal_clamped):
+        assert result.goal == (float(goal[0]), float(goal[1]))
+    assert result.waypoint == (result.smoothed[1] if len(result.smoothed) > 1 else result.smoothed[0])
+
+
+# ---------------------------------------------------------------------- obstacles
+
+
+def test_point_and_segment_tests_on_circles_boxes_and_bounds():
+    obs = Obstacles.from_circles([(0.0, 0.0)], [0.2], boxes=[(0.5, -0.1, 0.7, 0.1)], bounds=(-1.0, -1.0, 1.0, 1.0))
+    assert obs.point_free([(0.0, 0.1), (0.0, 0.3), (0.6, 0.0), (1.2, 0.0), (0.0, 0.2)]).tolist() == [
+        False,
+        True,
+        False,
+        False,
+        True,  # on the edge counts as free
+    ]
+    assert not obs.segment_free((-0.5, 0.0), (0.3, 0.0))  # through the circle
+    assert obs.segment_free((-0.5, 0.25), (0.3, 0.25))
+    assert not obs.segment_free((0.3, 0.0), (0.9, 0.0))  # through the box
+    assert obs.segment_free((0.3, 0.2), (0.9, 0.2))
+    assert not obs.segment_free((0.3, 0.5), (1.1, 0.5))  # leaves the bounds
+    assert obs.segments_free([(-0.5, 0.0), (-0.5, 0.25)], [(0.3, 0.0), (0.3, 0.25)]).tolist() == [False, True]
+    inflated = obs.inflated(0.1)
+    assert not inflated.segment_free((-0.5, 0.25), (0.3, 0.25))
+    assert not inflated.point_free((0.95, 0.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    centres=st.lists(st.tuples(st.floats(-1, 1), st.floats(-1, 1)), min_size=0, max_size=8),
+    radius=st.floats(0.02, 0.3),
+    segs=st.lists(st.tuples(*[st.floats(-1.2, 1.2)] * 4), min_size=1, max_size=20),
+    box=st.tuples(st.floats(-1, 0.5), st.floats(-1, 0.5), st.floats(0.01, 0.5), st.floats(0.01, 0.5)),
+)
+def test_scalar_and_batched_segment_tests_agree(centres, radius, segs, box):
+    boxes = [(box[0], box[1], box[0] + box[2], box[1] + box[3])]
+    obs = Obstacles.from_circles(centres, [radius] * len(centres), boxes, bounds=(-1.0, -1.0, 1.0, 1.0))
+    a = np.array([s[:2] for s in segs])
+    b = np.array([s[2:] for s in segs])
+    batched = obs.segments_free(a, b)
+    scalar = [obs.segment_free(p, q) for p, q in zip(a, b)]
+    assert batched.tolist() == scalar
+    for p, q, ok in zip(a, b, scalar):
+        if ok:  # a free segment has free sample points
+            t = np.linspace(0, 1, 25)[:, None]
+            assert np.all(obs.point_free(p * (1 - t) + q * t) | ~obs.point_free(np.stack([p, q])).all())
+
+
+def test_nearest_free_point_leaves_one_or_two_overlapping_circles():
+    obs = Obstacles.from_circles([(0.0, 0.0), (0.15, 0.0)], [0.1, 0.1], bounds=(-1, -1, 1, 1))
+    for p in [(0.02, 0.01), (0.075, 0.0), (0.14, -0.02)]:
+        q = obs.nearest_free_point(p)
+        assert obs.point_free(q)
+        assert math.dist(p, q) < 0.1
+    assert obs.nearest_free_point((0.5, 0.5)) == (0.5, 0.5)
+    single = Obstacles.from_circles([(0.0, 0.0)], [0.2], bounds=(-1, -1, 1, 1))
+    q = single.nearest_free_point((0.1, 0.0))
+    assert q == pytest.approx((0.2, 0.0), abs=1e-5)
+
+
+def test_meeting_point_and_ball_clearance():
+    # An opponent crossing in front of a robot at rest is met where it passes closest.
+    assert meeting_point((1.0, -1.0), (0.0, 1.0), (0.0, 0.0), (0.0, 0.0), horizon_s=5.0) == pytest.approx((1.0, 0.0))
+    assert meeting_point((1.0, -1.0), (0.0, 1.0), (0.0, 0.0), (0.0, 0.0), horizon_s=0.5) == pytest.approx((1.0, -0.5))
+    assert meeting_point((1.0, 0.0), (1.0, 0.0), (0.0, 0.0), (0.0, 0.0), horizon_s=1.0) == pytest.approx((1.0, 0.0))
+    assert ball_clearance(2.0) == pytest.approx(0.06)
+    assert ball_clearance(0.05) == pytest.approx(0.03)
+    assert 0.03 < ball_clearance(0.4) < 0.06
+
+
+def _robot(i: int, x: float, y: float, vx: float = 0.0, vy: float = 0.0) -> RobotState:
+    return RobotState(x, y, 0.0, vx, vy, 0.0, True, 0.0, i)
+
+
+def test_obstacles_from_world_skips_self_and_places_robots_ball_and_areas():
+    world = WorldModel(
+        time=0.0,
+        ours=(_robot(0, -1.0, 0.0), _robot(1, 0.0, 0.5)),
+        theirs=(_robot(0, 1.2, 0.0), _robot(1, 0.5, -1.0, 0.0, 1.0)),
+        ball=BallState(-0.95, 0.0, 0.0, 0.0, True, 0.0),
+        team=Team.BLUE,
+        field=FIELD,
+    )
+    obs = obstacles_from_world(world, 0, defense_areas="theirs", their_goalie_id=0, horizon_s=0.5)
+    assert obs.n_circles == 4  # teammate, two opponents, ball; not ourselves
+    np.testing.assert_allclose(obs.centers[0], (0.0, 0.5))
+    assert obs.radii.tolist()[:3] == [0.11, 0.14, 0.10]
+    np.testing.assert_allclose(obs.centers[2], (0.5, -0.5))  # moving opponent at the capped meeting point
+    assert obs.radii[3] == pytest.approx(0.03)  # the ball is close: smallest clearance
+    assert not obs.point_free((FIELD.half_length - 0.1, 0.0))  # their defense area
+    assert obs.point_free((-FIELD.half_length + 0.15, 0.3))  # our defense area is allowed here
+    assert obs.bounds == BOUNDS
+    no_ball = obstacles_from_world(world, 0, avoid_ball=False)
+    assert no_ball.n_circles == 3
+    with pytest.raises(ValueError):
+        obstacles_from_world(world, 7)
+
+
+# ---------------------------------------------------------------------- planner contract
+
+
+def test_free_straight_line_is_trivial():
+    obs = Obstacles.empty(BOUNDS)
+    result = ERRTPlanner(seed=0).plan((-1.0, 0.0), (1.0, 0.5), obs)
+    assert result.status == "trivial" and result.reached and result.exact
+    assert result.path == ((-1.0, 0.0), (1.0, 0.5)) == result.smoothed
+    assert result.waypoint == (1.0, 0.5)
+    assert result.nodes == 0
+
+
+def test_empty_obstacles_need_bounds_from_somewhere():
+    obs = Obstacles.empty()
+    with pytest.raises(ValueError):
+        ERRTPlanner(seed=0).plan((0, 0), (1, 1), obs)
+    result = ERRTPlanner(seed=0).plan((0, 0), (1, 1), obs, bounds=(-2, -2, 2, 2))
+    assert result.status == "trivial"
+
+
+def test_wall_scene_reaches_goal_with_free_paths():
+    obs = wall_scene()
+    planner = ERRTPlanner(seed=3)
+    for _ in range(5):
+        result = planner.plan((-0.3, -0.6), (0.3, -0.6), obs)
+        assert_path_valid(result, obs, (-0.3, -0.6), (0.3, -0.6))
+        if result.reached:
+            assert result.status == "reached"
+            assert path_length(result.smoothed) <= path_length(result.path) + 1e-9
+            assert len(result.path) - 1 <= result.nodes
+    assert result.time_s > 0
+
+
+def test_same_seed_same_results():
+    obs = wall_scene()
+
+    def run(seed: int) -> list[tuple]:
+        planner = ERRTPlanner(seed=seed)
+        return [planner.plan((-0.3, -0.6), (0.3, -0.6), obs).path for _ in range(4)]
+
+    assert run(11) == run(11)
+    rrt_a = RRTPlanner(seed=5).plan((-0.3, -0.6), (0.3, -0.6), obs)
+    rrt_b = RRTPlanner(seed=5).plan((-0.3, -0.6), (0.3, -0.6), obs)
+    assert rrt_a.path == rrt_b.path and rrt_a.nodes == rrt_b.nodes
+
+
+def test_waypoint_cache_reduces_nodes_when_replanning():
+    obs = wall_scene()
+    start, goal = (-0.3, -0.6), (0.3, -0.6)
+    errt, rrt = ERRTPlanner(seed=1), RRTPlanner(seed=1)
+    errt_nodes = [errt.plan(start, goal, obs).nodes for _ in range(30)]
+    rrt_nodes = [rrt.plan(start, goal, obs).nodes for _ in range(30)]
+    assert 2.0 * statistics.mean(errt_nodes) <= statistics.mean(rrt_nodes), (errt_nodes, rrt_nodes)
+
+
+def test_cache_persists_and_rrt_ignores_it():
+    errt = ERRTPlanner(seed=0)
+    assert errt.cache is None
+    errt.plan((-1.0, 0.0), (1.0, 0.0), Obstacles.empty(BOUNDS))
+    cache = errt.cache
+    assert cache is not None and cache.shape == (100, 2)
+    assert np.any(np.all(cache == (1.0, 0.0), axis=1))  # a reached plan writes its nodes
+    rrt = RRTPlanner(ERRTConfig(cache_probability=0.75), seed=0)
+    assert rrt.config.cache_probability == 0.0
+    rrt.cache_probability = 0.5
+    assert rrt.cache_probability == 0.0
+    errt.goal_probability = 0.2
+    assert errt.config.goal_probability == 0.2
+    with pytest.raises(ValueError):
+        errt.cache_probability = 0.9  # pg + pr > 1
+
+
+def test_unreachable_goal_gives_partial_path_toward_it():
+    ring = [(0.6 + 0.25 * math.cos(a), 0.25 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 16, endpoint=False)]
+    obs = Obstacles.from_circles(ring, [0.1] * len(ring), bounds=BOUNDS)
+    start, goal = (-0.8, 0.3), (0.6, 0.0)
+    assert obs.point_free(goal)
+    result = ERRTPlanner(seed=2).plan(start, goal, obs)
+    assert result.status == "partial" and not result.reached
+    assert_path_valid(result, obs, start)
+    assert math.dist(result.path[-1], goal) < math.dist(start, goal) - 0.5
+    assert result.waypoint != start
+    assert result.iterations == 400
+
+
+def test_start_inside_obstacle_escapes_first():
+    obs = Obstacles.from_circles([(0.0, 0.0), (0.5, 0.0)], [0.2, 0.15], bounds=BOUNDS)
+    start, goal = (0.05, 0.02), (1.0, 0.0)
+    result = ERRTPlanner(seed=0).plan(start, goal, obs)
+    assert result.escaped and result.reached
+    assert result.path[0] == start and result.path[1] != start
+    assert math.dist(result.path[1], (0.0, 0.0)) == pytest.approx(0.2, abs=1e-4)
+    assert_path_valid(result, obs, start, goal)
+    assert result.waypoint == result.path[1]
+
+
+def test_start_outside_bounds_escapes_into_them():
+    obs = Obstacles.empty(BOUNDS)
+    result = ERRTPlanner(seed=0).plan((2.0, 0.0), (0.0, 0.0), obs)
+    assert result.escaped and result.status == "trivial"
+    assert result.path == ((2.0, 0.0), (BOUNDS[2], 0.0), (0.0, 0.0))
+
+
+def test_goal_inside_obstacle_is_moved_and_reported():
+    obs = Obstacles.from_circles([(0.5, 0.0)], [0.2], bounds=BOUNDS)
+    result = ERRTPlanner(seed=0).plan((-1.0, 0.0), (0.45, 0.0), obs)
+    assert result.goal_moved and not result.goal_clamped
+    assert obs.point_free(result.goal)
+    assert math.dist(result.goal, (0.5, 0.0)) == pytest.approx(0.2, abs=1e-4)
+    assert result.reached and result.path[-1] == result.goal
+    assert_path_valid(result, obs, (-1.0, 0.0))
+
+
+def test_goal_outside_bounds_is_clamped_and_reported():
+    obs = Obstacles.empty(BOUNDS)
+    result = ERRTPlanner(seed=0).plan((0.0, 0.0), (5.0, -5.0), obs)
+    assert result.goal_clamped and not result.goal_moved
+    assert result.goal == (BOUNDS[2], BOUNDS[1])
+    assert result.path[-1] == result.goal
+
+
+def test_zero_budget_is_safe():
+    cfg = ERRTConfig(max_nodes=0)
+    free = ERRTPlanner(cfg, seed=0).plan((-1.0, 0.0), (1.0, 0.0), Obstacles.empty(BOUNDS))
+    assert free.status == "trivial"
+    blocked = ERRTPlanner(cfg, seed=0).plan((-1.0, 0.0), (1.0, 0.0), wall_scene())
+    assert blocked.status == "failed"
+    assert blocked.path == ((-1.0, 0.0),) == blocked.smoothed
+    assert blocked.waypoint == (-1.0, 0.0)
+    assert blocked.nodes == 0
+
+
+def test_time_budget_stops_the_search():
+    cfg = ERRTConfig(max_nodes=100_000, time_budget_s=0.002)
+    t0 = time.perf_counter()
+    result = RRTPlanner(cfg, seed=0).plan((-0.3, -0.6), (0.3, -0.6), wall_scene(gap=0.0))
+    assert time.perf_counter() - t0 < 0.5
+    assert result.status in ("partial", "failed")
+
+
+def test_config_validation():
+    for bad in (
+        {"max_nodes": -1},
+        {"goal_probability": 1.5},
+        {"goal_probability": 0.5, "cache_probability": 0.6},
+        {"step": 0.0},
+        {"cache_size": 0},
+    ):
+        with pytest.raises(ValueError):
+            ERRTConfig(**bad)
+    with pytest.raises(TypeError):
+        ERRTPlanner(config={"step": 0.1})  # type: ignore[arg-type]
+
+
+# ---------------------------------------------------------------------- smoothing
+
+
+def test_smoothing_shortcuts_and_greedy_waypoint():
+    obs = Obstacles.from_circles([(0.5, 0.0)], [0.1])
+    path = [(0.0, 0.0), (0.25, 0.15), (0.5, 0.2), (0.75, 0.15), (1.0, 0.0), (1.5, 0.0)]
+    smooth = shortcut_path(path, obs)
+    assert smooth[0] == path[0] and smooth[-1] == path[-1]
+    assert len(smooth) < len(path)
+    assert path_length(smooth) <= path_length(path)
+    assert all(obs.path_free(smooth))
+    assert path[greedy_waypoint(path, obs)] == smooth[1]
+    assert greedy_waypoint([(0.0, 0.0)], obs) == 0
+    assert shortcut_path([(0.0, 0.0), (1.0, 1.0), (2.0, 2.0)], Obstacles.empty()) == [(0.0, 0.0), (2.0, 2.0)]
+
+
+# ---------------------------------------------------------------------- invariants on random scenes
+
+
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    seed=st.integers(0, 10_000),
+    n=st.integers(0, 12),
+    start=st.tuples(st.floats(-1.2, 1.2), st.floats(-1.0, 1.0)),
+    goal=st.tuples(st.floats(-1.5, 1.5), st.floats(-1.2, 1.2)),
+    rrt=st.booleans(),
+)
+def test_every_returned_segment_is_free_on_random_scenes(seed, n, start, goal, rrt):
+    rng = np.random.default_rng(seed)
+    centres = np.column_stack([rng.uniform(-1.2, 1.2, n), rng.uniform(-1.0, 1.0, n)])
+    obs = Obstacles.from_circles(centres, rng.uniform(0.05, 0.25, n), goal_boxes(FIELD), BOUNDS)
+    planner = (RRTPlanner if rrt else ERRTPlanner)(ERRTConfig(max_nodes=150), seed=seed)
+    for _ in range(2):
+        result = planner.plan(start, goal, obs)
+        assert result.status in ("trivial", "reached", "partial", "failed")
+        assert_path_valid(result, obs, start, goal)
+        assert obs.point_free(result.goal)
+
+
+# ---------------------------------------------------------------------- speed
+
+
+def test_crowded_ten_robot_scene_plans_fast():
+    times = []
+    for seed in range(8):
+        obs = crowded_scene(seed)
+        planner = ERRTPlanner(seed=seed)
+        for _ in range(15):  # frame-rate replanning of one scene
+            t0 = time.perf_counter()
+            result = planner.plan((-1.0, -0.3), (1.0, 0.3), obs)
+            times.append(time.perf_counter() - t0)
+            assert result.status in ("trivial", "reached", "partial")
+    assert statistics.median(times) < 0.002, f"median {statistics.median(times) * 1e3:.2f} ms"
