@@ -165,9 +165,9 @@ def test_obstacles_from_world_skips_self_and_places_robots_ball_and_areas():
     obs = obstacles_from_world(world, 0, defense_areas="theirs", their_goalie_id=0, horizon_s=0.5)
     assert obs.n_circles == 4  # teammate, two opponents, ball; not ourselves
     np.testing.assert_allclose(obs.centers[0], (0.0, 0.5))
-    assert obs.radii.tolist()[:3] == [0.11, 0.14, 0.10]
+    assert obs.radii.tolist()[:3] == pytest.approx([0.09 + 0.11, 0.09 + 0.14, 0.09 + 0.10])  # configuration space
     np.testing.assert_allclose(obs.centers[2], (0.5, -0.5))  # moving opponent at the capped meeting point
-    assert obs.radii[3] == pytest.approx(0.03)  # the ball is close: smallest clearance
+    assert obs.radii[3] == pytest.approx(0.09 + 0.03)  # the ball is close: smallest clearance
     assert not obs.point_free((FIELD.half_length - 0.1, 0.0))  # their defense area
     assert obs.point_free((-FIELD.half_length + 0.15, 0.3))  # our defense area is allowed here
     assert obs.bounds == BOUNDS

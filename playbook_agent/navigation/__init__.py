@@ -1,4 +1,4 @@
-"""Nav2Point's path planner core (SPEC §9): obstacles, ERRT with a waypoint cache, plain RRT, smoothing.
+"""Navigation (SPEC §9): obstacles, ERRT with a waypoint cache, plain RRT, smoothing, and Nav2Point.
 
 Example:
     >>> from playbook_agent.navigation import ERRTPlanner, Obstacles
@@ -11,6 +11,7 @@ Example:
 from __future__ import annotations
 
 from playbook_agent.navigation.errt import ERRTConfig, ERRTPlanner, PlanResult, PlanStatus, RRTPlanner, path_length
+from playbook_agent.navigation.nav2point import Nav2Point, NavCommand  # noqa: E402  (uses the names above)
 from playbook_agent.navigation.obstacles import (
     Obstacles,
     Rect,
@@ -24,6 +25,8 @@ from playbook_agent.navigation.obstacles import (
 from playbook_agent.navigation.smoothing import farthest_visible, greedy_waypoint, shortcut_path
 
 __all__ = [
+    "Nav2Point",
+    "NavCommand",
     "ERRTConfig",
     "ERRTPlanner",
     "Obstacles",

@@ -533,7 +533,9 @@ def obstacles_from_world(
     """The obstacles our robot ``robot_id`` plans around, from a team-frame world model (SPEC §9).
 
     Robots are circles at their predicted meeting point with the planning robot (:func:`meeting_point`); the
-    planning robot itself is left out. The ball is a circle whose radius shrinks as the robot gets close
+    planning robot itself is left out. Circles are in configuration space: the planning robot's radius plus the
+    SPEC §9 obstacle radius (teammate 0.11 m, opponent 0.10 m, goalie 0.14 m, ball 0.06 → 0.03 m), so a planned
+    path keeps the robot's edge that far from the other robot's centre. The ball is a circle whose radius shrinks as the robot gets close
     (:func:`ball_clearance`). The goals are solid boxes, forbidden defense areas are boxes, and the bounds are the
     boundary wall shrunk by the robot radius.
 
@@ -567,15 +569,16 @@ def obstacles_from_world(
         if r.id == robot_id:
             continue
         centers.append(meeting_point(r.position, r.velocity, own_p, own_v, horizon_s))
-        radii.append(teammate_radius)
+        radii.append(robot_radius + teammate_radius)
     for r in world.theirs:
         centers.append(meeting_point(r.position, r.velocity, own_p, own_v, horizon_s))
-        radii.append(goalie_radius if their_goalie_id is not None and r.id == their_goalie_id else opponent_radius)
+        clearance = goalie_radius if their_goalie_id is not None and r.id == their_goalie_id else opponent_radius
+        radii.append(robot_radius + clearance)
     if avoid_ball:
         b = world.ball
         centre = meeting_point(b.position, b.velocity, own_p, own_v, horizon_s)
         dist = math.hypot(b.x - own_p[0], b.y - own_p[1])
         centers.append(centre)
-        radii.append(ball_clearance(dist, ball_radius[0], ball_radius[1], *ball_shrink_distances))
+        radii.append(robot_radius + ball_clearance(dist, ball_radius[0], ball_radius[1], *ball_shrink_distances))
     boxes = np.concatenate([goal_boxes(fld, robot_radius), defense_area_boxes(fld, defense_areas, robot_radius)])
     return Obstacles.from_circles(centers, radii, boxes, field_bounds(fld, robot_radius), margin)

@@ -1,0 +1,60 @@
+"""Nav2Point in the environment: around a wall of robots to the target, without touching anyone."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from playbook_agent.motion import MotionTarget
+from playbook_agent.navigation import Nav2Point
+from playbook_agent.world import WorldModelBuilder
+from sslenv import ssl_soccer_v0
+from sslenv.tracking import TrackerConfig
+from sslenv.types import Team
+
+WALL = {f"yellow_{k}": (0.0, y, 0.0) for k, y in enumerate((-0.75, -0.45, -0.15, 0.15, 0.45))}
+
+
+@pytest.mark.parametrize("drive", ["omni", "diff"])
+@pytest.mark.parametrize("realism", ["ideal", "cmdragons2002"])
+def test_around_a_wall_of_robots_without_collisions(drive, realism):
+    env = ssl_soccer_v0.parallel_env(realism=realism, observe={"blue": "frames"}, blue_robots=drive)
+    robots = {"blue_1": (-1.0, -0.3, 0.0), **WALL}
+    for k in (0, 2, 3, 4):  # our other robots out of the way, on our goal line
+        robots[f"blue_{k}"] = (-1.3, -0.9 + 0.25 * k, 0.0)
+    obs, _ = env.reset(seed=4, options={"command": "FORCE_START", "robots": robots, "ball": (1.2, 1.0)})
+    dt = env.physics_config.dt
+    config = TrackerConfig.matching(env.realism, env.physics_config, latency_s=dt)
+    builder = WorldModelBuilder(Team.BLUE, env.field, 5, 5, config, env.specs[:5])
+    nav = Nav2Point(env.specs[1], dt, env.field, seed=1)
+    target = MotionTarget(1.0, -0.3, 0.0)
+    sent = None
+    closest = math.inf
+    w = env.match.world
+    for _ in range(360):
+        view = obs["blue_0"]
+        world = builder.update(view.frames, sent, view.time, defends_positive_x=False)
+        if world.our_robot(1) is None:
+            action = np.zeros(5)
+        else:
+            cmd = nav(world, 1, target)
+            sent = np.zeros((5, 3))
+            sent[1] = (cmd.motion.vx, cmd.motion.vy, cmd.motion.omega)
+            action = cmd.motion.to_action(env.specs[1])
+        obs, *_ = env.step({"blue_1": action})
+        others = np.delete(w.robots[:, 0:2], 1, axis=0)
+        closest = min(closest, float(np.hypot(*(others - w.robots[1, 0:2]).T).min()))
+        if math.hypot(w.robots[1, 0] - target.x, w.robots[1, 1] - target.y) < 0.02:
+            break
+    assert math.hypot(w.robots[1, 0] - target.x, w.robots[1, 1] - target.y) < 0.03
+    assert closest > 2 * 0.09, f"touched a robot: {closest:.3f} m"
+
+
+def test_nav2point_rejects_a_robot_it_does_not_know():
+    env = ssl_soccer_v0.parallel_env()
+    builder = WorldModelBuilder(Team.BLUE, env.field, 5, 5)
+    world = builder.update([], None, 0.0, defends_positive_x=False)
+    with pytest.raises(ValueError, match="not in the world model"):
+        Nav2Point(env.specs[0], 1 / 60, env.field)(world, 0, MotionTarget(0.0, 0.0, 0.0))
