@@ -535,9 +535,9 @@ def obstacles_from_world(
     Robots are circles at their predicted meeting point with the planning robot (:func:`meeting_point`); the
     planning robot itself is left out. Circles are in configuration space: the planning robot's radius plus the
     SPEC §9 obstacle radius (teammate 0.11 m, opponent 0.10 m, goalie 0.14 m, ball 0.06 → 0.03 m), so a planned
-    path keeps the robot's edge that far from the other robot's centre. The ball is a circle whose radius shrinks as the robot gets close
-    (:func:`ball_clearance`). The goals are solid boxes, forbidden defense areas are boxes, and the bounds are the
-    boundary wall shrunk by the robot radius.
+    path keeps the robot's edge that far from the other robot's centre. The ball's clearance shrinks as the
+    robot gets close (:func:`ball_clearance`). The goals are solid boxes, forbidden defense areas are boxes,
+    and the bounds are the boundary wall shrunk by the robot radius.
 
     Args:
         world: The world model (team frame, own goal at −x).
