@@ -180,9 +180,34 @@ def _bench_motion(**kwargs: Any) -> dict[str, Any]:
     return bench_motion(**kwargs)
 
 
+def _bench_errt(crossing_runs: int = 100, **kwargs: Any) -> dict[str, Any]:
+    """The planner suite (``experiments.bench_errt``) and, in the same record, the in-env crossing runs
+    (``experiments.bench_crossing``)."""
+    from experiments.bench_crossing import run_crossing
+    from experiments.bench_errt import bench_errt
+
+    record = bench_errt(**kwargs)
+    if crossing_runs > 0:
+        crossing = run_crossing(runs=crossing_runs, seed=kwargs.get("seed", 0))
+        record["crossing"] = crossing
+        record["checks"] += [
+            check(
+                "crossing runs: collisions of ours (blue into yellow, blue with blue)",
+                crossing["collisions_blue_yellow"] + crossing["collisions_blue_blue"],
+                "collisions",
+                "<= 0",
+            ),
+            check(
+                "crossing runs: robots that did not arrive", crossing["robots"] - crossing["arrived"], "robots", "<= 0"
+            ),
+        ]
+    return record
+
+
 BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "env": bench_env,
     "tracker": _bench_tracker,
     "motion": _bench_motion,
+    "errt": _bench_errt,
 }
 """Benchmark name → function returning the JSON record (keyword arguments: see each benchmark)."""

@@ -38,12 +38,16 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", choices=["env", "tracker", "motion"], help="which benchmark")
+    b.add_argument("name", choices=["env", "tracker", "motion", "errt"], help="which benchmark")
     b.add_argument("--json", action="store_true", help="print only the JSON record")
     b.add_argument("--repeats", type=int, help="env: repeats per scene (default 7)")
     b.add_argument("--steps", type=int, help="env: control steps per repeat (default 1500)")
     b.add_argument("--seconds", type=float, help="tracker: simulated seconds per preset (default 60)")
     b.add_argument("--moves", type=int, help="motion: point-to-point moves in the suite (default 200)")
+    b.add_argument("--scenes", type=int, help="errt: static scenes (default 300)")
+    b.add_argument("--sequences", type=int, help="errt: replanning sequences (default 50)")
+    b.add_argument("--crossing-runs", type=int, help="errt: in-env crossing runs (default 100)")
+    b.add_argument("--picture", help="errt: write a PNG of example scenes, trees and paths")
     b.add_argument("--seed", type=int, help="seed (default 0)")
 
     sub.add_parser("teams", help="list the registered teams")
@@ -83,11 +87,13 @@ def _cmd_match(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from experiments.bench import BENCHMARKS
 
-    options = {k: getattr(args, k) for k in ("repeats", "steps", "seconds", "moves", "seed")}
+    names = ("repeats", "steps", "seconds", "moves", "scenes", "sequences", "crossing_runs", "picture", "seed")
+    options = {k: getattr(args, k) for k in names}
     accepted = {
         "env": ("repeats", "steps", "seed"),
         "tracker": ("seconds", "seed"),
         "motion": ("moves", "seed"),
+        "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
     }[args.name]
     given = {k: v for k, v in options.items() if v is not None}
     wrong = sorted(set(given) - set(accepted))

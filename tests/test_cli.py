@@ -89,3 +89,11 @@ def test_bench_tracker_command_prints_checks(capsys):
 def test_bench_rejects_options_of_another_benchmark(capsys):
     assert main(["bench", "env", "--moves", "3"]) == 2
     assert "takes --repeats" in capsys.readouterr().err
+
+
+def test_bench_errt_command_includes_the_crossing_runs(capsys):
+    assert main(["bench", "errt", "--scenes", "14", "--sequences", "2", "--crossing-runs", "1", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)
+    assert record["crossing"]["runs"] == 1 and record["crossing"]["robots"] == 5
+    names = [c["name"] for c in record["checks"]]
+    assert any("crossing runs: collisions" in n for n in names) and any("replanning" in n for n in names)
