@@ -53,6 +53,7 @@ import platform
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -604,6 +605,7 @@ def _draw(picture: str, examples: dict[str, Scene], seed: int, frames: int) -> N
         "ERRT example scenes: tree (blue), raw path (orange), smoothed path (green); start ●, goal ★", fontsize=10
     )
     fig.tight_layout()
+    Path(picture).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(picture, dpi=110)
     plt.close(fig)
 
