@@ -44,8 +44,32 @@ def to_team_frame(x: float, y: float, flip: bool) -> tuple[float, float]:
     return (-x, -y) if flip else (x, y)
 
 
+class _Moving:
+    """Position, velocity and speed of a state with ``x, y, vx, vy`` fields."""
+
+    x: float
+    y: float
+    vx: float
+    vy: float
+
+    @property
+    def position(self) -> tuple[float, float]:
+        """(x, y) (m)."""
+        return (self.x, self.y)
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """(vx, vy) (m/s)."""
+        return (self.vx, self.vy)
+
+    @property
+    def speed(self) -> float:
+        """Speed (m/s)."""
+        return math.hypot(self.vx, self.vy)
+
+
 @dataclass(frozen=True)
-class RobotState:
+class RobotState(_Moving):
     """A robot in the team frame (own goal at −x), at the world model's time.
 
     Attributes:
@@ -72,24 +96,9 @@ class RobotState:
     id: int
     position_sigma: float = 0.0
 
-    @property
-    def position(self) -> tuple[float, float]:
-        """(x, y) (m)."""
-        return (self.x, self.y)
-
-    @property
-    def velocity(self) -> tuple[float, float]:
-        """(vx, vy) (m/s)."""
-        return (self.vx, self.vy)
-
-    @property
-    def speed(self) -> float:
-        """Speed (m/s)."""
-        return math.hypot(self.vx, self.vy)
-
 
 @dataclass(frozen=True)
-class BallState:
+class BallState(_Moving):
     """The ball in the team frame, at the world model's time.
 
     Attributes:
@@ -114,21 +123,6 @@ class BallState:
     position_sigma: float = 0.0
     carrier_id: int | None = None
     carrier_is_ours: bool = False
-
-    @property
-    def position(self) -> tuple[float, float]:
-        """(x, y) (m)."""
-        return (self.x, self.y)
-
-    @property
-    def velocity(self) -> tuple[float, float]:
-        """(vx, vy) (m/s)."""
-        return (self.vx, self.vy)
-
-    @property
-    def speed(self) -> float:
-        """Speed (m/s)."""
-        return math.hypot(self.vx, self.vy)
 
 
 @dataclass(frozen=True)
