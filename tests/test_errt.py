@@ -163,16 +163,20 @@ def test_obstacles_from_world_skips_self_and_places_robots_ball_and_areas():
         field=FIELD,
     )
     obs = obstacles_from_world(world, 0, defense_areas="theirs", their_goalie_id=0, horizon_s=0.5)
-    assert obs.n_circles == 4  # teammate, two opponents, ball; not ourselves
+    # teammate, goalie, the moving opponent (its meeting point, then circles along its way there), ball; not us
     np.testing.assert_allclose(obs.centers[0], (0.0, 0.5))
     assert obs.radii.tolist()[:3] == pytest.approx([0.09 + 0.11, 0.09 + 0.14, 0.09 + 0.10])  # configuration space
     np.testing.assert_allclose(obs.centers[2], (0.5, -0.5))  # moving opponent at the capped meeting point
-    assert obs.radii[3] == pytest.approx(0.09 + 0.03)  # the ball is close: smallest clearance
+    sweep = obs.centers[3:-1]
+    assert len(sweep) >= 2 and np.allclose(sweep[:, 0], 0.5) and (sweep[:, 1] >= -1.0 - 1e-9).all()
+    assert (sweep[:, 1] <= -0.5).all() and obs.radii[3:-1] == pytest.approx(0.09 + 0.10)
+    assert obs.n_circles == 4 + len(sweep)
+    assert obs.radii[-1] == pytest.approx(0.09 + 0.03)  # the ball is close: smallest clearance
     assert not obs.point_free((FIELD.half_length - 0.1, 0.0))  # their defense area
     assert obs.point_free((-FIELD.half_length + 0.15, 0.3))  # our defense area is allowed here
     assert obs.bounds == BOUNDS
     no_ball = obstacles_from_world(world, 0, avoid_ball=False)
-    assert no_ball.n_circles == 3
+    assert no_ball.n_circles == obs.n_circles - 1
     with pytest.raises(ValueError):
         obstacles_from_world(world, 7)
 

@@ -62,7 +62,7 @@ class Nav2Point:
         planner: ERRTConfig | None = None,
         motion: Go2PointConfig | None = None,
         pass_speed: float = 0.5,
-        margin: float = 0.02,
+        margin: float = 0.03,
         seed: int | None = None,
     ) -> None:
         if not (math.isfinite(pass_speed) and pass_speed >= 0):

@@ -513,6 +513,26 @@ def ball_clearance(
     return near_radius + s * (far_radius - near_radius)
 
 
+def _add_moving(
+    centers: list[tuple[float, float]],
+    radii: list[float],
+    now: tuple[float, float],
+    meeting: tuple[float, float],
+    radius: float,
+) -> None:
+    """A moving robot blocks where it is now, where it will be at closest approach, and the way between."""
+    centers.append(meeting)
+    radii.append(radius)
+    dx, dy = meeting[0] - now[0], meeting[1] - now[1]
+    gap = math.hypot(dx, dy)
+    if gap > 0.5 * radius:
+        n = int(math.ceil(gap / radius))
+        for k in range(n):
+            t = k / n
+            centers.append((now[0] + dx * t, now[1] + dy * t))
+            radii.append(radius)
+
+
 def obstacles_from_world(
     world: WorldModel,
     robot_id: int,
@@ -533,7 +553,9 @@ def obstacles_from_world(
     """The obstacles our robot ``robot_id`` plans around, from a team-frame world model (SPEC §9).
 
     Robots are circles at their predicted meeting point with the planning robot (:func:`meeting_point`); the
-    planning robot itself is left out. Circles are in configuration space: the planning robot's radius plus the
+    planning robot itself is left out; a robot whose meeting point is away from where it is also blocks its way
+    there (circles along the segment), so two robots do not dodge into the same spot. Circles are in
+    configuration space: the planning robot's radius plus the
     SPEC §9 obstacle radius (teammate 0.11 m, opponent 0.10 m, goalie 0.14 m, ball 0.06 → 0.03 m), so a planned
     path keeps the robot's edge that far from the other robot's centre. The ball's clearance shrinks as the
     robot gets close (:func:`ball_clearance`). The goals are solid boxes, forbidden defense areas are boxes,
@@ -568,12 +590,22 @@ def obstacles_from_world(
     for r in world.ours:
         if r.id == robot_id:
             continue
-        centers.append(meeting_point(r.position, r.velocity, own_p, own_v, horizon_s))
-        radii.append(robot_radius + teammate_radius)
+        _add_moving(
+            centers,
+            radii,
+            r.position,
+            meeting_point(r.position, r.velocity, own_p, own_v, horizon_s),
+            robot_radius + teammate_radius,
+        )
     for r in world.theirs:
-        centers.append(meeting_point(r.position, r.velocity, own_p, own_v, horizon_s))
         clearance = goalie_radius if their_goalie_id is not None and r.id == their_goalie_id else opponent_radius
-        radii.append(robot_radius + clearance)
+        _add_moving(
+            centers,
+            radii,
+            r.position,
+            meeting_point(r.position, r.velocity, own_p, own_v, horizon_s),
+            robot_radius + clearance,
+        )
     if avoid_ball:
         b = world.ball
         centre = meeting_point(b.position, b.velocity, own_p, own_v, horizon_s)
