@@ -58,3 +58,48 @@ def test_nav2point_rejects_a_robot_it_does_not_know():
     world = builder.update([], None, 0.0, defends_positive_x=False)
     with pytest.raises(ValueError, match="not in the world model"):
         Nav2Point(env.specs[0], 1 / 60, env.field)(world, 0, MotionTarget(0.0, 0.0, 0.0))
+
+
+def _static_world(robots_theirs):
+    from playbook_agent.world import RobotState, WorldModel
+
+    ours = (RobotState(-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)
+    theirs = tuple(RobotState(x, y, 0.0, 0.0, 0.0, 0.0, True, 0.0, k) for k, (x, y) in enumerate(robots_theirs))
+    from playbook_agent.world import BallState
+    from sslenv.field import get_field
+
+    return WorldModel(
+        0.0, ours, theirs, BallState(1.2, 1.0, 0.0, 0.0, True, 0.0), Team.BLUE, get_field("cmdragons2002")
+    )
+
+
+def test_target_inside_an_obstacle_is_moved_and_reported():
+    world = _static_world([(0.5, 0.0)])
+    nav = Nav2Point(ssl_soccer_v0.parallel_env().specs[0], 1 / 60, world.field, seed=0)
+    cmd = nav(world, 0, MotionTarget(0.5, 0.0, 0.0))  # on top of an opponent
+    assert cmd.plan.goal_moved
+    gx, gy = cmd.plan.goal
+    assert math.hypot(gx - 0.5, gy) >= 0.09 + 0.10 + nav.margin - 1e-6
+    assert cmd.obstacles.point_free((gx, gy))
+
+
+def test_target_outside_the_field_is_clamped_and_reported():
+    world = _static_world([])
+    nav = Nav2Point(ssl_soccer_v0.parallel_env().specs[0], 1 / 60, world.field, seed=0)
+    cmd = nav(world, 0, MotionTarget(5.0, 3.0, 0.0))
+    assert cmd.plan.goal_clamped or cmd.motion.clamped
+    gx, gy = cmd.plan.goal
+    assert abs(gx) <= world.field.half_length and abs(gy) <= world.field.half_width
+
+
+def test_zero_planning_budget_and_empty_field_are_safe():
+    from playbook_agent.navigation import ERRTConfig
+
+    world = _static_world([(0.0, 0.0)])
+    nav = Nav2Point(ssl_soccer_v0.parallel_env().specs[0], 1 / 60, world.field, ERRTConfig(max_nodes=0), seed=0)
+    cmd = nav(world, 0, MotionTarget(1.0, 0.0, 0.0))  # blocked straight line, no budget to search
+    assert cmd.plan.status == "failed" and math.isfinite(cmd.motion.vx) and not cmd.final
+    free = Nav2Point(ssl_soccer_v0.parallel_env().specs[0], 1 / 60, world.field, seed=0)
+    open_field = _static_world([])
+    out = free(open_field, 0, MotionTarget(1.0, 0.5, 0.0), avoid_ball=False)
+    assert out.plan.status == "trivial" and out.final
