@@ -402,44 +402,21 @@ def bench_tracker(seconds: float = 60.0, seed: int = 0) -> dict[str, Any]:
         command_delay = REALISM_PRESETS[preset].command_latency_steps * PhysicsConfig().dt
         far = REALISM_PRESETS[preset].vision_latency_s
         results[preset] = run_tracking(preset, seconds, seed, latency=command_delay, extra_horizons=(far,))
-    old, new = results["cmdragons2002"], results["realistic"]
+    old = results["cmdragons2002"]
+    labels = {"cmdragons2002": "cmdragons2002 (100 ms + 1 step)", "realistic": "realistic (35 ms + 1 step)"}
+    scored = [("cmdragons2002", g) for g in ("ours", "theirs", "all_robots", "ball")]
+    scored += [("realistic", g) for g in ("all_robots", "ball")]
+    names = {"ours": "our robots", "theirs": "their robots", "all_robots": "all robots", "ball": "ball"}
     checks = [
         check(
-            "cmdragons2002 (100 ms + 1 step): our robots, raw / tracker position RMSE",
-            old["groups"]["ours"]["position_ratio_raw_over_tracker"],
+            f"{labels[preset]}: {names[group]}, raw / tracker position RMSE",
+            results[preset]["groups"][group]["position_ratio_raw_over_tracker"],
             "ratio",
             ">= 3.0",
-        ),
-        check(
-            "cmdragons2002 (100 ms + 1 step): their robots, raw / tracker position RMSE",
-            old["groups"]["theirs"]["position_ratio_raw_over_tracker"],
-            "ratio",
-            ">= 3.0",
-        ),
-        check(
-            "cmdragons2002 (100 ms + 1 step): all robots, raw / tracker position RMSE",
-            old["groups"]["all_robots"]["position_ratio_raw_over_tracker"],
-            "ratio",
-            ">= 3.0",
-        ),
-        check(
-            "cmdragons2002 (100 ms + 1 step): ball, raw / tracker position RMSE",
-            old["groups"]["ball"]["position_ratio_raw_over_tracker"],
-            "ratio",
-            ">= 3.0",
-        ),
-        check(
-            "realistic (35 ms + 1 step): all robots, raw / tracker position RMSE",
-            new["groups"]["all_robots"]["position_ratio_raw_over_tracker"],
-            "ratio",
-            ">= 3.0",
-        ),
-        check(
-            "realistic (35 ms + 1 step): ball, raw / tracker position RMSE",
-            new["groups"]["ball"]["position_ratio_raw_over_tracker"],
-            "ratio",
-            ">= 3.0",
-        ),
+        )
+        for preset, group in scored
+    ]
+    checks += [
         check("tracker update, full 5v5 frame, median", old["update_us_median"] / 1000.0, "ms", "<= 0.2"),
     ]
     return {
