@@ -53,6 +53,14 @@ def noise_density(sigma: float, interval_s: float) -> float:
     return sigma * sigma / interval_s
 
 
+def _capped(p11: float, p12: float, p22: float, max11: float, max22: float) -> tuple[float, float, float]:
+    """A 2×2 covariance (p11, p12, p22) with its variances capped and the covariance kept consistent."""
+    p11 = min(p11, max11)
+    p22 = min(p22, max22)
+    bound = math.sqrt(p11 * p22)
+    return p11, min(max(p12, -bound), bound), p22
+
+
 class PlanarFilter:
     """Constant-velocity Kalman filter of a point in the plane: state (x, y, vx, vy).
 
@@ -216,15 +224,9 @@ class PlanarFilter:
 
     def cap_covariance(self, max_position_variance: float, max_velocity_variance: float) -> None:
         """Bound the covariance (keeps it finite and positive semi-definite during long dropouts)."""
-        if self.p_pp > max_position_variance:
-            self.p_pp = max_position_variance
-        if self.p_vv > max_velocity_variance:
-            self.p_vv = max_velocity_variance
-        bound = math.sqrt(self.p_pp * self.p_vv)
-        if self.p_pv > bound:
-            self.p_pv = bound
-        elif self.p_pv < -bound:
-            self.p_pv = -bound
+        self.p_pp, self.p_pv, self.p_vv = _capped(
+            self.p_pp, self.p_pv, self.p_vv, max_position_variance, max_velocity_variance
+        )
 
     # ------------------------------------------------------------------------------------ measurement
     def mahalanobis2(self, zx: float, zy: float, r: float) -> float:
@@ -465,15 +467,9 @@ class AngleFilter:
 
     def cap_covariance(self, max_angle_variance: float, max_rate_variance: float) -> None:
         """Bound the covariance (keeps it finite and positive semi-definite)."""
-        if self.p_aa > max_angle_variance:
-            self.p_aa = max_angle_variance
-        if self.p_ww > max_rate_variance:
-            self.p_ww = max_rate_variance
-        bound = math.sqrt(self.p_aa * self.p_ww)
-        if self.p_aw > bound:
-            self.p_aw = bound
-        elif self.p_aw < -bound:
-            self.p_aw = -bound
+        self.p_aa, self.p_aw, self.p_ww = _capped(
+            self.p_aa, self.p_aw, self.p_ww, max_angle_variance, max_rate_variance
+        )
 
     def mahalanobis2(self, z: float, r: float) -> float:
         """Squared Mahalanobis distance of an orientation measurement ``z`` (rad) with variance ``r``."""
