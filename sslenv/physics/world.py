@@ -14,7 +14,6 @@ State arrays (league frame, SI), refreshed after every step and teleport:
 
 from __future__ import annotations
 
-import array
 import math
 from collections.abc import Sequence
 
@@ -133,7 +132,6 @@ class PhysicsWorld:
             field.goal_width / 2 - rb,
         )
         self._kick_tan = math.tan(config.kick_half_angle_rad)
-        self._records = array.array("d", [0.0] * (3 * (n + 1)))
         self._limits = [
             (
                 s.max_speed,
@@ -258,7 +256,8 @@ class PhysicsWorld:
         self.kicker = -1
         # The drive model runs as plain Python over a dozen robots: for arrays this small it is several
         # times faster than NumPy's per-call overhead (measured: see the env benchmark).
-        records = self._records
+        holder = self.holder
+        held_velocity = (0.0, 0.0, 0.0)
         # Velocities go to chipmunk body by body. (pymunk.batch's bulk setter would be cheaper, but with it
         # the same seed gave different matches in different processes.)
         handles = self._handles
@@ -302,15 +301,12 @@ class PhysicsWorld:
                 dw = alpha_step
             elif dw < -alpha_step:
                 dw = -alpha_step
-            base = 3 * i
-            records[base] = vx + dvx
-            records[base + 1] = vy + dvy
-            records[base + 2] = w + dw
+            if i == holder:
+                held_velocity = (vx + dvx, vy + dvy, w + dw)
             set_v(handles[i], (vx + dvx, vy + dvy))
             set_w(handles[i], w + dw)
-        holder = self.holder
         if holder >= 0:
-            bx, by, bvx, bvy = self._held_ball_state(holder, records[3 * holder : 3 * holder + 3])
+            bx, by, bvx, bvy = self._held_ball_state(holder, held_velocity)
             self.ball_body.position = self.clamp_ball_position(bx, by)
         else:
             bvx, bvy = float(self.ball[2]), float(self.ball[3])
