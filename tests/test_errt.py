@@ -52,7 +52,8 @@ def crowded_scene(seed: int) -> Obstacles:
 def dense_points_free(obstacles: Obstacles, a, b, n: int = 60, tol: float = 1e-9) -> bool:
     """Independent oracle: sample the segment densely and check clearances with a tiny tolerance."""
     t = np.linspace(0.0, 1.0, n)[:, None]
-    p = np.asarray(a, float)[None, :] * (1 - t) + np.asarray(b, float)[None, :] * t
+    a0 = np.asarray(a, float)[None, :]
+    p = a0 + (np.asarray(b, float)[None, :] - a0) * t  # exact along an axis-parallel edge
     if obstacles.radii.size:
         d = np.hypot(p[:, None, 0] - obstacles.centers[None, :, 0], p[:, None, 1] - obstacles.centers[None, :, 1])
         if np.any(d < obstacles.radii[None, :] + obstacles.margin - tol):
@@ -124,7 +125,8 @@ def test_scalar_and_batched_segment_tests_agree(centres, radius, segs, box):
     for p, q, ok in zip(a, b, scalar):
         if ok:  # a free segment has free sample points
             t = np.linspace(0, 1, 25)[:, None]
-            assert np.all(obs.point_free(p * (1 - t) + q * t) | ~obs.point_free(np.stack([p, q])).all())
+            # p + (q − p)·t stays exactly on a box edge the segment runs along (touching counts as free)
+            assert np.all(obs.point_free(p + (q - p) * t) | ~obs.point_free(np.stack([p, q])).all())
 
 
 def test_nearest_free_point_leaves_one_or_two_overlapping_circles():
