@@ -5,7 +5,8 @@ robots on their own half and gives each a target on the other half, in a shuffle
 cross each other and the middle of the field. Yellow's five robots patrol between random points in the middle
 third at up to 1.2 m/s (they do not avoid anyone: they are the hostile traffic). Blue sees raw frames,
 tracks through the latency (:class:`~playbook_agent.world.WorldModelBuilder`) and drives every robot with
-:class:`~playbook_agent.navigation.Nav2Point`. The ball lies in a corner.
+:class:`~playbook_agent.navigation.Nav2Point` (ERRT, then Go2Point, then the velocity check). The ball lies in
+a corner.
 
 Reported: runs, robots that arrived (within 5 cm of the target before the time limit), collisions (a blue
 robot's centre closer than two robot radii to another robot's, counted once per contact): blue–blue, and

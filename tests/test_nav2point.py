@@ -103,3 +103,45 @@ def test_zero_planning_budget_and_empty_field_are_safe():
     open_field = _static_world([])
     out = free(open_field, 0, MotionTarget(1.0, 0.5, 0.0), avoid_ball=False)
     assert out.plan.status == "trivial" and out.final
+
+
+def _rammed(safety: bool, speed: float, realism: str = "cmdragons2002") -> float:
+    """A yellow robot drives at ``speed`` straight through where a blue robot holds its position; returns the
+    closest centre distance reached."""
+    from sslenv.policies.control import go_to
+
+    env = ssl_soccer_v0.parallel_env(realism=realism, observe={"blue": "frames", "yellow": "vector"})
+    robots = {"blue_1": (0.0, 0.0, 0.0), "yellow_1": (1.2, 0.02, math.pi)}
+    for k in (0, 2, 3, 4):
+        robots[f"blue_{k}"] = (-1.3, -0.9 + 0.25 * k, 0.0)
+        robots[f"yellow_{k}"] = (1.3, -0.9 + 0.25 * k, 0.0)
+    obs, _ = env.reset(seed=3, options={"command": "FORCE_START", "robots": robots, "ball": (1.2, 1.0)})
+    dt = env.physics_config.dt
+    config = TrackerConfig.matching(env.realism, env.physics_config, latency_s=dt)
+    builder = WorldModelBuilder(Team.BLUE, env.field, 5, 5, config, env.specs[:5])
+    nav = Nav2Point(env.specs[1], dt, env.field, seed=1, safety=None if safety else False)
+    layout = env.layout("yellow")
+    w = env.match.world
+    sent = None
+    closest = math.inf
+    for _ in range(120):
+        view = obs["blue_0"]
+        world = builder.update(view.frames, sent, view.time, defends_positive_x=False)
+        action = np.zeros(5)
+        sent = np.zeros((5, 3))
+        if world.our_robot(1) is not None:
+            cmd = nav(world, 1, MotionTarget(0.0, 0.0, 0.0))
+            sent[1] = (cmd.motion.vx, cmd.motion.vy, cmd.motion.omega)
+            action = cmd.motion.to_action(env.specs[1])
+        me = layout.decode(obs["yellow_1"], 1).ego
+        # yellow observes in its own team frame (turned by pi): (1.2, -0.02) there is (-1.2, 0.02) here
+        yellow = np.array([*go_to(me, env.specs[6], (1.2, -0.02), speed_limit=speed), 0.0, 0.0])
+        obs, *_ = env.step({"blue_1": action, "yellow_1": yellow})
+        closest = min(closest, float(math.dist(w.robots[1, 0:2], w.robots[6, 0:2])))
+    return closest
+
+
+def test_the_planner_alone_dodges_a_slow_rammer_and_the_velocity_check_a_fast_one():
+    assert _rammed(safety=False, speed=1.2) > 2 * 0.09  # the swept meeting-point obstacle is enough
+    assert _rammed(safety=False, speed=1.8) < 2 * 0.09  # planner alone: hit
+    assert _rammed(safety=True, speed=1.8) > 2 * 0.09 + 0.02  # with the velocity check: clear

@@ -1,4 +1,5 @@
-"""Navigation (SPEC §9): obstacles, ERRT with a waypoint cache, plain RRT, smoothing, and Nav2Point.
+"""Navigation (SPEC §9): obstacles, ERRT with a waypoint cache, plain RRT, smoothing, Nav2Point, and the
+velocity check under it.
 
 Example:
     >>> from playbook_agent.navigation import ERRTPlanner, Obstacles
@@ -22,6 +23,7 @@ from playbook_agent.navigation.obstacles import (
     meeting_point,
     obstacles_from_world,
 )
+from playbook_agent.navigation.safety import SafetyConfig, SafetyResult, VelocitySafety
 from playbook_agent.navigation.smoothing import farthest_visible, greedy_waypoint, shortcut_path
 
 __all__ = [
@@ -34,6 +36,9 @@ __all__ = [
     "PlanStatus",
     "RRTPlanner",
     "Rect",
+    "SafetyConfig",
+    "SafetyResult",
+    "VelocitySafety",
     "ball_clearance",
     "defense_area_boxes",
     "farthest_visible",

@@ -9,11 +9,12 @@ to pass through at ``pass_speed`` while keeping the final orientation.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.navigation.errt import ERRTConfig, ERRTPlanner, PlanResult
-from playbook_agent.navigation.obstacles import Obstacles, obstacles_from_world
+from playbook_agent.navigation.obstacles import Obstacles, field_bounds, obstacles_from_world
+from playbook_agent.navigation.safety import SafetyConfig, SafetyResult, VelocitySafety
 from playbook_agent.world import WorldModel
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
@@ -31,6 +32,8 @@ class NavCommand:
         final: True when ``waypoint`` is the final target.
         plan: The planner's result (status, path, smoothed path, nodes, time).
         obstacles: The obstacles planned around.
+        safety: The velocity check's verdict on Go2Point's command (None when the check is off); when it
+            replaced the command, ``motion`` carries the replacement.
     """
 
     motion: MotionCommand
@@ -38,6 +41,7 @@ class NavCommand:
     final: bool
     plan: PlanResult
     obstacles: Obstacles
+    safety: SafetyResult | None = None
 
 
 class Nav2Point:
@@ -52,6 +56,8 @@ class Nav2Point:
         pass_speed: Speed at an intermediate waypoint (m/s, SPEC §9: 0.5).
         margin: Extra clearance around every obstacle (m), for tracking error and control overshoot.
         seed: Seed of the planner's private generator.
+        safety: Parameters of the velocity check under the planner (:mod:`~playbook_agent.navigation.safety`);
+            ``False`` switches it off.
     """
 
     def __init__(
@@ -64,6 +70,7 @@ class Nav2Point:
         pass_speed: float = 0.5,
         margin: float = 0.03,
         seed: int | None = None,
+        safety: SafetyConfig | bool | None = None,
     ) -> None:
         if not (math.isfinite(pass_speed) and pass_speed >= 0):
             raise ValueError(f"pass_speed must be a finite speed >= 0 m/s, got {pass_speed!r}")
@@ -73,6 +80,16 @@ class Nav2Point:
         self.margin = margin
         self.planner = ERRTPlanner(planner, seed)
         self.go2point = Go2Point(spec, dt, motion, field=field)
+        self.safety: VelocitySafety | None = None
+        if safety is not False:
+            self.safety = VelocitySafety(
+                spec.max_speed,
+                spec.max_accel,
+                spec.radius,
+                safety if isinstance(safety, SafetyConfig) else None,
+                forward_only=spec.is_diff,
+            )
+        self._bounds = field_bounds(field, spec.radius)
 
     def reset(self, seed: int | None = None) -> None:
         """Forget the waypoint cache (a new episode)."""
@@ -87,6 +104,7 @@ class Nav2Point:
         avoid_ball: bool = True,
         defense_areas: str = "none",
         obstacles: Obstacles | None = None,
+        avoid_robots: bool = True,
     ) -> NavCommand:
         """Plan from robot ``robot_id``'s state in ``world`` to ``target`` (team frame) and command the robot.
 
@@ -98,6 +116,8 @@ class Nav2Point:
             defense_areas: Defense areas the robot must stay out of: ``"none"``, ``"own"``, ``"theirs"``,
                 ``"both"``.
             obstacles: Plan around these instead of building them from ``world``.
+            avoid_robots: Run the velocity check against the other robots (off for contact on purpose,
+                e.g. a steal).
 
         Raises:
             ValueError: when ``robot_id`` is not in the world model.
@@ -124,4 +144,32 @@ class Nav2Point:
         else:
             waypoint = MotionTarget(wx, wy, target.theta, self.pass_speed)
         state = (me.x, me.y, me.theta, me.vx, me.vy, me.omega)
-        return NavCommand(self.go2point(waypoint, state), waypoint, final, plan, obstacles)
+        motion = self.go2point(waypoint, state)
+        verdict = None
+        if self.safety is not None and avoid_robots:
+            motion, verdict = self._checked(world, robot_id, me, motion)
+        return NavCommand(motion, waypoint, final, plan, obstacles, verdict)
+
+    def _checked(self, world: WorldModel, robot_id: int, me, motion: MotionCommand):
+        """Run the velocity check on Go2Point's command; rebuild the command when it was replaced."""
+        assert self.safety is not None
+        others = [r for r in world.ours if r.id != robot_id] + list(world.theirs)
+        c, s = math.cos(me.theta), math.sin(me.theta)
+        wvx, wvy = c * motion.vx - s * motion.vy, s * motion.vx + c * motion.vy
+        verdict = self.safety.check(
+            (me.x, me.y),
+            (me.vx, me.vy),
+            (wvx, wvy),
+            [(r.x, r.y) for r in others],
+            [(r.vx, r.vy) for r in others],
+            [self.spec.radius] * len(others),
+            heading=me.theta,
+            bounds=self._bounds,
+        )
+        if not verdict.changed:
+            return motion, verdict
+        vx, vy = c * verdict.vx + s * verdict.vy, -s * verdict.vx + c * verdict.vy
+        if self.spec.is_diff:
+            vy = 0.0
+        wheels = tuple(float(w) for w in self.spec.wheel_speeds(vx, vy, motion.omega))
+        return replace(motion, vx=vx, vy=vy, wheel_speeds=wheels, holding=False), verdict
