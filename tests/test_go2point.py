@@ -281,3 +281,13 @@ def test_motion_benchmark_with_the_tracker_under_latency_and_noise():
 
 def test_wrapped_heading_error_helper_agrees():
     assert wrap_angle(3 * math.pi / 2) == pytest.approx(-math.pi / 2)
+
+
+@pytest.mark.parametrize("make", [omnibot, diffbot])
+def test_an_unreachable_pass_through_speed_never_makes_the_robot_back_away(make):
+    # a waypoint 2 cm ahead to pass at 0.5 m/s cannot be reached at that speed from rest: the robot must
+    # still head for it (arriving slower), not back off for a run-up
+    go = Go2Point(make(), 1 / 60)
+    cmd = go(MotionTarget(1.28, 0.63, math.pi, 0.5), (1.30, 0.63, math.pi, 0.0, 0.0, 0.0))
+    world_vx = math.cos(math.pi) * cmd.vx - math.sin(math.pi) * cmd.vy
+    assert world_vx < -1e-3

@@ -292,6 +292,17 @@ class Go2Point:
 
     __call__ = command
 
+    def _reachable_speed(self, vt: float, vx: float, vy: float, dx: float, dy: float, dist: float) -> float:
+        """The target speed, capped at what accelerating all the way there gives: a pass-through speed the
+        robot cannot reach in the distance left would make the plan back away for a run-up first (measured:
+        a waypoint 2 cm ahead at 0.5 m/s sent the robot the other way, into a wall)."""
+        if dist < 1e-9:
+            return vt
+        along = (vx * dx + vy * dy) / dist
+        # 0.8: the synchronised split leaves an axis less than the whole acceleration
+        reach = math.sqrt((along * along if along > 0.0 else 0.0) + 1.6 * self._limits.accel_plan * dist)
+        return vt if vt < reach else reach
+
     def _omni(
         self, goal: MotionTarget, clamped: bool, x: float, y: float, th: float, vx: float, vy: float, w: float
     ) -> MotionCommand:
@@ -299,6 +310,8 @@ class Go2Point:
         dx, dy = goal.x - x, goal.y - y
         dist = math.hypot(dx, dy)
         vt = goal.speed if goal.speed < lim.target_speed else lim.target_speed
+        if vt > 0.0:
+            vt = self._reachable_speed(vt, vx, vy, dx, dy, dist)
         step = lim.accel * dt
         holding = vt == 0.0 and dist <= cfg.arrive_distance and math.hypot(vx, vy) <= step
         if holding:
@@ -339,6 +352,8 @@ class Go2Point:
         dx, dy = goal.x - x, goal.y - y
         dist = math.hypot(dx, dy)
         vt = goal.speed if goal.speed < lim.target_speed else lim.target_speed
+        if vt > 0.0:
+            vt = self._reachable_speed(vt, vx, vy, dx, dy, dist)
         step = lim.accel * dt * 0.999
         # forward speeds reachable within the traction limit in one period: |v_cmd·h − v| <= step
         lateral = c * vy - s * vx

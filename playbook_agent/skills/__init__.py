@@ -1,0 +1,8 @@
+"""Skills (SPEC §10): the single-robot state machines below the tactics."""
+
+from __future__ import annotations
+
+from playbook_agent.skills.ball import KickConfig, KickSkill, ball_on_front, wrap
+from playbook_agent.skills.base import MotionRequest, SkillStatus, hold
+
+__all__ = ["KickConfig", "KickSkill", "MotionRequest", "SkillStatus", "ball_on_front", "hold", "wrap"]

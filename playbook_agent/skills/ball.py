@@ -1,0 +1,193 @@
+"""Ball skills (SPEC §10): get behind the ball and kick it along a line, receive a moving ball, carry it on the
+dribbler, take it from an opponent.
+
+Each is a small state machine over the team-frame world model (already predicted through the latency, so
+"the ball" is where it will be when this frame's command takes effect). They return
+:class:`~playbook_agent.skills.MotionRequest` values and keep a :class:`~playbook_agent.skills.SkillStatus`.
+
+Kicking geometry (the simulator's and a real kicker's): the ball leaves along the robot's heading, so a kick
+is aimed by the robot's orientation; the kicker fires when the ball is on its front within a small cone.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from playbook_agent.evaluation import ball_position_at
+from playbook_agent.motion import MotionTarget
+from playbook_agent.skills.base import MotionRequest, SkillStatus
+from playbook_agent.world import RobotState, WorldModel
+from sslenv.field import FieldGeometry
+from sslenv.robots import RobotSpec
+
+__all__ = ["KickSkill", "KickConfig", "wrap", "ball_on_front"]
+
+BALL_RADIUS = 0.0215
+
+
+def wrap(a: float) -> float:
+    """Angle wrapped to [−π, π)."""
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def ball_on_front(me: RobotState, bx: float, by: float, spec: RobotSpec, slack: float = 0.03) -> bool:
+    """The ball touches (or nearly touches) the robot's front, where the kicker and dribbler are."""
+    dx, dy = bx - me.x, by - me.y
+    c, s = math.cos(me.theta), math.sin(me.theta)
+    forward = dx * c + dy * s
+    lateral = -dx * s + dy * c
+    return 0.0 < forward < spec.radius + BALL_RADIUS + slack and abs(lateral) < 0.5 * forward + 0.01
+
+
+@dataclass(frozen=True)
+class KickConfig:
+    """Parameters of :class:`KickSkill`.
+
+    Attributes:
+        stand_off: Distance of the lining-up point behind the ball's centre (m).
+        line_tolerance: Lateral distance from the ball→aim line within which the robot starts pushing (m).
+        line_release: Lateral distance beyond which a push is abandoned (m).
+        push_speed: Speed of the last approach through the ball (m/s).
+        aim_tolerance: Heading error within which the kicker is armed (rad).
+        kicked_speed: Ball speed along the aim line that counts as "kicked" (m/s).
+    """
+
+    stand_off: float = 0.22
+    line_tolerance: float = 0.035
+    line_release: float = 0.07
+    push_speed: float = 0.9
+    aim_tolerance: float = 0.06
+    kicked_speed: float = 1.0
+
+
+class KickSkill:
+    """Go behind the ball on the ball→aim line, drive through it and kick when aligned.
+
+    Args:
+        spec: The robot's spec.
+        field: Field geometry (to keep the lining-up point reachable).
+        config: Parameters.
+    """
+
+    def __init__(self, spec: RobotSpec, field: FieldGeometry, config: KickConfig | None = None) -> None:
+        self.spec = spec
+        self.field = field
+        self.config = config if config is not None else KickConfig()
+        self.status = SkillStatus.RUNNING
+        self.pushing = False
+        self.armed_at: float | None = None
+        self.swing_side = 0.0
+        self.eta = math.inf
+
+    def reset(self) -> None:
+        """Start over."""
+        self.status = SkillStatus.RUNNING
+        self.pushing = False
+        self.armed_at = None
+        self.swing_side = 0.0
+
+    def _reachable(self, bx: float, by: float, ux: float, uy: float) -> tuple[float, float, float]:
+        """The aim direction and stand-off to use: the lining-up point must be on the field. Near a wall the
+        stand-off shrinks first (down to just behind the ball), then the direction turns away from the wall
+        by the smallest angle that works (toward the aim side first)."""
+        f = self.field
+        hx = f.boundary_half_length - self.spec.radius - 0.005
+        hy = f.boundary_half_width - self.spec.radius - 0.005
+        contact = self.spec.radius + BALL_RADIUS + 0.03
+        base = math.atan2(uy, ux)
+        for k in range(19):  # 0, ±10°, ±20°, ... ±90°
+            for sign in (1.0,) if k == 0 else (1.0, -1.0):
+                a = base + sign * math.radians(10.0 * k)
+                cx, cy = math.cos(a), math.sin(a)
+                for back in (self.config.stand_off, contact):
+                    px, py = bx - cx * back, by - cy * back
+                    if abs(px) <= hx and abs(py) <= hy:
+                        return cx, cy, back
+        return ux, uy, contact
+
+    def __call__(
+        self,
+        world: WorldModel,
+        me: RobotState,
+        aim: tuple[float, float],
+        kick_speed: float,
+        ball_decel: float = 0.3,
+        defense_areas: str = "own",
+        aim_tolerance: float | None = None,
+    ) -> MotionRequest:
+        """This frame's request: line up, push, kick.
+
+        Args:
+            world: The world model.
+            me: Our robot's state.
+            aim: Where the ball should go (m).
+            kick_speed: Kick speed (m/s).
+            ball_decel: Ball deceleration for predicting a rolling ball (m/s²).
+            defense_areas: Areas to stay out of.
+            aim_tolerance: Heading error within which to kick (rad); default the config's.
+        """
+        cfg = self.config
+        tol = cfg.aim_tolerance if aim_tolerance is None else aim_tolerance
+        ball = world.ball
+        # lead a rolling ball by the time we need to get to it
+        bx, by = ball.x, ball.y
+        lead = min(math.hypot(bx - me.x, by - me.y) / max(self.spec.max_speed * 0.6, 0.1), 1.5)
+        if ball.speed > 0.05:
+            t_lead = lead if not self.pushing else 0.1
+            bx, by = ball_position_at((ball.x, ball.y), (ball.vx, ball.vy), t_lead, ball_decel)
+        dx, dy = aim[0] - bx, aim[1] - by
+        n = math.hypot(dx, dy)
+        if n < 1e-6:
+            dx, dy, n = 1.0, 0.0, 1.0
+        ux, uy, back = self._reachable(bx, by, dx / n, dy / n)
+        heading = math.atan2(uy, ux)
+        rx, ry = me.x - bx, me.y - by
+        along = rx * ux + ry * uy  # < 0: behind the ball
+        lateral = -rx * uy + ry * ux
+        heading_err = abs(wrap(heading - me.theta))
+        # kicked? the ball runs along the aim line, away from us
+        bvu = ball.vx * ux + ball.vy * uy
+        if self.armed_at is not None and bvu > cfg.kicked_speed and ball.x * ux + ball.y * uy > me.x * ux + me.y * uy:
+            self.status = SkillStatus.SUCCEEDED
+        contact = self.spec.radius + BALL_RADIUS
+        if self.pushing:
+            if abs(lateral) > cfg.line_release or along > -contact * 0.3 or heading_err > 0.35:
+                self.pushing = False
+        elif abs(lateral) < cfg.line_tolerance and -back - 0.08 < along < -contact + 0.01 and heading_err < 0.2:
+            self.pushing = True
+        dist = math.hypot(rx, ry)
+        self.eta = dist / max(self.spec.max_speed * 0.6, 0.1) + (0.0 if self.pushing else 0.4)
+        if self.pushing:
+            # through the ball, steering back onto the line
+            tx, ty = bx + ux * 0.12, by + uy * 0.12
+            kick = kick_speed if heading_err < tol else 0.0
+            if kick > 0 and self.armed_at is None:
+                self.armed_at = world.time
+            return MotionRequest(
+                MotionTarget(tx, ty, heading, cfg.push_speed),
+                kick=kick,
+                avoid_ball=False,
+                direct=True,
+                defense_areas=defense_areas,
+                max_speed=cfg.push_speed,
+                label="push and kick" if kick else "push",
+            )
+        # lining up: a point behind the ball (come round it when on the wrong side)
+        tx, ty = bx - ux * back, by - uy * back
+        if self.swing_side == 0.0 and along > -0.5 * contact and abs(lateral) < 0.3:
+            # in front of or beside the ball: go round it on our side (kept until we are behind it)
+            self.swing_side = math.copysign(1.0, lateral if abs(lateral) > 1e-3 else 1.0)
+        elif self.swing_side != 0.0 and (along < -0.08 or abs(lateral) > 0.45):
+            self.swing_side = 0.0
+        if self.swing_side != 0.0:
+            side = self.swing_side
+            tx, ty = bx - ux * 0.12 - uy * side * 0.3, by - uy * 0.12 + ux * side * 0.3
+        near = dist < 0.45
+        return MotionRequest(
+            MotionTarget(tx, ty, heading, 0.0),
+            avoid_ball=True,
+            defense_areas=defense_areas,
+            direct=near and along < -contact and abs(lateral) < 0.15,
+            label="line up",
+        )

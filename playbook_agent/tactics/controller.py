@@ -1,0 +1,108 @@
+"""From a tactic's :class:`~playbook_agent.skills.MotionRequest` to the robot's action: Nav2Point (ERRT and
+the velocity check) or a straight Go2Point, then the kicker and dribbler.
+
+Speed and acceleration caps of a request get their own Go2Point (a dribbling robot must not accelerate the
+ball off its dribbler); those are built once per cap and kept.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand
+from playbook_agent.navigation import Nav2Point
+from playbook_agent.skills.base import MotionRequest
+from playbook_agent.world import WorldModel
+from sslenv.field import FieldGeometry
+from sslenv.robots import RobotSpec
+
+__all__ = ["RobotController", "ControlOutput"]
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    """A robot's action for the env and the command to tell the tracker.
+
+    Attributes:
+        action: ``(vx, vy, ω, kick, dribble)`` as fractions of the robot's limits (the env's velocity action).
+        command: ``(vx, vy, ω)`` in SI units, robot frame (what the tracker's command model needs).
+        motion: Go2Point's command.
+        waypoint_final: The robot headed straight for its target (no intermediate waypoint).
+    """
+
+    action: np.ndarray
+    command: tuple[float, float, float]
+    motion: MotionCommand
+    waypoint_final: bool
+
+
+class RobotController:
+    """Executes motion requests for one robot.
+
+    Args:
+        spec: The robot's spec.
+        dt: Control period (s).
+        field: Field geometry.
+        kick_max_speed: Kick speed of a kick action of 1 (m/s).
+        seed: Seed of the planner.
+    """
+
+    def __init__(self, spec: RobotSpec, dt: float, field: FieldGeometry, kick_max_speed: float, seed: int = 0):
+        self.spec = spec
+        self.dt = dt
+        self.field = field
+        self.kick_max_speed = float(kick_max_speed)
+        self.nav = Nav2Point(spec, dt, field, seed=seed)
+        self._go: dict[tuple[float | None, float | None], Go2Point] = {(None, None): self.nav.go2point}
+        self._navs: dict[tuple[float | None, float | None], Nav2Point] = {(None, None): self.nav}
+        self._seed = seed
+
+    def reset(self, seed: int | None = None) -> None:
+        """Forget the planner's cache."""
+        for nav in self._navs.values():
+            nav.reset(seed)
+
+    def _capped(self, max_speed: float | None, max_accel: float | None) -> tuple[Nav2Point, Go2Point]:
+        key = (max_speed, max_accel)
+        if key not in self._navs:
+            spec = self.spec
+            if max_accel is not None:
+                spec = spec.with_limits(max_accel=min(max_accel, spec.max_accel))
+            config = Go2PointConfig(max_speed=max_speed) if max_speed is not None else None
+            nav = Nav2Point(spec, self.dt, self.field, motion=config, seed=self._seed)
+            self._navs[key] = nav
+            self._go[key] = nav.go2point
+        return self._navs[key], self._go[key]
+
+    def __call__(self, world: WorldModel, robot_id: int, request: MotionRequest) -> ControlOutput:
+        """The action for our robot ``robot_id`` (which must be in ``world``)."""
+        me = world.our_robot(robot_id)
+        if me is None:
+            raise ValueError(f"robot {robot_id} is not in the world model")
+        nav, go = self._capped(request.max_speed, request.max_accel)
+        final = True
+        if request.direct:
+            motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
+        else:
+            cmd = nav(
+                world,
+                robot_id,
+                request.target,
+                avoid_ball=request.avoid_ball,
+                defense_areas=request.defense_areas,
+                avoid_robots=request.avoid_robots,
+            )
+            motion, final = cmd.motion, cmd.final
+        kick = request.kick / self.kick_max_speed if request.kick > 0 else 0.0
+        action = motion.to_action(self.spec, kick=min(kick, 1.0), dribble=1.0 if request.dribble else 0.0)
+        if not np.all(np.isfinite(action)):
+            raise FloatingPointError(f"non-finite action {action!r} for request {request!r}")
+        return ControlOutput(action, (motion.vx, motion.vy, motion.omega), motion, final)
+
+
+def angle_to(a: tuple[float, float], b: tuple[float, float]) -> float:
+    """Direction from ``a`` to ``b`` (rad)."""
+    return math.atan2(b[1] - a[1], b[0] - a[0])
