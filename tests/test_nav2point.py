@@ -141,7 +141,10 @@ def _rammed(safety: bool, speed: float, realism: str = "cmdragons2002") -> float
     return closest
 
 
-def test_the_planner_alone_dodges_a_slow_rammer_and_the_velocity_check_a_fast_one():
+def test_the_planner_alone_dodges_a_slow_rammer_and_the_velocity_check_widens_the_miss_of_fast_ones():
+    assert _rammed(safety=True, speed=1.2) > 2 * 0.09 + 0.03
     assert _rammed(safety=False, speed=1.2) > 2 * 0.09  # the swept meeting-point obstacle is enough
-    assert _rammed(safety=False, speed=1.8) < 2 * 0.09  # planner alone: hit
-    assert _rammed(safety=True, speed=1.8) > 2 * 0.09 + 0.02  # with the velocity check: clear
+    for speed in (1.8, 2.0):
+        alone, checked = _rammed(safety=False, speed=speed), _rammed(safety=True, speed=speed)
+        assert checked > 2 * 0.09 + 0.02, f"{speed} m/s: came within {checked:.3f} m"
+        assert checked > alone + 0.02, f"{speed} m/s: {checked:.3f} m with the check, {alone:.3f} m without"
