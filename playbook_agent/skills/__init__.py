@@ -2,7 +2,17 @@
 
 from __future__ import annotations
 
-from playbook_agent.skills.ball import KickConfig, KickSkill, ball_on_front, wrap
+from playbook_agent.skills.ball import DribbleSkill, KickConfig, KickSkill, ReceiveSkill, ball_on_front, wrap
 from playbook_agent.skills.base import MotionRequest, SkillStatus, hold
 
-__all__ = ["KickConfig", "KickSkill", "MotionRequest", "SkillStatus", "ball_on_front", "hold", "wrap"]
+__all__ = [
+    "DribbleSkill",
+    "ReceiveSkill",
+    "KickConfig",
+    "KickSkill",
+    "MotionRequest",
+    "SkillStatus",
+    "ball_on_front",
+    "hold",
+    "wrap",
+]

@@ -21,7 +21,7 @@ from playbook_agent.world import RobotState, WorldModel
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 
-__all__ = ["KickSkill", "KickConfig", "wrap", "ball_on_front"]
+__all__ = ["KickSkill", "KickConfig", "ReceiveSkill", "DribbleSkill", "wrap", "ball_on_front"]
 
 BALL_RADIUS = 0.0215
 
@@ -161,7 +161,9 @@ class KickSkill:
         if self.pushing:
             # through the ball, steering back onto the line
             tx, ty = bx + ux * 0.12, by + uy * 0.12
-            kick = kick_speed if heading_err < tol else 0.0
+            # the ball leaves at the kick speed plus the robot's own velocity: ask for the difference
+            v_fwd = me.vx * ux + me.vy * uy
+            kick = max(kick_speed - max(v_fwd, 0.0), 0.05) if heading_err < tol else 0.0
             if kick > 0 and self.armed_at is None:
                 self.armed_at = world.time
             return MotionRequest(
@@ -190,4 +192,185 @@ class KickSkill:
             defense_areas=defense_areas,
             direct=near and along < -contact and abs(lateral) < 0.15,
             label="line up",
+        )
+
+
+def _unit(dx: float, dy: float) -> tuple[float, float, float]:
+    n = math.hypot(dx, dy)
+    return (dx / n, dy / n, n) if n > 1e-9 else (1.0, 0.0, 0.0)
+
+
+class ReceiveSkill:
+    """Meet a moving ball on its path facing it with the dribbler on, cushion it, and hold it.
+
+    While the ball is not coming, the robot waits at a given point facing the ball; a slow ball nearby is
+    collected. Succeeds when the ball sits on the robot's front and moves with it; fails when a ball that
+    was coming has gone past.
+
+    Args:
+        spec: The robot's spec.
+        cushion: Speed at which the robot backs along the ball's path as it arrives (m/s). 0 by default: a
+            dribbler catches a ball best from a robot at rest (an accelerating front cannot hold it).
+    """
+
+    def __init__(self, spec: RobotSpec, cushion: float = 0.0) -> None:
+        self.spec = spec
+        self.cushion = cushion
+        self.status = SkillStatus.RUNNING
+        self.coming = False
+        self.incoming: tuple[float, float] | None = None
+        self.held_frames = 0
+        self.eta = math.inf
+
+    def reset(self) -> None:
+        """Start over."""
+        self.status = SkillStatus.RUNNING
+        self.coming = False
+        self.incoming = None
+        self.held_frames = 0
+
+    def __call__(
+        self,
+        world: WorldModel,
+        me: RobotState,
+        wait_point: tuple[float, float] | None = None,
+        ball_decel: float = 0.3,
+        defense_areas: str = "own",
+        collect_distance: float = 0.6,
+    ) -> MotionRequest:
+        """This frame's request (see the class docstring)."""
+        ball = world.ball
+        contact = self.spec.radius + BALL_RADIUS
+        rel_v = math.hypot(ball.vx - me.vx, ball.vy - me.vy)
+        if ball_on_front(me, ball.x, ball.y, self.spec) and rel_v < 0.8:
+            self.held_frames += 1
+            if self.held_frames >= 3:
+                self.status = SkillStatus.SUCCEEDED
+        else:
+            self.held_frames = 0
+        dx, dy, speed = _unit(ball.vx, ball.vy)
+        mx, my = me.x - ball.x, me.y - ball.y
+        s = mx * dx + my * dy  # how far along the ball's path we are
+        lateral = -mx * dy + my * dx
+        coming = speed > 0.25 and s > 0.0 and abs(lateral) < 0.6
+        if coming:
+            self.coming = True
+            self.incoming = (dx, dy)
+        elif self.coming and self.incoming is not None:
+            # gone past: beyond us along the way it came, and away from us (a bounce off our front is not)
+            ix, iy = self.incoming
+            beyond = -(mx * ix + my * iy)
+            if beyond > 0.15 and math.hypot(mx, my) > 0.3:
+                self.status = SkillStatus.FAILED
+        if coming:
+            stop = speed * speed / (2 * ball_decel)
+            along = min(s, max(stop - 0.05, 0.0))
+            px, py = ball.x + dx * along, ball.y + dy * along
+            t_ball = along / max(speed, 0.1)
+            self.eta = t_ball
+            near = math.hypot(px - me.x, py - me.y) < 0.25 and s < 0.6
+            return MotionRequest(
+                MotionTarget(px, py, math.atan2(-dy, -dx), self.cushion if s < 0.4 else 0.0),
+                dribble=True,
+                avoid_ball=False,
+                direct=near,
+                defense_areas=defense_areas,
+                label="receive",
+            )
+        dist = math.hypot(mx, my)
+        if dist < collect_distance and speed < 0.5 or wait_point is None:
+            # collect the (slow) ball: face it and drive onto it with the dribbler on
+            ux, uy, _ = _unit(-mx, -my)
+            heading = math.atan2(uy, ux)
+            tx, ty = ball.x - ux * (contact - 0.01), ball.y - uy * (contact - 0.01)
+            facing = abs(wrap(heading - me.theta)) < 0.25
+            if not facing and dist < contact + 0.08:
+                tx, ty = ball.x - ux * (contact + 0.06), ball.y - uy * (contact + 0.06)
+            self.eta = dist / max(self.spec.max_speed * 0.5, 0.1)
+            return MotionRequest(
+                MotionTarget(tx, ty, heading, 0.0),
+                dribble=True,
+                avoid_ball=False,
+                direct=dist < 0.4,
+                defense_areas=defense_areas,
+                max_speed=1.0 if dist < 0.4 else None,
+                label="collect",
+            )
+        wx, wy = wait_point
+        self.eta = math.hypot(wx - me.x, wy - me.y) / max(self.spec.max_speed * 0.6, 0.1)
+        return MotionRequest(
+            MotionTarget(wx, wy, math.atan2(ball.y - wy, ball.x - wx), 0.0),
+            dribble=dist < 0.8,
+            defense_areas=defense_areas,
+            label="wait for the ball",
+        )
+
+
+class DribbleSkill:
+    """Carry the ball on the dribbler to a point, gently enough that it stays on.
+
+    Moves with the ball in front, facing the direction of travel, at a capped speed and acceleration (the
+    dribbler holds the ball only while its contact point accelerates less than the simulator's
+    ``dribbler_max_accel``, 2.2 m/s² by default); a ball that comes off is collected again. Succeeds at
+    the point with the ball; fails when the ball has been off the dribbler for ``lost_after`` seconds.
+
+    Args:
+        spec: The robot's spec.
+        max_speed: Speed cap while dribbling (m/s).
+        max_accel: Acceleration cap while dribbling (m/s²).
+        lost_after: Time without the ball before giving up (s).
+    """
+
+    def __init__(self, spec: RobotSpec, max_speed: float = 0.8, max_accel: float = 1.2, lost_after: float = 1.0):
+        self.spec = spec
+        self.max_speed = max_speed
+        self.max_accel = max_accel
+        self.lost_after = lost_after
+        self.status = SkillStatus.RUNNING
+        self.lost_since: float | None = None
+        self.collect = ReceiveSkill(spec)
+        self.eta = math.inf
+
+    def reset(self) -> None:
+        """Start over."""
+        self.status = SkillStatus.RUNNING
+        self.lost_since = None
+        self.collect.reset()
+
+    def __call__(
+        self,
+        world: WorldModel,
+        me: RobotState,
+        point: tuple[float, float],
+        final_heading: float | None = None,
+        tolerance: float = 0.08,
+        defense_areas: str = "own",
+    ) -> MotionRequest:
+        """This frame's request: carry the ball to ``point`` and face ``final_heading`` there."""
+        ball = world.ball
+        have = ball_on_front(me, ball.x, ball.y, self.spec, slack=0.04)
+        if not have:
+            if self.lost_since is None:
+                self.lost_since = world.time
+            if world.time - self.lost_since > self.lost_after:
+                self.status = SkillStatus.FAILED
+            return self.collect(world, me, None, defense_areas=defense_areas, collect_distance=2.0)
+        self.lost_since = None
+        dx, dy, dist = _unit(point[0] - me.x, point[1] - me.y)
+        heading = math.atan2(dy, dx) if dist > 0.15 or final_heading is None else final_heading
+        turn = abs(wrap(heading - me.theta))
+        self.eta = dist / max(self.max_speed * 0.7, 0.1) + turn / 2.0
+        if dist < tolerance and (final_heading is None or abs(wrap(final_heading - me.theta)) < 0.15):
+            self.status = SkillStatus.SUCCEEDED
+        # turn toward the direction of travel before carrying (a turn with the ball swings it sideways)
+        speed_cap = self.max_speed if turn < 0.5 else 0.25
+        tx, ty = (point[0], point[1]) if turn < 1.0 or dist < 0.15 else (me.x, me.y)
+        return MotionRequest(
+            MotionTarget(tx, ty, heading, 0.0),
+            dribble=True,
+            avoid_ball=False,
+            defense_areas=defense_areas,
+            max_speed=speed_cap,
+            max_accel=self.max_accel,
+            label="dribble",
         )

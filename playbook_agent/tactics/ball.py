@@ -5,12 +5,34 @@ from __future__ import annotations
 
 import math
 
-from playbook_agent.evaluation import Aim, shot_aim
-from playbook_agent.skills import KickSkill, MotionRequest, SkillStatus
-from playbook_agent.tactics.base import REQUIRED, Param, Tactic, TacticContext, TacticStatus, register_tactic
+from playbook_agent.evaluation import Aim, best_aim, obstacles_from_world, pass_kick_speed, shot_aim
+from playbook_agent.motion import MotionTarget
+from playbook_agent.skills import DribbleSkill, KickSkill, MotionRequest, ReceiveSkill, SkillStatus, hold
+from playbook_agent.skills.ball import ball_on_front, wrap
+from playbook_agent.tactics.base import (
+    REQUIRED,
+    Param,
+    Tactic,
+    TacticContext,
+    TacticError,
+    TacticStatus,
+    register_tactic,
+    resolve_point,
+    resolve_region,
+)
 from playbook_agent.world import RobotState
 
-__all__ = ["Shoot"]
+__all__ = [
+    "ActiveDef",
+    "Clear",
+    "DribbleToPass",
+    "DribbleToShoot",
+    "Pass",
+    "ReceiveDeflection",
+    "ReceivePass",
+    "Shoot",
+    "Steal",
+]
 
 _NO_SHOT_WIDTH = math.radians(1.5)  # an open interval narrower than this is no shot
 
@@ -70,8 +92,6 @@ class Shoot(_KickTactic):
         super().__init__(*args, **kwargs)
         self.mode = {"true": "A", "false": "N"}.get(str(self.mode).lower(), self.mode)
         if self.mode == "D" and self.role is None:
-            from playbook_agent.tactics.base import TacticError
-
             raise TacticError("tactic 'shoot' with mode D needs the deflecting role: shoot D k")
         self.aim: Aim | None = None
 
@@ -104,4 +124,385 @@ class Shoot(_KickTactic):
         return self._kick(ctx, me, aim, ctx.kick_max_speed, tol)
 
 
-REQUIRED_ = REQUIRED  # re-exported for the tactic modules written against this one
+PASS_ARRIVE_SPEED = 1.0  # m/s at the receiver: well under what its dribbler catches (1.5 m/s)
+
+
+@register_tactic
+class Pass(_KickTactic):
+    """Kick the ball to role ``k``'s robot: at the open part of a small target in front of it, at the speed
+    that makes the ball arrive at about 1 m/s."""
+
+    name = "pass"
+    params = (Param("role", "role", REQUIRED, doc="the receiving role"),)
+    doc = "kick to the receiver's predicted position"
+
+    def receiver(self, ctx: TacticContext) -> RobotState | None:
+        rid = ctx.roles.get(self.role)
+        return None if rid is None else ctx.robot(rid)
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        mate = self.receiver(ctx)
+        b = ctx.world.ball
+        if mate is None:
+            self.status = TacticStatus.ABORTED
+            return hold(me.x, me.y, math.atan2(b.y - me.y, b.x - me.x), "pass: no receiver")
+        # the target: a short segment across the pass line in front of the receiver
+        dx, dy = mate.x - b.x, mate.y - b.y
+        d = math.hypot(dx, dy) or 1.0
+        px, py = -dy / d, dx / d
+        front = 0.09
+        cx, cy = mate.x - dx / d * front, mate.y - dy / d * front
+        half = 0.07
+        others = obstacles_from_world(ctx.world, exclude_ours=(me.id, mate.id))
+        aim = best_aim((b.x, b.y), (cx - px * half, cy - py * half), (cx + px * half, cy + py * half), others)
+        target = aim.target if aim.is_open else (cx, cy)
+        speed = pass_kick_speed(max(d - front, 0.0), PASS_ARRIVE_SPEED, ctx.ball_decel, ctx.kick_max_speed)
+        tol = max(0.02, min(0.06, 0.5 * aim.width)) if aim.is_open else 0.04
+        return self._kick(ctx, me, target, speed, tol)
+
+
+@register_tactic
+class Clear(_KickTactic):
+    """Kick the ball up-field, away from danger: at the widest open stretch of the far end of the field."""
+
+    name = "clear"
+    doc = "kick the ball up-field, away from danger"
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        f = ctx.field
+        b = ctx.world.ball
+        x = f.half_length
+        edge = f.half_width - 0.15
+        others = obstacles_from_world(ctx.world, exclude_ours=(me.id,))
+        aim = best_aim((b.x, b.y), (x, -edge), (x, edge), others)
+        target = aim.target if aim.is_open else (x, 0.0)
+        return self._kick(ctx, me, target, ctx.kick_max_speed, 0.15)
+
+
+class _ReceiveTactic(Tactic):
+    ball = True
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._skill: ReceiveSkill | None = None
+        self.wait: tuple[float, float] | None = None
+
+    def reset(self) -> None:
+        super().reset()
+        self._skill = None
+        self.wait = None
+
+    def skill(self, ctx: TacticContext, me: RobotState) -> ReceiveSkill:
+        if self._skill is None or self._skill.spec is not ctx.spec(me.id):
+            self._skill = ReceiveSkill(ctx.spec(me.id))
+        return self._skill
+
+    def target_point(self, ctx: TacticContext, robot_id: int) -> tuple[float, float] | None:
+        me = ctx.robot(robot_id)
+        return None if me is None else (me.x, me.y)
+
+
+@register_tactic
+class ReceivePass(_ReceiveTactic):
+    """Wait where the robot is (facing the ball) until the ball comes, then meet it on its path with the
+    dribbler on and control it. Succeeds with the ball on the dribbler."""
+
+    name = "receive_pass"
+    doc = "intercept and control the ball"
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        if self.wait is None:
+            self.wait = (me.x, me.y)
+        skill = self.skill(ctx, me)
+        request = skill(ctx.world, me, self.wait, ctx.ball_decel, collect_distance=0.5)
+        if skill.status is SkillStatus.SUCCEEDED:
+            self.status = TacticStatus.SUCCEEDED
+        elif skill.status is SkillStatus.FAILED:
+            self.status = TacticStatus.FAILED
+        return request
+
+    def cost(self, ctx: TacticContext, robot_id: int) -> float:
+        """Time for the ball to come to this robot's place: its distance over a pass speed."""
+        me = ctx.robot(robot_id)
+        if me is None:
+            return math.inf
+        b = ctx.world.ball
+        return math.hypot(me.x - b.x, me.y - b.y) / 2.0
+
+
+@register_tactic
+class ReceiveDeflection(_KickTactic):
+    """Meet the incoming ball on its path, turned to the bisector of the ball's incoming direction and the
+    goal, with the kicker armed: the ball is redirected at their goal in one touch."""
+
+    name = "receive_deflection"
+    doc = "meet the ball and redirect it at the goal"
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.wait: tuple[float, float] | None = None
+
+    def reset(self) -> None:
+        super().reset()
+        self.wait = None
+
+    def target_point(self, ctx: TacticContext, robot_id: int) -> tuple[float, float] | None:
+        me = ctx.robot(robot_id)
+        return None if me is None else (me.x, me.y)
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        if self.wait is None:
+            self.wait = (me.x, me.y)
+        b = ctx.world.ball
+        f = ctx.field
+        aim = shot_aim(ctx.world, (me.x, me.y), f, exclude_ours=(me.id,), post_margin=0.03)
+        gx, gy = aim.target if aim.is_open else (f.half_length, 0.0)
+        speed = b.speed
+        if speed > 0.3:
+            dx, dy = b.vx / speed, b.vy / speed
+            mx, my = me.x - b.x, me.y - b.y
+            s = mx * dx + my * dy
+            if s > 0.0:
+                px, py = b.x + dx * s, b.y + dy * s
+                # face the bisector of "back toward the ball" and "toward the goal"
+                to_goal = math.atan2(gy - py, gx - px)
+                back = math.atan2(-dy, -dx)
+                heading = back + 0.5 * wrap(to_goal - back)
+                cx, cy = px - math.cos(heading) * 0.11, py - math.sin(heading) * 0.11
+                kicked = b.vx * math.cos(to_goal) + b.vy * math.sin(to_goal) > 1.0 and s < 0.05
+                if kicked:
+                    self.status = TacticStatus.SUCCEEDED
+                return MotionRequest(
+                    MotionTarget(cx, cy, heading, 0.0),
+                    kick=ctx.kick_max_speed,
+                    avoid_ball=False,
+                    direct=math.hypot(cx - me.x, cy - me.y) < 0.3,
+                    label="deflect",
+                )
+            if self.status is TacticStatus.RUNNING and b.vx * (gx - b.x) + b.vy * (gy - b.y) > 0:
+                self.status = TacticStatus.SUCCEEDED  # the ball runs toward the goal past us
+        if math.hypot(b.x - me.x, b.y - me.y) < 0.5 and speed < 0.3:
+            return self._kick(ctx, me, (gx, gy), ctx.kick_max_speed, 0.08)  # a slow ball: just shoot it
+        wx, wy = self.wait
+        to_ball = math.atan2(b.y - wy, b.x - wx)
+        to_goal = math.atan2(gy - wy, gx - wx)
+        heading = to_ball + 0.5 * wrap(to_goal - to_ball)
+        return MotionRequest(MotionTarget(wx, wy, heading, 0.0), label="wait to deflect")
+
+
+class _DribbleTactic(Tactic):
+    """Carry the ball into a region (the point of it with the best open shot from a few samples)."""
+
+    ball = True
+    params = (Param("region", "region", REQUIRED, doc="where to carry the ball"),)
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._dribble: DribbleSkill | None = None
+        self.point: tuple[float, float] | None = None
+        self.arrived = False
+
+    def reset(self) -> None:
+        super().reset()
+        self._dribble = None
+        self.point = None
+        self.arrived = False
+
+    def target_point(self, ctx: TacticContext, robot_id: int) -> tuple[float, float] | None:
+        b = ctx.world.ball
+        return (b.x, b.y)
+
+    def _carry(self, ctx: TacticContext, me: RobotState) -> MotionRequest | None:
+        """The dribbling request, or None once the ball is in the region."""
+        region = resolve_region(self.region, ctx)
+        if self.point is None or not region.contains(self.point):
+            c = region.center if hasattr(region, "center") else region.sample(ctx.rng, 1)[0]
+            self.point = (float(c[0]), float(c[1]))
+        if self._dribble is None:
+            self._dribble = DribbleSkill(ctx.spec(me.id))
+        b = ctx.world.ball
+        if region.contains((b.x, b.y)) and ball_on_front(me, b.x, b.y, ctx.spec(me.id), slack=0.04):
+            self.arrived = True
+        if self.arrived:
+            return None
+        request = self._dribble(ctx.world, me, self.point, tolerance=0.1)
+        if self._dribble.status is SkillStatus.FAILED:
+            self.status = TacticStatus.FAILED
+        return request
+
+
+@register_tactic
+class DribbleToPass(_DribbleTactic):
+    """Carry the ball into the region; then it is ready to pass (succeeds with the ball there)."""
+
+    name = "dribble_to_pass"
+    doc = "carry the ball to the region, then it is ready to pass"
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        request = self._carry(ctx, me)
+        if request is None:
+            self.status = TacticStatus.SUCCEEDED
+            return MotionRequest(MotionTarget(me.x, me.y, me.theta), dribble=True, avoid_ball=False, label="ready")
+        return request
+
+
+@register_tactic
+class DribbleToShoot(_DribbleTactic):
+    """Carry the ball into the region, then shoot (succeeds when the shot is kicked)."""
+
+    name = "dribble_to_shoot"
+    doc = "carry the ball to the region, then shoot"
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.shoot = Shoot()
+
+    def reset(self) -> None:
+        super().reset()
+        self.shoot = Shoot()
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        request = None if self.arrived else self._carry(ctx, me)
+        if request is None:
+            request = self.shoot._tick(ctx, me)
+            if self.shoot.status is TacticStatus.SUCCEEDED:
+                self.status = TacticStatus.SUCCEEDED
+        return request
+
+
+def _ball_holder(ctx: TacticContext, within: float = 0.2) -> RobotState | None:
+    b = ctx.world.ball
+    best, best_d = None, within
+    for r in ctx.world.theirs:
+        d = math.hypot(r.x - b.x, r.y - b.y)
+        if d < best_d:
+            best, best_d = r, d
+    return best
+
+
+@register_tactic
+class Steal(Tactic):
+    """Take the ball from an opponent: come at the ball from our side (between it and our goal, or from
+    ``coord``'s side), dribbler on, push in to knock it off their dribbler, then pull it away. Succeeds with
+    the ball on our dribbler and no opponent at it."""
+
+    name = "steal"
+    ball = True
+    params = (Param("coord", "point", None, doc="approach side (default: from our goal)"),)
+    doc = "take the ball from an opponent"
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.held = 0
+        self.pull_from: tuple[float, float] | None = None
+
+    def reset(self) -> None:
+        super().reset()
+        self.held = 0
+        self.pull_from = None
+
+    def target_point(self, ctx: TacticContext, robot_id: int) -> tuple[float, float] | None:
+        b = ctx.world.ball
+        return (b.x, b.y)
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        b = ctx.world.ball
+        spec = ctx.spec(me.id)
+        f = ctx.field
+        side = resolve_point(self.coord, ctx) if self.coord is not None else (-f.half_length, 0.0)
+        holder = _ball_holder(ctx, 0.16)
+        have = ball_on_front(me, b.x, b.y, spec, slack=0.04)
+        if have and holder is None:
+            self.held += 1
+            if self.held >= 6:
+                self.status = TacticStatus.SUCCEEDED
+        elif not have:
+            self.held = 0
+        heading = math.atan2(b.y - me.y, b.x - me.x)
+        if have:
+            # pull the ball back toward our side with the dribbler, turning away from the opponent
+            dx, dy = side[0] - b.x, side[1] - b.y
+            d = math.hypot(dx, dy) or 1.0
+            tx, ty = me.x + dx / d * 0.3, me.y + dy / d * 0.3
+            return MotionRequest(
+                MotionTarget(tx, ty, heading, 0.0),
+                dribble=True,
+                avoid_ball=False,
+                avoid_robots=False,
+                max_speed=0.6,
+                max_accel=1.2,
+                label="pull away",
+            )
+        # approach: the point on the ball's side toward `side`, then drive onto the ball
+        if holder is not None:
+            ax, ay = b.x - holder.x, b.y - holder.y  # their dribbler faces the ball: come at its front
+            n = math.hypot(ax, ay) or 1.0
+            ux, uy = ax / n, ay / n
+        else:
+            ux, uy = side[0] - b.x, side[1] - b.y
+            n = math.hypot(ux, uy) or 1.0
+            ux, uy = ux / n, uy / n
+        contact = spec.radius + 0.0215
+        dist = math.hypot(b.x - me.x, b.y - me.y)
+        approach = math.atan2(-uy, -ux)
+        aligned = abs(wrap(approach - me.theta)) < 0.4
+        if dist < 0.3 and aligned:
+            tx, ty = b.x + ux * (contact - 0.02), b.y + uy * (contact - 0.02)
+            return MotionRequest(
+                MotionTarget(tx, ty, approach, 0.0),
+                dribble=True,
+                avoid_ball=False,
+                avoid_robots=False,
+                direct=True,
+                max_speed=0.8,
+                label="steal: push in",
+            )
+        tx, ty = b.x + ux * (contact + 0.12), b.y + uy * (contact + 0.12)
+        return MotionRequest(MotionTarget(tx, ty, approach, 0.0), dribble=True, label="steal: approach")
+
+
+@register_tactic
+class ActiveDef(Tactic):
+    """The defender that goes to the ball: steal it when an opponent has it, else clear it (toward ``coord``
+    when given, up-field otherwise)."""
+
+    name = "active_def"
+    ball = True
+    params = (Param("coord", "point", None, doc="where to clear toward (default: up-field)"),)
+    doc = "the defender that goes to the ball"
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.steal = Steal()
+        self.clear = Clear()
+        self.mode = "clear"
+
+    def reset(self) -> None:
+        super().reset()
+        self.steal.reset()
+        self.clear.reset()
+        self.mode = "clear"
+
+    def target_point(self, ctx: TacticContext, robot_id: int) -> tuple[float, float] | None:
+        b = ctx.world.ball
+        return (b.x, b.y)
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        holder = _ball_holder(ctx, 0.18)
+        mode = "steal" if holder is not None and self.mode != "steal_done" else "clear"
+        if mode != self.mode:
+            (self.steal if mode == "steal" else self.clear).reset()
+            self.mode = mode
+        if mode == "steal":
+            request = self.steal._tick(ctx, me)
+            if self.steal.status is TacticStatus.SUCCEEDED:
+                self.mode = "clear"
+            return request
+        if self.coord is not None:
+            target = resolve_point(self.coord, ctx)
+            request = self.clear._kick(ctx, me, target, ctx.kick_max_speed, 0.15)
+        else:
+            request = self.clear._tick(ctx, me)
+        if self.clear.status is TacticStatus.SUCCEEDED:
+            self.status = TacticStatus.SUCCEEDED
+        return request

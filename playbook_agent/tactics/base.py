@@ -382,6 +382,7 @@ def register_tactic(cls: type[Tactic]) -> type[Tactic]:
 
 def registered_tactics() -> list[str]:
     """The registered tactic names (no aliases), sorted."""
+    _load_library()
     return sorted({cls.name for cls in _REGISTRY.values()})
 
 

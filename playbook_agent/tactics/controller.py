@@ -70,7 +70,14 @@ class RobotController:
         if key not in self._navs:
             spec = self.spec
             if max_accel is not None:
-                spec = spec.with_limits(max_accel=min(max_accel, spec.max_accel))
+                # the front of the robot (where the ball sits) must not accelerate more than max_accel either:
+                # cap the turning rate and angular acceleration accordingly
+                arm = spec.radius + 0.0215
+                spec = spec.with_limits(
+                    max_accel=min(max_accel, spec.max_accel),
+                    max_angular_speed=min(spec.max_angular_speed, math.sqrt(max_accel / arm)),
+                    max_angular_accel=min(spec.max_angular_accel, max_accel / arm),
+                )
             config = Go2PointConfig(max_speed=max_speed) if max_speed is not None else None
             nav = Nav2Point(spec, self.dt, self.field, motion=config, seed=self._seed)
             self._navs[key] = nav

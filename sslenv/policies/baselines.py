@@ -190,9 +190,17 @@ class ScriptedTeam(_TeamBase):
         supports = others[2:]
 
         targets: dict[int, tuple[tuple[float, float], float]] = {}
-        # goalie: on a short arc in front of the goal, between ball and goal centre
+        # goalie: just in front of the goal line, on the line from the ball to the goal centre; a ball
+        # rolling at the goal is met where its path crosses the goalie's line
         gx = -f.half_length + 0.12
-        gy = max(-f.goal_width / 2 + 0.06, min(f.goal_width / 2 - 0.06, by * 0.8))
+        reach = f.goal_width / 2 - 0.04
+        gy = by * (gx - goal_us[0]) / max(bx - goal_us[0], 0.05)
+        bvx, bvy = view.ball.vx, view.ball.vy
+        if bvx < -0.3 and bx > gx:
+            cross = by + bvy * (gx - bx) / bvx
+            if abs(cross) < f.goal_width / 2 + 0.1:
+                gy = cross
+        gy = max(-reach, min(reach, gy))
         targets[0] = ((gx, gy), math.atan2(by - gy, bx - gx))
         # defenders on a circle around our goal, toward the ball
         radius = f.defense_depth + 0.35
