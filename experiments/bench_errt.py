@@ -41,6 +41,12 @@ Checks: ERRT success >= RRT success in every class; replanning RRT nodes / ERRT 
 length ratio (ERRT, all both-reached scenes, the trivial ones with their exact 1.0 included) <= 1.15; ERRT plan
 time p99 <= 2 ms and median <= 0.3 ms over all static plans and replanning frames.
 
+The RRT side is :class:`RRTPlanner`, the plain goal-biased RRT of SPEC §9 (no cache, no goal connection). ERRT's
+deviations from the 2002 paper — goal connection, fresh random states in empty cache slots, the stale-cache
+fallback — and what each contributes to these figures are in :mod:`playbook_agent.navigation.errt`. Both planners
+of a scene or frame plan on the same :class:`Obstacles` object, ERRT first: it pays for the set's short-segment
+grid, which RRT then reuses, so RRT's times are, if anything, flattered.
+
 Run: ``python -m experiments.bench_errt [--picture errt.png]``.
 """
 

@@ -122,11 +122,20 @@ def test_scalar_and_batched_segment_tests_agree(centres, radius, segs, box):
     batched = obs.segments_free(a, b)
     scalar = [obs.segment_free(p, q) for p, q in zip(a, b)]
     assert batched.tolist() == scalar
+    # Sample points are rounded (p + (q − p)·t can land 1 ulp inside a box the segment ends just short of, as
+    # hypothesis found), so they are checked against the obstacles shrunk by 1 nm.
+    e = 1e-9
+    shrunk = Obstacles.from_circles(
+        centres,
+        [radius - e] * len(centres),
+        [(x0 + e, y0 + e, x1 - e, y1 - e) for x0, y0, x1, y1 in boxes],
+        bounds=(-1.0 - e, -1.0 - e, 1.0 + e, 1.0 + e),
+    )
     for p, q, ok in zip(a, b, scalar):
         if ok:  # a free segment has free sample points
             t = np.linspace(0, 1, 25)[:, None]
             # p + (q − p)·t stays exactly on a box edge the segment runs along (touching counts as free)
-            assert np.all(obs.point_free(p + (q - p) * t) | ~obs.point_free(np.stack([p, q])).all())
+            assert np.all(shrunk.point_free(p + (q - p) * t) | ~obs.point_free(np.stack([p, q])).all())
 
 
 def test_nearest_free_point_leaves_one_or_two_overlapping_circles():
@@ -316,11 +325,16 @@ def test_zero_budget_is_safe():
 
 
 def test_time_budget_stops_the_search():
+    # The goal is sealed in a ring (wall_scene(gap=0.0) still has a hole at y = 0.8, which a fast planner finds
+    # within the budget), so only the time budget can end this search.
+    ring = [(0.6 + 0.25 * math.cos(a), 0.25 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 16, endpoint=False)]
+    obs = Obstacles.from_circles(ring, [0.1] * len(ring), bounds=BOUNDS)
     cfg = ERRTConfig(max_nodes=100_000, time_budget_s=0.002)
     t0 = time.perf_counter()
-    result = RRTPlanner(cfg, seed=0).plan((-0.3, -0.6), (0.3, -0.6), wall_scene(gap=0.0))
+    result = RRTPlanner(cfg, seed=0).plan((-0.8, 0.3), (0.6, 0.0), obs)
     assert time.perf_counter() - t0 < 0.5
     assert result.status in ("partial", "failed")
+    assert result.iterations < 100_000
 
 
 def test_config_validation():
@@ -390,3 +404,202 @@ def test_crowded_ten_robot_scene_plans_fast():
             times.append(time.perf_counter() - t0)
             assert result.status in ("trivial", "reached", "partial")
     assert statistics.median(times) < 0.002, f"median {statistics.median(times) * 1e3:.2f} ms"
+
+
+# ---------------------------------------------------------------------- fast paths agree with the plain tests
+
+
+def _reference_segment_free(obs: Obstacles, a, b) -> bool:
+    """The segment test as one loop over every obstacle (no grid), the arithmetic of ``segment_free``."""
+    ax, ay, bx, by = float(a[0]), float(a[1]), float(b[0]), float(b[1])
+    bnd = obs.effective_bounds
+    if bnd is not None and not (
+        bnd[0] <= ax <= bnd[2] and bnd[1] <= ay <= bnd[3] and bnd[0] <= bx <= bnd[2] and bnd[1] <= by <= bnd[3]
+    ):
+        return False
+    dx, dy = bx - ax, by - ay
+    l2 = dx * dx + dy * dy
+    for (cx, cy), r in zip(obs.centers.tolist(), (obs.radii + obs.margin).tolist()):
+        fx, fy = cx - ax, cy - ay
+        t = fx * dx + fy * dy
+        if t <= 0.0 or l2 == 0.0:
+            ex, ey = fx, fy
+        elif t >= l2:
+            ex, ey = cx - bx, cy - by
+        else:
+            t /= l2
+            ex, ey = fx - t * dx, fy - t * dy
+        if ex * ex + ey * ey < r * r:
+            return False
+    m = obs.margin
+    for x0, y0, x1, y1 in obs.boxes.tolist():
+        x0, y0, x1, y1 = x0 - m, y0 - m, x1 + m, y1 + m
+        t_in, t_out = 0.0, 1.0
+        if dx == 0.0:
+            if not x0 < ax < x1:
+                continue
+        else:
+            t1, t2 = sorted(((x0 - ax) / dx, (x1 - ax) / dx))
+            t_in, t_out = max(t_in, t1), min(t_out, t2)
+        if dy == 0.0:
+            if not y0 < ay < y1:
+                continue
+        else:
+            t1, t2 = sorted(((y0 - ay) / dy, (y1 - ay) / dy))
+            t_in, t_out = max(t_in, t1), min(t_out, t2)
+        if t_in < t_out:
+            return False
+    return True
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_short_segment_grid_gives_the_same_answers_as_testing_every_obstacle(seed):
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(1, 20))
+    centres = np.column_stack([rng.uniform(-1.5, 1.5, n), rng.uniform(-1.2, 1.2, n)])
+    margin = 0.02 if seed % 2 else 0.0
+    obs = Obstacles.from_circles(centres, rng.uniform(0.03, 0.3, n), goal_boxes(FIELD), BOUNDS, margin=margin)
+    assert obs._grid.cells is None  # not built before the set has been asked enough short questions
+    a = np.column_stack([rng.uniform(BOUNDS[0], BOUNDS[2], 3000), rng.uniform(BOUNDS[1], BOUNDS[3], 3000)])
+    # short segments of every length up to (and a bit over) the grid reach, in every direction
+    b = a + rng.uniform(-0.13, 0.13, a.shape) * rng.choice([0.0, 0.5, 1.0], a.shape)
+    # segments that graze circles: end exactly on the (inflated) circle, and tangent to it
+    r_eff = obs.radii + margin
+    k = rng.integers(0, n, 500)
+    ang = rng.uniform(0, 2 * math.pi, 500)
+    rim = obs.centers[k] + r_eff[k, None] * np.column_stack([np.cos(ang), np.sin(ang)])
+    tangent = np.column_stack([-np.sin(ang), np.cos(ang)]) * 0.05
+    a = np.vstack([a, rim, rim - tangent])
+    b = np.vstack([b, rim + rng.uniform(-0.1, 0.1, rim.shape), rim + tangent])
+    got = [obs.segment_free(p, q) for p, q in zip(a, b)]
+    assert obs._grid.cells is not None  # ... and then it was built and used
+    assert got == [_reference_segment_free(obs, p, q) for p, q in zip(a, b)]
+    assert got == obs.segments_free(a, b).tolist()  # the batched test is the same arithmetic
+
+
+def test_scalar_point_test_matches_the_batched_one_on_edges():
+    obs = Obstacles.from_circles([(0.0, 0.0), (0.25, 0.125)], [0.125, 0.125], [(0.5, -0.2, 0.8, 0.2)], (-1, -1, 1, 1))
+    pts = [(0.125, 0.0), (0.0, -0.125), (0.05, 0.05), (0.25, 0.25), (0.5, 0.0), (0.6, 0.2), (0.6, 0.1), (1.0, 1.0)]
+    pts += [(1.0 + 1e-12, 0.0), (0.6, 0.0), (-0.3, 0.7)]
+    batched = obs.point_free(np.array(pts)).tolist()
+    assert batched == [obs.point_free(p) for p in pts] == [obs.point_free(np.array(p)) for p in pts]
+    assert batched == [True, True, False, True, True, True, False, True, False, False, True]  # rims and edges free
+
+
+def test_segments_free_agrees_with_the_scalar_test_on_degenerate_segments():
+    obs = Obstacles.from_circles([(0.0, 0.0)], [0.2], [(0.5, -0.2, 0.8, 0.2)], (-1, -1, 1, 1))
+    segs = [
+        ((0.2, -0.5), (0.2, 0.5)),  # tangent to the circle
+        ((0.2, 0.0), (0.2, 0.0)),  # a point on the rim
+        ((0.1, 0.0), (0.1, 0.0)),  # a point inside
+        ((0.5, -0.5), (0.5, 0.5)),  # along a box edge
+        ((0.4, 0.2), (0.9, 0.2)),  # along the other edge
+        ((0.4, 0.0), (0.6, 0.0)),  # into the box
+        ((0.3, -0.3), (0.9, 0.3)),  # diagonally through it
+        ((0.9, -1.0), (0.9, 1.0)),  # along x = const beside it
+        ((-1.0, -1.0), (1.0, 1.0)),  # corner to corner through the circle
+    ]
+    a = np.array([s[0] for s in segs])
+    b = np.array([s[1] for s in segs])
+    scalar = [obs.segment_free(p, q) for p, q in segs]
+    assert obs.segments_free(a, b).tolist() == scalar
+    assert scalar == [True, True, False, True, True, False, False, True, False]
+
+
+# ---------------------------------------------------------------------- deviations from the 2002 paper
+
+
+def test_first_plan_with_fresh_random_states_is_a_goal_biased_rrt():
+    """With no waypoint in the cache, ERRT's first plan is exactly the tree of pr = 0 (so never worse)."""
+    for seed in range(5):
+        obs = crowded_scene(seed)
+        errt = ERRTPlanner(seed=seed).plan((-1.0, -0.3), (1.0, 0.3), obs)
+        no_cache = ERRTPlanner(ERRTConfig(cache_probability=0.0), seed=seed).plan((-1.0, -0.3), (1.0, 0.3), obs)
+        assert errt.path == no_cache.path and errt.nodes == no_cache.nodes and errt.iterations == no_cache.iterations
+    stored = ERRTPlanner(ERRTConfig(fresh_random_states=False), seed=0)
+    stored.plan((-1.0, 0.0), (1.0, 0.0), Obstacles.empty(BOUNDS))
+    assert stored.cache is not None and stored.cache.shape == (100, 2)
+
+
+def test_goal_connection_ends_the_search_once_the_goal_is_in_sight():
+    obs = wall_scene()
+    start, goal = (-0.3, -0.6), (0.3, -0.6)
+    with_c = [ERRTPlanner(seed=s).plan(start, goal, obs) for s in range(6)]
+    without = [ERRTPlanner(ERRTConfig(goal_connect=False), seed=s).plan(start, goal, obs) for s in range(6)]
+    for res in with_c + without:
+        assert_path_valid(res, obs, start, goal)
+    assert sum(r.reached for r in with_c) >= sum(r.reached for r in without)
+    assert statistics.mean(r.nodes for r in with_c) < statistics.mean(r.nodes for r in without)
+    # the connection is one straight segment longer than a step, ending exactly at the goal
+    assert max(math.dist(*r.path[-2:]) for r in with_c if r.reached) > ERRTConfig().step
+    assert max(math.dist(*r.path[-2:]) for r in without if r.reached) <= ERRTConfig().goal_tolerance + 1e-12
+    rrt = RRTPlanner(ERRTConfig(goal_connect=True, cache_probability=0.5), seed=0)
+    assert not rrt.config.goal_connect and rrt.config.cache_probability == 0.0
+
+
+def test_stale_cache_fallback_config():
+    assert ERRTConfig().cache_stale_after == 200
+    ERRTConfig(cache_stale_after=None)
+    ERRTConfig(cache_stale_after=0)
+    with pytest.raises(ValueError):
+        ERRTConfig(cache_stale_after=-1)
+    obs = wall_scene()
+    planner = ERRTPlanner(ERRTConfig(cache_stale_after=0), seed=4)
+    for _ in range(5):
+        assert_path_valid(planner.plan((-0.3, -0.6), (0.3, -0.6), obs), obs, (-0.3, -0.6), (0.3, -0.6))
+
+
+def test_replanning_among_moving_obstacles_is_deterministic_and_free():
+    def run(seed: int) -> list[tuple]:
+        rng = np.random.default_rng(seed)
+        pos = np.column_stack([rng.uniform(-0.6, 0.6, 9), rng.uniform(-0.6, 0.6, 9)])
+        vel = rng.uniform(-1.5, 1.5, (9, 2))
+        planner = ERRTPlanner(seed=seed)
+        start, goal, out = (-1.2, 0.0), (1.2, 0.1), []
+        for _ in range(25):
+            obs = Obstacles.from_circles(pos, [0.2] * 9, goal_boxes(FIELD), BOUNDS)
+            res = planner.plan(start, goal, obs)
+            assert_path_valid(res, obs, start)
+            out.append((res.status, res.path, res.smoothed))
+            w = res.waypoint
+            d = math.dist(start, w)
+            f = min(1.0, 0.04 / d) if d > 0 else 0.0
+            start = (start[0] + f * (w[0] - start[0]), start[1] + f * (w[1] - start[1]))
+            pos = pos + vel / 60
+        return out
+
+    assert run(7) == run(7)
+
+
+def test_planning_with_explicit_bounds_reuses_the_bounded_copy():
+    obs = crowded_scene(1)
+    box = (-1.2, -0.9, 1.2, 0.9)
+    a = ERRTPlanner(seed=2)
+    b = ERRTPlanner(seed=2)
+    for _ in range(3):
+        ra = a.plan((-1.0, -0.3), (1.0, 0.3), obs, bounds=box)
+        rb = b.plan((-1.0, -0.3), (1.0, 0.3), obs.with_bounds(box))
+        assert ra.path == rb.path and ra.smoothed == rb.smoothed
+    assert a._last_work is not None and a._last_work[0] is obs
+
+
+def test_nearest_free_point_leaves_a_box_by_its_nearest_face_and_matches_a_dense_search():
+    obs = Obstacles.from_circles([(0.6, 0.6)], [0.1], [(-0.2, -0.1, 0.2, 0.3)], (-1, -1, 1, 1))
+    q = obs.nearest_free_point((0.15, 0.0))
+    assert obs.point_free(q) and q == pytest.approx((0.2, 0.0), abs=1e-5)
+    rng = np.random.default_rng(0)
+    ang = np.linspace(0, 2 * math.pi, 720, endpoint=False)
+    for _ in range(20):
+        p = (
+            obs.centers[0] + rng.uniform(-0.07, 0.07, 2)
+            if rng.random() < 0.5
+            else rng.uniform([-0.2, -0.1], [0.2, 0.3])
+        )
+        q = obs.nearest_free_point(tuple(p))
+        assert obs.point_free(q)
+        dense = [
+            r
+            for r in np.arange(0.0005, 0.4, 0.0005)
+            if np.any(obs.point_free(p + r * np.column_stack([np.cos(ang), np.sin(ang)])))
+        ][0]
+        assert math.dist(p, q) <= dense + 1e-3

@@ -3,9 +3,10 @@
 Each plan grows a tree from the start. A target is chosen each iteration — the goal with probability ``pg``, a
 random waypoint from the cache with probability ``pr``, a uniform random point in the bounds otherwise — and the
 tree node nearest to it is extended by a fixed step toward it when that segment is free. The search stops when a
-node comes within ``goal_tolerance`` of the goal (and the goal itself is then connected) or at the budget. After
-every plan the cache is updated, so the path found in this frame biases the next frame's search: that is what
-makes frame-rate replanning among moving robots cheap.
+node comes within ``goal_tolerance`` of the goal or a new nearest-to-goal node sees it (goal connection, below),
+and the goal itself is then connected; or at the budget. After every plan the cache is updated, so the path
+found in this frame biases the next frame's search: that is what makes frame-rate replanning among moving robots
+cheap.
 
 Contract (after OMPL's ``RRT`` and ER-Force's path planner):
 
@@ -18,10 +19,42 @@ Contract (after OMPL's ``RRT`` and ER-Force's path planner):
 - the probabilities are settable (:attr:`ERRTPlanner.config` is replaceable, with validation).
 
 Nearest-node search: the tree lives in a preallocated complex NumPy array (x + iy) and the nearest node is
-``argmin |z − target|``. Measured on the development machine (2 cores, NumPy 2.4): 1.3 µs at 20 nodes, 1.4 µs
-at 100 and 2.7 µs at 400, against 24–47 µs for rebuilding a ``scipy.spatial.cKDTree`` (leaf 16) per query
-(it cannot insert incrementally), 4–11 µs for an (N, 2) array and 2–27 µs for a Python loop. At ≤ 400 nodes the
-vectorised scan is the "vectorised equivalent" of the 2002 KD-tree that SPEC §9 allows.
+``argmin |z − target|``. Measured on the development machine (2 cores, NumPy 2.4): 1.3 µs at 20 nodes, 1.5 µs
+at 100 and 2.2 µs at 400 (a Python list scan wins only below ~10 nodes), against 24–47 µs for rebuilding a
+``scipy.spatial.cKDTree`` (leaf 16) per query (it cannot insert incrementally), 4–11 µs for an (N, 2) array and
+2–27 µs for a Python loop. At ≤ 400 nodes the vectorised scan is the "vectorised equivalent" of the 2002 KD-tree
+that SPEC §9 allows.
+
+Deviations from the 2002 paper (each switchable in :class:`ERRTConfig`; figures from ``bench errt`` with its
+defaults — 300 static scenes, 50 replanning sequences of 60 frames, seed 0 — on the 2-core development machine;
+"replanning" figures are ERRT means over the 3000 frames, the plain-RRT baseline needs 54.5 nodes there):
+
+- **Goal connection** (``goal_connect``, ERRT only): whenever a new node is the nearest to the goal so far, the
+  straight segment from it to the goal is tested and, when free, the goal is added as its child and the search
+  ends — one long test per such node (~3 µs) instead of stepping on 0.1 m at a time toward a goal already in
+  sight. Replanning: 29.3 → 18.5 nodes, 68 → 41 iterations, median plan time 0.27 → 0.16 ms; it is what brings
+  the RRT / ERRT node ratio from 1.86 to 2.94. :class:`RRTPlanner` stays the plain goal-biased RRT of SPEC §9
+  without it; given the same connection the RRT baseline would need 22.3 nodes (ratio 1.2), so most of the
+  node saving over plain RRT is the connection and the rest the cache.
+- **Fresh random states** (``fresh_random_states``): a cache slot that holds no waypoint (at start, or refreshed
+  after a failed plan) draws a new uniform random state each time it is picked, instead of reusing the one
+  random point stored there. The 100 stored points of a fresh cache are soon covered by the tree (and skipped)
+  or keep pulling it to the same few spots; with fresh states a first plan is exactly a goal-biased RRT (plus the
+  connection), so it cannot do worse than one. Static success ERRT − RRT with stored states (the other two
+  deviations on): −0.023 on wall_goal, +0.046 on narrow_gap; with fresh states ≥ 0 in every class (0 on both,
+  +0.023 on crowded_5v5, from the connection). Replanning is unaffected (18.8 → 18.5 nodes).
+- **Stale cache** (``cache_stale_after``): a covered cache pick (see ``cache_covered_distance``) is skipped as
+  before during the first 200 iterations, and becomes a uniform random state after that: a plan that has not
+  reached the goal by then is following a cache made stale by moving robots and needs exploration. Replanning
+  success 0.974 → 0.994 (iterations 47.7 → 40.8, nodes 18.4 → 18.5).
+
+The speed work changes no result (the short-segment grid of
+:class:`~playbook_agent.navigation.obstacles.Obstacles`, scalar point tests, scalar-first smoothing) or only
+which of two equidistant nodes is extended (the nearest node to the goal is the tracked best node, no scan; the
+best node's step toward the goal, once blocked, is not tested again). With all three deviations off, the paper's
+algorithm measures 27.3 nodes, ratio 1.997, replanning success 0.974, static success ERRT − RRT −0.023
+(wall_goal) and −0.070 (narrow_gap), plan time median 0.29 ms and p99 1.58 ms, against 0.62 ms and 2.50 ms
+before the speed work (medians of three runs; all three on: 0.17 ms and 1.74 ms).
 
 Example:
     >>> from playbook_agent.navigation.obstacles import Obstacles
@@ -71,6 +104,14 @@ class ERRTConfig:
             covered and adds no node (m). Not in the 2002 paper: without it every cached point of the last few
             paths grows its own near-duplicate node (measured: 92 → 68 mean nodes on the replanned wall scene,
             same success rate). 0 gives the paper's plain behaviour.
+        goal_connect: Try the straight segment to the goal from every new node nearer the goal than all before
+            it, and finish when it is free (not in the paper; see the module docstring). Forced off for
+            :class:`RRTPlanner`.
+        fresh_random_states: A cache slot holding no waypoint draws a fresh uniform random state whenever it is
+            picked, instead of the one random point stored in it (not in the paper; see the module docstring).
+        cache_stale_after: From this iteration of a plan on, a covered cache pick targets a uniform random state
+            instead of being skipped; None: always skipped, the behaviour without the fallback (not in the paper;
+            see the module docstring).
     """
 
     max_nodes: int = 400
@@ -82,6 +123,9 @@ class ERRTConfig:
     time_budget_s: float | None = None
     cache_write_probability: float = 0.1
     cache_covered_distance: float = 0.05
+    goal_connect: bool = True
+    fresh_random_states: bool = True
+    cache_stale_after: int | None = 200
 
     def __post_init__(self) -> None:
         if self.max_nodes < 0:
@@ -98,6 +142,8 @@ class ERRTConfig:
             raise ValueError(f"step must be > 0 m, got {self.step}")
         if not self.cache_covered_distance >= 0:
             raise ValueError(f"cache_covered_distance must be >= 0 m, got {self.cache_covered_distance}")
+        if self.cache_stale_after is not None and self.cache_stale_after < 0:
+            raise ValueError(f"cache_stale_after must be >= 0 iterations or None, got {self.cache_stale_after}")
         if not self.goal_tolerance >= 0:
             raise ValueError(f"goal_tolerance must be >= 0 m, got {self.goal_tolerance}")
         if self.time_budget_s is not None and not self.time_budget_s >= 0:
@@ -168,6 +214,9 @@ class ERRTPlanner:
         self._seed = seed
         self._rng = np.random.default_rng(seed)
         self._cache: np.ndarray | None = None  # (cache_size, 2), filled on the first plan
+        # The same slots for the search: a waypoint, or None for a slot holding a random state (fresh_random_states)
+        self._cache_points: list[Point | None] = []
+        self._last_work: tuple[Obstacles, tuple[float, ...], Obstacles] | None = None  # see _working_obstacles
 
     # ------------------------------------------------------------------ parameters
 
@@ -184,7 +233,9 @@ class ERRTPlanner:
     @config.setter
     def config(self, config: ERRTConfig) -> None:
         config = self._checked(config)
-        if self._cache is not None and config.cache_size != self._cache.shape[0]:
+        if self._cache is not None and (
+            config.cache_size != self._cache.shape[0] or config.fresh_random_states != self._config.fresh_random_states
+        ):
             self._cache = None
         self._config = config
 
@@ -209,7 +260,13 @@ class ERRTPlanner:
     @property
     def cache(self) -> np.ndarray | None:
         """A copy of the waypoint cache, shape (cache_size, 2) (m); None before the first plan."""
-        return None if self._cache is None else self._cache.copy()
+        if self._cache is None:
+            return None
+        out = self._cache.copy()  # the random states, overwritten by the waypoints written since
+        for k, q in enumerate(self._cache_points):
+            if q is not None:
+                out[k] = q
+        return out
 
     def reset(self, seed: int | None = None) -> None:
         """Clear the cache; reseed the generator when a seed is given."""
@@ -248,7 +305,7 @@ class ERRTPlanner:
         box = work.effective_bounds
         assert box is not None
         if self._cache is None:
-            self._cache = self._random_points(self._config.cache_size, box)
+            self._init_cache(box)
 
         sx, sy = float(start[0]), float(start[1])
         gx0, gy0 = float(goal[0]), float(goal[1])
@@ -287,13 +344,29 @@ class ERRTPlanner:
             if obstacles.bounds is None:
                 raise ValueError("plan needs bounds: pass bounds= or give the obstacles bounds")
             return obstacles
-        b = tuple(float(v) for v in bounds)
+        key = tuple(float(v) for v in bounds)
+        last = self._last_work
+        if last is not None and last[0] is obstacles and last[1] == key:
+            return last[2]  # the same (immutable) obstacles and bounds as the last plan: reuse it (and its grid)
+        work = self._with_bounds(obstacles, key)  # type: ignore[arg-type]
+        self._last_work = (obstacles, key, work)
+        return work
+
+    @staticmethod
+    def _with_bounds(obstacles: Obstacles, b: Rect) -> Obstacles:
         if obstacles.bounds is not None and obstacles.bounds != b:
             o = obstacles.bounds
             b = (max(b[0], o[0]), max(b[1], o[1]), min(b[2], o[2]), min(b[3], o[3]))
             if b[0] > b[2] or b[1] > b[3]:
                 raise ValueError("bounds and obstacles.bounds do not overlap")
         return obstacles if obstacles.bounds == b else obstacles.with_bounds(b)  # type: ignore[arg-type]
+
+    def _init_cache(self, box: Rect) -> None:
+        self._cache = self._random_points(self._config.cache_size, box)
+        if self._config.fresh_random_states:
+            self._cache_points = [None] * self._config.cache_size
+        else:
+            self._cache_points = [(float(x), float(y)) for x, y in self._cache.tolist()]
 
     def _random_points(self, n: int, box: Rect) -> np.ndarray:
         u = self._rng.random((n, 2))
@@ -310,15 +383,18 @@ class ERRTPlanner:
         pr = cfg.cache_probability if self._uses_cache else 0.0
         pgr = pg + pr
         covered = cfg.cache_covered_distance
+        connect = cfg.goal_connect
+        stale_after = n_max if cfg.cache_stale_after is None else cfg.cache_stale_after
         budget = cfg.time_budget_s
-        assert self._cache is not None
-        cache = self._cache.tolist()
+        cache = self._cache_points
         n_cache = len(cache)
+        slot_scale = n_cache / pr if pr > 0.0 else 0.0
         x0, y0 = box[0], box[1]
         wx, wy = box[2] - box[0], box[3] - box[1]
         gx, gy = goal
         seg_free = work._segment_free_xy
         perf = time.perf_counter
+        sqrt = math.sqrt
 
         z = np.empty(n_max + 2, dtype=complex)  # tree nodes as x + iy
         xs = [0.0] * (n_max + 2)
@@ -329,6 +405,7 @@ class ERRTPlanner:
         n = 1
         best = 0
         best_d2 = (root[0] - gx) ** 2 + (root[1] - gy) ** 2
+        goal_blocked = -1  # the best node whose step toward the goal was found blocked (it stays blocked)
         reached = -1
         draws: list[list[float]] = []
         it = 0
@@ -340,19 +417,37 @@ class ERRTPlanner:
                 draws = self._rng.random((_BLOCK, 3)).tolist()
             c, u, v = draws[k]
             it += 1
-            near = 0.0
             if c < pg:
+                # The node nearest the goal is the best node, tracked already: no scan.
+                if best == goal_blocked:
+                    continue
+                i = best
                 tx, ty = gx, gy
-            elif c < pgr:
-                tx, ty = cache[min(int((c - pg) / pr * n_cache), n_cache - 1)]
-                near = covered
+                d = sqrt(best_d2)
             else:
-                tx, ty = x0 + u * wx, y0 + v * wy
-            dist = np.abs(z[:n] - complex(tx, ty))
-            i = int(dist.argmin())
-            d = float(dist[i])
-            if d <= near or d == 0.0:
-                continue
+                near = 0.0
+                if c < pgr:
+                    slot = int((c - pg) * slot_scale)
+                    q = cache[slot if slot < n_cache else n_cache - 1]
+                else:
+                    q = None
+                if q is None:  # a uniform random state (also for a cache slot that holds no waypoint)
+                    tx, ty = x0 + u * wx, y0 + v * wy
+                else:
+                    tx, ty = q
+                    near = covered
+                dist = np.abs(z[:n] - complex(tx, ty))
+                i = int(dist.argmin())
+                d = float(dist[i])
+                if d <= near and it > stale_after:
+                    tx, ty = x0 + u * wx, y0 + v * wy
+                    dist = np.abs(z[:n] - complex(tx, ty))
+                    i = int(dist.argmin())
+                    d = float(dist[i])
+                elif d <= near:
+                    continue
+                if d == 0.0:
+                    continue
             px, py = xs[i], ys[i]
             if d > step:
                 s = step / d
@@ -360,25 +455,27 @@ class ERRTPlanner:
             else:
                 nx, ny = tx, ty
             if not seg_free(px, py, nx, ny):
+                if c < pg:
+                    goal_blocked = i
                 continue
             z[n] = complex(nx, ny)
             xs[n], ys[n] = nx, ny
             parent[n] = i
             n += 1
             d2 = (nx - gx) ** 2 + (ny - gy) ** 2
-            if d2 < best_d2:
+            is_best = d2 < best_d2
+            if is_best:
                 best, best_d2 = n - 1, d2
-            if d2 <= tol2:
                 if d2 == 0.0:
                     reached = n - 1
                     break
-                if seg_free(nx, ny, gx, gy):
-                    z[n] = complex(gx, gy)
-                    xs[n], ys[n] = gx, gy
-                    parent[n] = n - 1
-                    n += 1
-                    reached = n - 1
-                    break
+            if (d2 <= tol2 or (connect and is_best)) and seg_free(nx, ny, gx, gy):
+                z[n] = complex(gx, gy)
+                xs[n], ys[n] = gx, gy
+                parent[n] = n - 1
+                n += 1
+                reached = n - 1
+                break
         end = reached if reached >= 0 else best
         chain = []
         j = end
@@ -434,17 +531,24 @@ class ERRTPlanner:
         points = tree_path[1:]  # the start is where the robot already is
         reached = status in ("trivial", "reached")
         if points and (reached or self._rng.random() < self._config.cache_write_probability):
-            slots = self._rng.integers(0, cache.shape[0], len(points))
-            cache[slots] = np.asarray(points, dtype=float)
+            slots = self._rng.integers(0, cache.shape[0], len(points)).tolist()
+            cached = self._cache_points
+            for k, q in zip(slots, points):
+                cached[k] = q
         else:
-            cache[int(self._rng.integers(0, cache.shape[0]))] = self._random_points(1, box)[0]
+            k = int(self._rng.integers(0, cache.shape[0]))
+            u, v = self._rng.random(2).tolist()
+            q = (box[0] + u * (box[2] - box[0]), box[1] + v * (box[3] - box[1]))
+            cache[k] = q  # the array holds the slots' random states, the list what the search uses
+            self._cache_points[k] = None if self._config.fresh_random_states else q
 
 
 class RRTPlanner(ERRTPlanner):
-    """Plain goal-biased RRT, the baseline (SPEC §9): ERRT's code path with the cache disabled (``pr = 0``).
+    """Plain goal-biased RRT, the baseline (SPEC §9): ERRT's code path with the cache disabled (``pr = 0``) and
+    no goal connection (SPEC §9: "no cache, goal bias only").
 
     Args:
-        config: Parameters; ``cache_probability`` is forced to 0.
+        config: Parameters; ``cache_probability`` is forced to 0 and ``goal_connect`` to False.
         seed: Seed of the planner's private random generator.
     """
 
@@ -452,7 +556,9 @@ class RRTPlanner(ERRTPlanner):
 
     def _checked(self, config: ERRTConfig) -> ERRTConfig:
         config = super()._checked(config)
-        return config if config.cache_probability == 0.0 else replace(config, cache_probability=0.0)
+        if config.cache_probability == 0.0 and not config.goal_connect:
+            return config
+        return replace(config, cache_probability=0.0, goal_connect=False)
 
 
 def path_length(path: Sequence[Sequence[float]]) -> float:
