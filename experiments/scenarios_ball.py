@@ -30,6 +30,11 @@ FIELD = get_field("cmdragons2002")
 HX, HY = FIELD.half_length, FIELD.half_width
 
 
+def _inside(x: float, y: float, margin: float = 0.1) -> tuple[float, float]:
+    """A point clamped onto the field, ``margin`` from the walls (m)."""
+    return (min(max(x, -HX + margin), HX - margin), min(max(y, -HY + margin), HY - margin))
+
+
 def _near_ball_pose(rng: np.random.Generator, bx: float, by: float, dist: float = 0.5) -> tuple[float, float, float]:
     a = rng.uniform(-math.pi, math.pi)
     x = min(max(bx + dist * math.cos(a), -HX + 0.1), HX - 0.1)
@@ -138,14 +143,9 @@ def clear_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") 
     bx, by = rng.uniform(-HX + 0.4, -0.3), rng.uniform(-HY + 0.2, HY - 0.2)
     robots = {
         "blue_1": _near_ball_pose(rng, bx, by),
-        "yellow_1": (bx + rng.uniform(0.4, 0.8), by + rng.uniform(-0.3, 0.3), math.pi),
-        "yellow_2": (bx + rng.uniform(0.4, 0.8), by + rng.uniform(-0.6, 0.6), math.pi),
+        "yellow_1": (*_inside(bx + rng.uniform(0.4, 0.8), by + rng.uniform(-0.3, 0.3)), math.pi),
+        "yellow_2": (*_inside(bx + rng.uniform(0.4, 0.8), by + rng.uniform(-0.6, 0.6)), math.pi),
     }
-    robots["yellow_2"] = (
-        min(robots["yellow_2"][0], HX - 0.2),
-        max(-HY + 0.1, min(HY - 0.1, robots["yellow_2"][1])),
-        math.pi,
-    )
     if math.dist(robots["yellow_1"][:2], robots["yellow_2"][:2]) < 0.2:
         robots.pop("yellow_2")
 
@@ -196,7 +196,7 @@ def steal_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") 
     a = heading + rng.uniform(-0.6, 0.6)
     robots = {
         "yellow_1": (ox, oy, heading),
-        "blue_1": (max(-HX + 0.3, ox + d * math.cos(a)), oy + d * math.sin(a), heading + math.pi),
+        "blue_1": (*_inside(ox + d * math.cos(a), oy + d * math.sin(a), 0.3), heading + math.pi),
     }
     steal = make_tactic("steal")
 

@@ -78,6 +78,7 @@ class KickSkill:
         self.pushing = False
         self.armed_at: float | None = None
         self.swing_side = 0.0
+        self.locked: tuple[float, float] | None = None
         self.eta = math.inf
 
     def reset(self) -> None:
@@ -86,23 +87,43 @@ class KickSkill:
         self.pushing = False
         self.armed_at = None
         self.swing_side = 0.0
+        self.locked = None
 
-    def _reachable(self, bx: float, by: float, ux: float, uy: float) -> tuple[float, float, float]:
-        """The aim direction and stand-off to use: the lining-up point must be on the field. Near a wall the
-        stand-off shrinks first (down to just behind the ball), then the direction turns away from the wall
-        by the smallest angle that works (toward the aim side first)."""
+    def _free(self, px: float, py: float, defense_areas: str) -> bool:
+        """The robot's centre may stand at (px, py): on the field, out of the forbidden defense areas."""
         f = self.field
-        hx = f.boundary_half_length - self.spec.radius - 0.005
-        hy = f.boundary_half_width - self.spec.radius - 0.005
+        if abs(px) > f.boundary_half_length - self.spec.radius - 0.005:
+            return False
+        if abs(py) > f.boundary_half_width - self.spec.radius - 0.005:
+            return False
+        grow = self.spec.radius + 0.01
+        if abs(py) < f.defense_width / 2 + grow:
+            area_x = f.half_length - f.defense_depth - grow
+            if defense_areas in ("own", "both") and px < -area_x:
+                return False
+            if defense_areas in ("theirs", "both") and px > area_x:
+                return False
+        return True
+
+    def _reachable(
+        self, bx: float, by: float, ux: float, uy: float, defense_areas: str = "own"
+    ) -> tuple[float, float, float]:
+        """The aim direction and stand-off to use: the lining-up point must be on the field and out of the
+        defense areas the robot may not enter. Near a wall the stand-off shrinks first (down to just behind
+        the ball), then the direction turns away by the smallest angle that works (toward the aim side
+        first)."""
         contact = self.spec.radius + BALL_RADIUS + 0.03
+
+        def free(px: float, py: float) -> bool:
+            return self._free(px, py, defense_areas)
+
         base = math.atan2(uy, ux)
         for k in range(19):  # 0, ±10°, ±20°, ... ±90°
             for sign in (1.0,) if k == 0 else (1.0, -1.0):
                 a = base + sign * math.radians(10.0 * k)
                 cx, cy = math.cos(a), math.sin(a)
                 for back in (self.config.stand_off, contact):
-                    px, py = bx - cx * back, by - cy * back
-                    if abs(px) <= hx and abs(py) <= hy:
+                    if free(bx - cx * back, by - cy * back):
                         return cx, cy, back
         return ux, uy, contact
 
@@ -140,7 +161,13 @@ class KickSkill:
         n = math.hypot(dx, dy)
         if n < 1e-6:
             dx, dy, n = 1.0, 0.0, 1.0
-        ux, uy, back = self._reachable(bx, by, dx / n, dy / n)
+        ux, uy, back = self._reachable(bx, by, dx / n, dy / n, defense_areas)
+        if self.pushing and self.locked is not None:
+            # committed: a small change of aim during the push keeps the line it started on
+            lx, ly = self.locked
+            if lx * ux + ly * uy > math.cos(0.25):
+                ux, uy = lx, ly
+        self.locked = (ux, uy)
         heading = math.atan2(uy, ux)
         rx, ry = me.x - bx, me.y - by
         along = rx * ux + ry * uy  # < 0: behind the ball
@@ -183,8 +210,13 @@ class KickSkill:
         elif self.swing_side != 0.0 and (along < -0.08 or abs(lateral) > 0.45):
             self.swing_side = 0.0
         if self.swing_side != 0.0:
-            side = self.swing_side
-            tx, ty = bx - ux * 0.12 - uy * side * 0.3, by - uy * 0.12 + ux * side * 0.3
+            # round the ball on our side, or the other if ours is off the field or in a defense area
+            for side, off in ((self.swing_side, 0.3), (self.swing_side, 0.2), (-self.swing_side, 0.3)):
+                sx, sy = bx - ux * 0.12 - uy * side * off, by - uy * 0.12 + ux * side * off
+                if self._free(sx, sy, defense_areas):
+                    self.swing_side = side
+                    tx, ty = sx, sy
+                    break
         near = dist < 0.45
         return MotionRequest(
             MotionTarget(tx, ty, heading, 0.0),

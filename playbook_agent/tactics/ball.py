@@ -174,9 +174,18 @@ class Clear(_KickTactic):
         x = f.half_length
         edge = f.half_width - 0.15
         others = obstacles_from_world(ctx.world, exclude_ours=(me.id,))
-        aim = best_aim((b.x, b.y), (x, -edge), (x, edge), others)
+        aim = best_aim((b.x, b.y), (x, -edge), (x, edge), others, previous=self.aim, hysteresis=math.radians(8))
+        self.aim = aim
         target = aim.target if aim.is_open else (x, 0.0)
         return self._kick(ctx, me, target, ctx.kick_max_speed, 0.15)
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.aim: Aim | None = None
+
+    def reset(self) -> None:
+        super().reset()
+        self.aim = None
 
 
 class _ReceiveTactic(Tactic):
@@ -356,17 +365,41 @@ class DribbleToShoot(_DribbleTactic):
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
         self.shoot = Shoot()
+        self.kicked = False
 
     def reset(self) -> None:
         super().reset()
         self.shoot = Shoot()
+        self.kicked = False
 
     def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
         request = None if self.arrived else self._carry(ctx, me)
-        if request is None:
-            request = self.shoot._tick(ctx, me)
-            if self.shoot.status is TacticStatus.SUCCEEDED:
-                self.status = TacticStatus.SUCCEEDED
+        if request is not None:
+            return request
+        b = ctx.world.ball
+        spec = ctx.spec(me.id)
+        if b.speed > 1.0 and self.kicked:
+            self.status = TacticStatus.SUCCEEDED
+        if ball_on_front(me, b.x, b.y, spec, slack=0.04) and not self.kicked:
+            # the ball is on the dribbler: turn with it to the aim, then kick
+            aim, tol = self.shoot.aim_point(ctx, me)
+            heading = math.atan2(aim[1] - b.y, aim[0] - b.x)
+            err = abs(wrap(heading - me.theta))
+            kick = ctx.kick_max_speed if err < tol else 0.0
+            if kick:
+                self.kicked = True
+            return MotionRequest(
+                MotionTarget(me.x, me.y, heading, 0.0),
+                kick=kick,
+                dribble=True,
+                avoid_ball=False,
+                direct=True,
+                max_accel=1.2,
+                label="turn with the ball and shoot",
+            )
+        request = self.shoot._tick(ctx, me)
+        if self.shoot.status is TacticStatus.SUCCEEDED:
+            self.status = TacticStatus.SUCCEEDED
         return request
 
 
@@ -445,11 +478,15 @@ class Steal(Tactic):
         contact = spec.radius + 0.0215
         dist = math.hypot(b.x - me.x, b.y - me.y)
         approach = math.atan2(-uy, -ux)
-        aligned = abs(wrap(approach - me.theta)) < 0.4
-        if dist < 0.3 and aligned:
-            tx, ty = b.x + ux * (contact - 0.02), b.y + uy * (contact - 0.02)
+        if dist < 0.45:
+            # close: drive at the (moving) ball, facing it, from wherever we are (a diffbot cannot strafe
+            # round to the ideal side, and a push from any side knocks it off their dribbler)
+            lead = min(dist / 0.8, 0.4)
+            px, py = b.x + b.vx * lead, b.y + b.vy * lead
+            at = math.atan2(py - me.y, px - me.x)
+            tx, ty = px - math.cos(at) * (contact - 0.02), py - math.sin(at) * (contact - 0.02)
             return MotionRequest(
-                MotionTarget(tx, ty, approach, 0.0),
+                MotionTarget(tx, ty, at, 0.0),
                 dribble=True,
                 avoid_ball=False,
                 avoid_robots=False,

@@ -1,0 +1,229 @@
+"""Ball tactics: the registry's errors, their geometry on synthetic worlds, and scenarios in the environment
+at cmdragons2002 realism (a few seeds here; the full counts of issue 5 are the slow tests and
+``ssl-soccer bench tactics``)."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from experiments import scenarios_ball as sb
+from playbook_agent.evaluation import Circle
+from playbook_agent.tactics import TacticContext, TacticError, TacticStatus, make_tactic, registered_tactics
+from playbook_agent.world import BallState, RobotState, WorldModel
+from sslenv.field import get_field
+from sslenv.robots import diffbot, omnibot
+from sslenv.types import Team
+
+FIELD = get_field("cmdragons2002")
+BALL_TACTICS = [
+    "shoot", "pass", "receive_pass", "receive_deflection", "clear", "steal", "active_def", "dribble_to_pass",
+    "dribble_to_shoot",
+]  # fmt: skip
+
+
+def robot(i, x, y, theta=0.0, vx=0.0, vy=0.0):
+    return RobotState(x, y, theta, vx, vy, 0.0, True, 0.0, i)
+
+
+def world(ours, theirs=(), ball=(0.0, 0.0), ball_v=(0.0, 0.0), visible=True, age=0.0):
+    b = BallState(ball[0], ball[1], ball_v[0], ball_v[1], visible, age)
+    return WorldModel(1.0, tuple(ours), tuple(theirs), b, Team.BLUE, FIELD)
+
+
+def ctx_for(w, roles=None, drive=omnibot):
+    return TacticContext(w, FIELD, {r.id: drive() for r in w.ours}, roles=roles or {})
+
+
+# ------------------------------------------------------------------------------------------------ registry
+
+
+def test_every_ball_tactic_is_registered_and_flagged_as_a_ball_tactic():
+    names = registered_tactics()
+    for name in BALL_TACTICS:
+        assert name in names
+    for name in ("shoot", "clear", "receive_pass", "steal", "active_def", "receive_deflection"):
+        assert make_tactic(name).ball
+    assert make_tactic("pass", 2).ball
+    assert make_tactic("dribble_to_pass", Circle((0.0, 0.0), 0.3)).ball
+
+
+@pytest.mark.parametrize("spelling", ["receive pass", "Receive-Pass", "receive_pass", "  receive   pass "])
+def test_names_are_written_with_spaces_hyphens_or_underscores(spelling):
+    assert make_tactic(spelling).name == "receive_pass"
+
+
+def test_unknown_tactics_and_bad_parameters_name_the_tactic_and_what_it_expects():
+    with pytest.raises(TacticError, match="unknown tactic 'shot'.*shoot"):
+        make_tactic("shot")
+    with pytest.raises(TacticError, match=r"'pass' needs parameter 'role'"):
+        make_tactic("pass")
+    with pytest.raises(TacticError, match=r"'pass' takes at most 1 parameter"):
+        make_tactic("pass", 1, 2)
+    with pytest.raises(TacticError, match=r"'pass' parameter 'role' expects an integer"):
+        make_tactic("pass", "two")
+    with pytest.raises(TacticError, match="role number >= 1"):
+        make_tactic("pass", 0)
+    with pytest.raises(TacticError, match=r"'shoot' parameter 'mode' expects one of"):
+        make_tactic("shoot", "X")
+    with pytest.raises(TacticError, match="shoot D k"):
+        make_tactic("shoot", "D")
+    with pytest.raises(TacticError, match=r"'dribble_to_shoot' parameter 'region' expects a region"):
+        make_tactic("dribble_to_shoot", (1.0, 2.0))
+    with pytest.raises(TacticError, match=r"'steal' parameter 'coord' expects a point"):
+        make_tactic("steal", "here")
+
+
+def test_shoot_true_means_aim():
+    assert make_tactic("shoot", "true").mode == "A"
+    assert make_tactic("shoot", "false").mode == "N"
+
+
+# ------------------------------------------------------------------------------------------------ geometry
+
+
+def test_shoot_aims_past_a_goalie_at_the_wider_side_and_no_aim_shoots_at_the_centre():
+    goalie = robot(0, FIELD.half_length - 0.1, 0.08)  # a little to +y: the -y side of the goal is wider
+    w = world([robot(1, 0.2, 0.0)], [goalie], ball=(0.5, 0.0))
+    c = ctx_for(w)
+    shoot = make_tactic("shoot")
+    aim, tol = shoot.aim_point(c, w.our_robot(1))
+    assert aim[1] < -0.1 and 0 < tol <= 0.12
+    naive = make_tactic("shoot", "N")
+    assert naive.aim_point(c, w.our_robot(1))[0] == (FIELD.half_length, 0.0)
+
+
+def test_shoot_lines_up_behind_the_ball_on_the_ball_goal_line():
+    w = world([robot(1, -0.5, 0.6, theta=1.0)], ball=(0.3, 0.0))
+    req = make_tactic("shoot").tick(ctx_for(w), 1)
+    # the lining-up point is behind the ball on the line from the goal through the ball
+    gx, gy = FIELD.half_length, 0.0
+    ux, uy = (gx - 0.3) / math.hypot(gx - 0.3, gy), 0.0
+    assert req.label == "line up"
+    assert math.isclose(req.target.theta, math.atan2(uy, ux), abs_tol=0.1)
+    assert req.target.x < 0.3
+    assert req.kick == 0.0
+
+
+def test_clear_kicks_up_field():
+    w = world([robot(1, -1.0, 0.3)], [robot(1, -0.2, 0.0, math.pi)], ball=(-0.8, 0.0))
+    req = make_tactic("clear").tick(ctx_for(w), 1)
+    assert math.cos(req.target.theta) > 0.5  # facing the far end
+
+
+def test_pass_aborts_without_its_receiver_and_aims_at_the_receiver_otherwise():
+    w = world([robot(1, -0.3, 0.0), robot(2, 1.0, 0.5)], ball=(0.0, 0.0))
+    lost = make_tactic("pass", 3)
+    lost.tick(ctx_for(w, roles={2: 2}), 1)
+    assert lost.status is TacticStatus.ABORTED
+    p = make_tactic("pass", 2)
+    req = p.tick(ctx_for(w, roles={2: 2}), 1)
+    assert math.isclose(req.target.theta, math.atan2(0.5, 1.0), abs_tol=0.1)
+
+
+def test_receive_pass_meets_a_coming_ball_on_its_path_facing_it_with_the_dribbler_on():
+    # ball at the origin rolling toward +x at 1.5 m/s; the receiver stands 0.2 m off the path, 1 m ahead
+    w = world([robot(2, 1.0, 0.2, math.pi)], ball=(0.0, 0.0), ball_v=(1.5, 0.0))
+    t = make_tactic("receive_pass")
+    req = t.tick(ctx_for(w), 2)
+    assert req.dribble and not req.avoid_ball
+    assert abs(req.target.y) < 0.02 and 0.5 < req.target.x <= 1.0  # on the path, not beyond us
+    assert math.isclose(abs(req.target.theta), math.pi, abs_tol=0.05)  # facing the ball
+
+
+def test_receive_pass_waits_facing_the_ball_while_it_is_not_coming():
+    w = world([robot(2, 1.0, 0.5)], ball=(-0.5, 0.0))
+    req = make_tactic("receive_pass").tick(ctx_for(w), 2)
+    assert (req.target.x, req.target.y) == (1.0, 0.5)
+    assert math.isclose(req.target.theta, math.atan2(-0.5, -1.5), abs_tol=1e-6)
+
+
+def test_steal_comes_at_the_front_of_the_opponent_holding_the_ball():
+    holder = robot(1, 0.3, 0.0, math.pi)
+    w = world([robot(1, -0.6, 0.0)], [holder], ball=(0.3 - 0.11, 0.0))
+    req = make_tactic("steal").tick(ctx_for(w), 1)
+    assert req.dribble
+    assert req.target.x < 0.19  # on the ball's side away from the holder
+
+
+def test_a_ball_tactic_holds_position_when_the_ball_is_lost_and_a_robot_that_is_not_tracked_idles():
+    w = world([robot(1, -0.6, 0.2, 0.3)], ball=(0.0, 0.0), visible=False, age=2.0)
+    req = make_tactic("shoot").tick(ctx_for(w), 1)
+    assert (req.target.x, req.target.y, req.target.theta) == (-0.6, 0.2, 0.3) and req.label == "ball lost"
+    req = make_tactic("clear").tick(ctx_for(world([robot(2, 0.0, 0.0)])), 1)
+    assert req.label == "not tracked"
+
+
+def test_the_cost_prefers_the_robot_nearer_the_ball():
+    w = world([robot(1, -1.0, 0.0), robot(2, 0.3, 0.1)], ball=(0.5, 0.0))
+    c = ctx_for(w)
+    shoot = make_tactic("shoot")
+    assert shoot.cost(c, 2) < shoot.cost(c, 1)
+    assert math.isinf(shoot.cost(c, 4))
+
+
+def test_diffbots_get_the_same_requests_without_sideways_targets():
+    w = world([robot(1, -0.5, 0.6, theta=1.0)], ball=(0.3, 0.0))
+    req = make_tactic("shoot").tick(ctx_for(w, drive=diffbot), 1)
+    assert req.label == "line up"
+
+
+# ------------------------------------------------------------------------------------------------ scenarios
+
+
+def _rate(trial, seeds, key, **kw):
+    results = [trial(s, **kw) for s in seeds]
+    return sum(bool(r[key]) for r in results) / len(results), results
+
+
+def test_shoot_scores_on_an_empty_goal():
+    rate, results = _rate(sb.shoot_trial, range(6), "goal")
+    assert rate >= 5 / 6, results
+    assert all(r["contacts"] == 0 for r in results)
+
+
+def test_a_diffbot_shoots_too():
+    rate, results = _rate(sb.shoot_trial, range(4), "goal", drive="diff")
+    assert rate >= 3 / 4, results
+
+
+def test_pass_and_receive_complete_past_a_passive_opponent():
+    rate, results = _rate(sb.pass_trial, range(5), "completed")
+    assert rate >= 4 / 5, results
+
+
+def test_clear_sends_the_ball_into_the_other_half():
+    rate, results = _rate(sb.clear_trial, range(5), "cleared")
+    assert rate >= 4 / 5, results
+
+
+def test_steal_takes_the_ball_from_a_dribbling_opponent():
+    rate, results = _rate(sb.steal_trial, range(4), "stolen")
+    assert rate >= 3 / 4, results
+
+
+@pytest.mark.parametrize("shoot", [False, True])
+def test_dribble_carries_the_ball_into_the_region(shoot):
+    rate, results = _rate(sb.dribble_trial, range(3), "carried", shoot=shoot)
+    assert rate == 1.0, results
+
+
+# ------------------------------------------------------------------------------------------------ the issue's counts
+
+
+@pytest.mark.slow
+def test_shoot_rates_of_issue_5():
+    assert sb.rate(sb.shoot_trial, 30, "goal")["rate"] >= 0.9
+    aimed = sb.rate(sb.shoot_trial, 30, "goal", goalie=True)["rate"]
+    naive = sb.rate(sb.shoot_trial, 30, "goal", goalie=True, mode="N")["rate"]
+    assert aimed >= 2 * naive and aimed > 0
+
+
+@pytest.mark.slow
+def test_pass_clear_steal_dribble_rates_of_issue_5():
+    assert sb.rate(sb.pass_trial, 30, "completed")["rate"] >= 0.8
+    assert sb.rate(sb.clear_trial, 30, "cleared")["rate"] >= 0.9
+    assert sb.rate(sb.steal_trial, 30, "stolen")["rate"] >= 0.6
+    assert sb.rate(sb.dribble_trial, 30, "carried")["rate"] >= 0.8
+    assert sb.rate(sb.dribble_trial, 30, "carried", shoot=True)["rate"] >= 0.8
