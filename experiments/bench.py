@@ -204,10 +204,17 @@ def _bench_errt(crossing_runs: int = 100, **kwargs: Any) -> dict[str, Any]:
     return record
 
 
+def _bench_tactics(**kwargs: Any) -> dict[str, Any]:
+    from experiments.bench_tactics import bench_tactics
+
+    return bench_tactics(**kwargs)
+
+
 BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "env": bench_env,
     "tracker": _bench_tracker,
     "motion": _bench_motion,
     "errt": _bench_errt,
+    "tactics": _bench_tactics,
 }
 """Benchmark name → function returning the JSON record (keyword arguments: see each benchmark)."""

@@ -132,9 +132,7 @@ def run_crossing(runs: int = 100, seed: int = 0, realism: str = "cmdragons2002")
         "collisions_blue_yellow": sum(r["collisions"]["blue_yellow"] for r in results),
         "collisions_blue_blue": sum(r["collisions"]["blue_blue"] for r in results),
         "contacts_yellow_into_standing_or_receding_blue": sum(r["collisions"]["yellow_into_blue"] for r in results),
-        "runs_with_collisions": sum(
-            r["collisions"]["blue_yellow"] + r["collisions"]["blue_blue"] > 0 for r in results
-        ),
+        "runs_with_collisions": sum(r["collisions"]["blue_yellow"] + r["collisions"]["blue_blue"] > 0 for r in results),
         "last_arrival_s_median": statistics.median(arrivals) if arrivals else None,
         "nav2point_ms_median": statistics.median(times) * 1e3 if times else None,
         "nav2point_ms_p99": float(np.percentile(times, 99)) * 1e3 if times else None,

@@ -38,7 +38,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", choices=["env", "tracker", "motion", "errt"], help="which benchmark")
+    b.add_argument("name", choices=["env", "tracker", "motion", "errt", "tactics"], help="which benchmark")
     b.add_argument("--json", action="store_true", help="print only the JSON record")
     b.add_argument("--repeats", type=int, help="env: repeats per scene (default 7)")
     b.add_argument("--steps", type=int, help="env: control steps per repeat (default 1500)")
@@ -48,6 +48,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--sequences", type=int, help="errt: replanning sequences (default 50)")
     b.add_argument("--crossing-runs", type=int, help="errt: in-env crossing runs (default 100)")
     b.add_argument("--picture", help="errt: write a PNG of example scenes, trees and paths")
+    b.add_argument("--trials", type=int, help="tactics: seeded trials per scenario (default 30)")
     b.add_argument("--seed", type=int, help="seed (default 0)")
 
     sub.add_parser("teams", help="list the registered teams")
@@ -87,13 +88,25 @@ def _cmd_match(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from experiments.bench import BENCHMARKS
 
-    names = ("repeats", "steps", "seconds", "moves", "scenes", "sequences", "crossing_runs", "picture", "seed")
+    names = (
+        "repeats",
+        "steps",
+        "seconds",
+        "moves",
+        "scenes",
+        "sequences",
+        "crossing_runs",
+        "picture",
+        "trials",
+        "seed",
+    )
     options = {k: getattr(args, k) for k in names}
     accepted = {
         "env": ("repeats", "steps", "seed"),
         "tracker": ("seconds", "seed"),
         "motion": ("moves", "seed"),
         "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
+        "tactics": ("trials", "seed"),
     }[args.name]
     given = {k: v for k, v in options.items() if v is not None}
     wrong = sorted(set(given) - set(accepted))

@@ -46,13 +46,30 @@ class ScenarioResult:
     samples: list[Any] = field(default_factory=list)
 
 
-def park_positions(team: str, ids: list[int], field_half_length: float, field_half_width: float) -> dict:
-    """Out-of-the-way places for unused robots: along the far touch line of the team's own half (league frame)."""
+def park_positions(
+    team: str,
+    ids: list[int],
+    field_half_length: float,
+    field_half_width: float,
+    keep_clear: list[tuple[float, float]] | None = None,
+) -> dict:
+    """Out-of-the-way places for unused robots (league frame): the corners at the team's own goal line, then
+    along that goal line toward the goal, then along the touch lines of its own half — skipping any spot
+    within 0.3 m of a point of ``keep_clear`` (placed robots, the ball)."""
     sign = -1.0 if team == "blue" else 1.0
-    return {
-        f"{team}_{i}": (sign * (field_half_length - 0.25 - 0.25 * k), -field_half_width + 0.12, 0.0)
-        for k, i in enumerate(ids)
-    }
+    x = sign * (field_half_length - 0.1)
+    spots = []
+    for row in range(3):
+        for side in (1.0, -1.0):
+            spots.append((x, side * (field_half_width - 0.1 - 0.22 * row)))
+    for k in range(1, 5):
+        for side in (1.0, -1.0):
+            spots.append((x - sign * 0.25 * k, side * (field_half_width - 0.1)))
+    clear = keep_clear or []
+    free = [p for p in spots if all(math.dist(p, q) > 0.3 for q in clear)]
+    if len(free) < len(ids):
+        raise ValueError(f"no room to park {len(ids)} {team} robots clear of {clear}")
+    return {f"{team}_{i}": (sx, sy, 0.0) for i, (sx, sy) in zip(ids, free)}
 
 
 def run_scenario(
@@ -75,7 +92,8 @@ def run_scenario(
 
     Args:
         tactics: Blue robot id → tactic.
-        robots: Reset positions ``{"blue_0": (x, y, θ), ...}`` (league frame); robots not listed are parked.
+        robots: Reset positions ``{"blue_0": (x, y, θ), ...}`` (league frame); robots not listed are parked
+            (:func:`park_positions`).
         ball: ``(x, y[, vx, vy])``.
         until: ``until(env, infos)`` after every step: an outcome string ends the run, None goes on.
         seconds: Time limit.
@@ -99,7 +117,8 @@ def run_scenario(
     n = env.n_blue
     for team in ("blue", "yellow"):
         free = [i for i in range(n) if f"{team}_{i}" not in placed]
-        placed.update(park_positions(team, free, f.half_length, f.half_width))
+        clear = [(float(p[0]), float(p[1])) for p in placed.values()] + [(float(ball[0]), float(ball[1]))]
+        placed.update(park_positions(team, free, f.half_length, f.half_width, clear))
     obs, _ = env.reset(seed=seed, options={"command": "FORCE_START", "robots": placed, "ball": tuple(ball)})
     ctx = TeamContext.from_env(env, "blue")
     tracker = TrackerConfig.matching(env.realism, env.physics_config, latency_s=env.physics_config.dt)

@@ -18,7 +18,9 @@ from sslenv.field import get_field
 from sslenv.policies.control import go_to
 
 __all__ = [
+    "active_def_trial",
     "clear_trial",
+    "deflection_trial",
     "dribble_trial",
     "pass_trial",
     "rate",
@@ -277,3 +279,52 @@ def rate(trial, n: int, key: str, seed: int = 0, **kwargs: Any) -> dict:
     for r in results:
         outcomes[r["outcome"]] = outcomes.get(r["outcome"], 0) + 1
     return {"n": n, "rate": hits / n if n else 0.0, "outcomes": outcomes}
+
+
+def deflection_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") -> dict:
+    """``shoot D 2`` passes to role 2's robot standing 0.4–0.7 m from their goal, whose ``receive_deflection``
+    redirects the ball at the (empty) goal in one touch: a cross from the near side, so that the ball is
+    turned by 25–50° at the deflector. Success: a goal within 6 s."""
+    rng = np.random.default_rng(seed)
+    for _ in range(200):
+        side = rng.choice([-1.0, 1.0])
+        rx, ry = HX - rng.uniform(0.4, 0.7), side * rng.uniform(0.25, 0.5)
+        to_goal = math.atan2(-ry, HX - rx)
+        back = to_goal - side * math.radians(rng.uniform(25.0, 50.0))
+        d = rng.uniform(0.8, 1.3)
+        bx, by = rx + d * math.cos(back), ry + d * math.sin(back)
+        if abs(bx) < HX - 0.35 and abs(by) < HY - 0.3 and not (bx > HX - 0.5 and abs(by) < 0.6):
+            break
+    robots = {"blue_1": _near_ball_pose(rng, bx, by, 0.35), "blue_2": (rx, ry, math.atan2(by - ry, bx - rx))}
+    r = run_scenario(
+        {1: make_tactic("shoot", "D", 2), 2: make_tactic("receive_deflection")}, robots, (bx, by), until=_goal_until,
+        seconds=6.0, seed=seed, roles={2: 2}, blue_robots=drive, realism=realism,
+    )  # fmt: skip
+    return {"outcome": r.outcome, "goal": r.outcome == "goal", "contacts": r.contacts}
+
+
+def active_def_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") -> dict:
+    """An opponent dribbles toward our goal from midfield; ``active_def`` must take the ball off it and
+    clear it. Success: the ball is cleared past the half-way line, or stolen and held, within 8 s, and no
+    goal against."""
+    rng = np.random.default_rng(seed)
+    ox, oy = rng.uniform(0.0, 0.5), rng.uniform(-0.5, 0.5)
+    goal = (-HX + 0.3, rng.uniform(-0.25, 0.25))
+    heading = math.atan2(goal[1] - oy, goal[0] - ox)
+    bx, by = ox + math.cos(heading) * 0.115, oy + math.sin(heading) * 0.115
+    robots = {"yellow_1": (ox, oy, heading), "blue_1": (-HX + 0.45, rng.uniform(-0.4, 0.4), 0.0)}
+    tactic = make_tactic("active_def")
+
+    def until(env: Any, info: dict) -> str | None:
+        events = info.get("events", ())
+        if "goal_yellow" in events:
+            return "conceded"
+        if float(env.match.world.ball[0]) > 0.25 and env.match.world.last_touch == 1:
+            return "cleared"
+        return None
+
+    r = run_scenario(
+        {1: tactic}, robots, (bx, by), until=until, seconds=8.0, seed=seed, blue_robots=drive, realism=realism,
+        yellow=_dribbling_opponent((ox, oy), goal, 0.3),
+    )  # fmt: skip
+    return {"outcome": r.outcome, "defended": r.outcome == "cleared"}

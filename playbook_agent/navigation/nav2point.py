@@ -147,16 +147,26 @@ class Nav2Point:
         motion = self.go2point(waypoint, state)
         verdict = None
         if self.safety is not None and avoid_robots:
-            motion, verdict = self._checked(world, robot_id, me, motion)
+            motion, verdict = self.check_velocity(world, robot_id, motion)
         return NavCommand(motion, waypoint, final, plan, obstacles, verdict)
 
-    def _checked(self, world: WorldModel, robot_id: int, me, motion: MotionCommand):
-        """Run the velocity check on Go2Point's command; rebuild the command when it was replaced."""
-        assert self.safety is not None
+    def check_velocity(
+        self, world: WorldModel, robot_id: int, motion: MotionCommand, safety: VelocitySafety | None = None
+    ) -> tuple[MotionCommand, SafetyResult | None]:
+        """Run the velocity check on a Go2Point command for our robot ``robot_id`` (also for commands that did
+        not come through the planner); the command is rebuilt when it was replaced. ``safety`` overrides this
+        instance's check (e.g. one with less clearance); without a check (``safety=False`` at construction and
+        no override) the command is returned unchanged with None."""
+        check = safety if safety is not None else self.safety
+        if check is None:
+            return motion, None
+        me = world.our_robot(robot_id)
+        if me is None:
+            raise ValueError(f"robot {robot_id} is not in the world model")
         others = [r for r in world.ours if r.id != robot_id] + list(world.theirs)
         c, s = math.cos(me.theta), math.sin(me.theta)
         wvx, wvy = c * motion.vx - s * motion.vy, s * motion.vx + c * motion.vy
-        verdict = self.safety.check(
+        verdict = check.check(
             (me.x, me.y),
             (me.vx, me.vy),
             (wvx, wvy),

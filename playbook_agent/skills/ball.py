@@ -178,6 +178,24 @@ class KickSkill:
         if self.armed_at is not None and bvu > cfg.kicked_speed and ball.x * ux + ball.y * uy > me.x * ux + me.y * uy:
             self.status = SkillStatus.SUCCEEDED
         contact = self.spec.radius + BALL_RADIUS
+        if not self.pushing and ball.speed < 0.5 and ball_on_front(me, ball.x, ball.y, self.spec, slack=0.02):
+            # the ball is already on our front (received, stolen, dribbled): turn with it, then kick
+            kick = 0.0
+            if heading_err < tol:
+                kick = kick_speed
+                if self.armed_at is None:
+                    self.armed_at = world.time
+            self.eta = heading_err / 3.0
+            return MotionRequest(
+                MotionTarget(me.x, me.y, heading, 0.0),
+                kick=kick,
+                dribble=True,
+                avoid_ball=False,
+                direct=True,
+                defense_areas=defense_areas,
+                max_accel=1.2,
+                label="turn with the ball" if kick == 0 else "kick from the dribbler",
+            )
         if self.pushing:
             if abs(lateral) > cfg.line_release or along > -contact * 0.3 or heading_err > 0.35:
                 self.pushing = False

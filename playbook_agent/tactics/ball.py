@@ -35,6 +35,8 @@ __all__ = [
 ]
 
 _NO_SHOT_WIDTH = math.radians(1.5)  # an open interval narrower than this is no shot
+MAX_DEFLECTION = math.radians(55)
+DEFLECT_ARRIVE_SPEED = 1.5  # m/s at the deflector  # a one-touch redirect turns the ball by at most this much
 
 
 def _behind_ball(ctx: TacticContext, aim: tuple[float, float], back: float = 0.2) -> tuple[float, float]:
@@ -121,7 +123,12 @@ class Shoot(_KickTactic):
 
     def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
         aim, tol = self.aim_point(ctx, me)
-        return self._kick(ctx, me, aim, ctx.kick_max_speed, tol)
+        speed = ctx.kick_max_speed
+        if self.mode == "D":  # to the deflector: a firm pass it can redirect, not a full-power shot
+            b = ctx.world.ball
+            d = math.hypot(aim[0] - b.x, aim[1] - b.y)
+            speed = pass_kick_speed(d, DEFLECT_ARRIVE_SPEED, ctx.ball_decel, ctx.kick_max_speed)
+        return self._kick(ctx, me, aim, speed, tol)
 
 
 PASS_ARRIVE_SPEED = 1.0  # m/s at the receiver: well under what its dribbler catches (1.5 m/s)
@@ -272,12 +279,20 @@ class ReceiveDeflection(_KickTactic):
             mx, my = me.x - b.x, me.y - b.y
             s = mx * dx + my * dy
             if s > 0.0:
-                px, py = b.x + dx * s, b.y + dy * s
-                # face the bisector of "back toward the ball" and "toward the goal"
-                to_goal = math.atan2(gy - py, gx - px)
+                # the kicker replaces the ball's velocity by one along our heading: face the goal, as far as
+                # the ball can still reach the front (within MAX_DEFLECTION of straight back at it)
                 back = math.atan2(-dy, -dx)
-                heading = back + 0.5 * wrap(to_goal - back)
-                cx, cy = px - math.cos(heading) * 0.11, py - math.sin(heading) * 0.11
+                to_goal = math.atan2(gy - me.y, gx - me.x)
+                turn = wrap(to_goal - back)
+                turn = max(-MAX_DEFLECTION, min(MAX_DEFLECTION, turn))
+                heading = back + turn
+                hx, hy = math.cos(heading), math.sin(heading)
+                reach = ctx.spec(me.id).radius + 0.0215
+                # put the kicker point on the ball's path, next to where it is now
+                kx, ky = me.x + hx * reach, me.y + hy * reach
+                along = (kx - b.x) * dx + (ky - b.y) * dy
+                px, py = b.x + dx * along, b.y + dy * along
+                cx, cy = px - hx * reach, py - hy * reach
                 kicked = b.vx * math.cos(to_goal) + b.vy * math.sin(to_goal) > 1.0 and s < 0.05
                 if kicked:
                     self.status = TacticStatus.SUCCEEDED

@@ -401,5 +401,6 @@ def make_tactic(name: str, *args: Any, **kwargs: Any) -> Tactic:
 
 
 def _load_library() -> None:
-    if not _REGISTRY:
-        import playbook_agent.tactics.library  # noqa: F401  (registers the tactics)
+    """Import the shipped tactic modules (once), so that every tactic is registered whichever module was
+    imported first."""
+    import playbook_agent.tactics.library  # noqa: F401  (registers the tactics)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand
-from playbook_agent.navigation import Nav2Point
+from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
 from playbook_agent.skills.base import MotionRequest
 from playbook_agent.world import WorldModel
 from sslenv.field import FieldGeometry
@@ -59,6 +59,11 @@ class RobotController:
         self._go: dict[tuple[float | None, float | None], Go2Point] = {(None, None): self.nav.go2point}
         self._navs: dict[tuple[float | None, float | None], Nav2Point] = {(None, None): self.nav}
         self._seed = seed
+        # requests that skip the planner (the last centimetres to the ball) get a contact-only velocity check:
+        # they may pass close to robots, never into them
+        self._contact_check = VelocitySafety(
+            spec.max_speed, spec.max_accel, spec.radius, SafetyConfig(clearance=0.0), forward_only=spec.is_diff
+        )
 
     def reset(self, seed: int | None = None) -> None:
         """Forget the planner's cache."""
@@ -93,6 +98,8 @@ class RobotController:
         final = True
         if request.direct:
             motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
+            if request.avoid_robots:  # no planner, but still no driving into robots
+                motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check)
         else:
             cmd = nav(
                 world,
