@@ -110,22 +110,31 @@ def bench_tactics(trials: int = 30, seed: int = 0) -> dict[str, Any]:
         value = _rate(fn, trials, key, seed=seed, **kw)
         record[name] = value
         checks.append(check(name, value, "rate", target))
-    try:
-        from experiments import scenarios_defense as sd
-    except ImportError:  # pragma: no cover - while the module is being written
-        sd = None
-    if sd is not None:
-        defense = sd.defense_report(trials=trials, seed=seed)
-        record["defense"] = defense
-        checks.extend(defense["checks"])
-    try:
-        from experiments import scenarios_positioning as sp
-    except ImportError:  # pragma: no cover
-        sp = None
-    if sp is not None:
-        positioning = sp.positioning_report(seed=seed)
-        record["positioning"] = positioning
-        checks.extend(positioning["checks"])
+    from experiments import scenarios_defense as sd
+    from experiments import scenarios_positioning as sp
+
+    saves = sd.save_rate(n_shots=trials, seed=seed)
+    record["goalie_and_block"] = {k: v for k, v in saves.items() if k != "results"}
+    name = "block + goalie vs a shooter from 1-1.9 m: saves of shots on target"
+    checks.append(check(name, saves["save_rate"], "rate", ">= 0.7"))
+    seeds = range(seed, seed + 4)
+    marks = [sd.mark_screen_distances(seed=s) for s in seeds]
+    record["mark_screen"] = marks
+    for case in marks[0]:
+        worst = max(m[case]["worst"] for m in marks)
+        checks.append(check(f"{case}: worst distance from its spot as the opponent moves", worst, "m", "<= 0.35"))
+    geometry = [sd.defend_geometry_errors(seed=s) for s in seeds]
+    record["defend_geometry"] = geometry
+    for case in geometry[0]:
+        worst = max(g[case]["worst"] for g in geometry)
+        checks.append(check(f"{case}: worst distance from its geometry while the ball rolls", worst, "m", "<= 0.05"))
+    percentiles = sp.choice_percentiles(10, seed=seed)
+    record["positioning_percentiles"] = percentiles
+    for kind, p in percentiles.items():
+        checks.append(check(f"{kind}: chosen point's percentile among random points (worst world)", p["min_percentile"],
+                            "percentile", ">= 75"))  # fmt: skip
+    arrivals = sp.arrival_rates(5, seed=seed)
+    record["positioning_arrivals"] = {k: {q: w for q, w in v.items() if q != "runs"} for k, v in arrivals.items()}
     frame = frame_time_us(seed=seed)
     record["frame_us"] = frame
     checks.append(check("one frame of tactic evaluation, 5 robots (median)", frame["median_us"] / 1e3, "ms", "<= 1.0"))

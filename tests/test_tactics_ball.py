@@ -227,3 +227,20 @@ def test_pass_clear_steal_dribble_rates_of_issue_5():
     assert sb.rate(sb.steal_trial, 30, "stolen")["rate"] >= 0.6
     assert sb.rate(sb.dribble_trial, 30, "carried")["rate"] >= 0.8
     assert sb.rate(sb.dribble_trial, 30, "carried", shoot=True)["rate"] >= 0.8
+
+
+def test_one_frame_of_tactic_evaluation_for_five_robots_is_timed_and_fast():
+    from experiments.bench_tactics import frame_time_us
+
+    t = frame_time_us(repeats=40)
+    assert 0 < t["median_us"] < 5000  # the target (1 ms) is checked by the benchmark on a quiet machine
+
+
+@pytest.mark.slow
+def test_bench_tactics_prints_every_check():
+    from experiments.bench_tactics import bench_tactics
+
+    record = bench_tactics(trials=3)
+    names = [c["name"] for c in record["checks"]]
+    assert any("empty goal" in n for n in names) and any("saves" in n for n in names)
+    assert all(set(c) == {"name", "value", "unit", "target", "met"} for c in record["checks"])
