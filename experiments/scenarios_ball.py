@@ -135,7 +135,13 @@ def pass_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") -
         blue_robots=drive,
         realism=realism,
     )
-    return {"outcome": r.outcome, "completed": r.outcome == "completed", "distance": d, "contacts": r.contacts}
+    return {
+        "outcome": r.outcome,
+        "completed": r.outcome == "completed",
+        "distance": d,
+        "contacts": r.contacts,
+        "ball_out": r.ball_left_field,
+    }
 
 
 def clear_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") -> dict:
@@ -216,7 +222,7 @@ def steal_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") 
         {1: steal}, robots, (bx, by), until=until, seconds=8.0, seed=seed, blue_robots=drive, realism=realism,
         yellow=_dribbling_opponent((ox, oy), goal, 0.3),
     )  # fmt: skip
-    return {"outcome": r.outcome, "stolen": r.outcome == "stolen"}
+    return {"outcome": r.outcome, "stolen": r.outcome == "stolen", "ball_out": r.ball_left_field}
 
 
 def dribble_trial(seed: int, shoot: bool = False, drive: str = "omni", realism: str = "cmdragons2002") -> dict:
@@ -268,7 +274,14 @@ def dribble_trial(seed: int, shoot: bool = False, drive: str = "omni", realism: 
     )  # fmt: skip
     carried = state["in_region"] and state["longest_off"] <= 0.3
     goal = r.outcome == "goal"
-    return {"outcome": r.outcome, "carried": carried, "goal": goal, "longest_off_s": state["longest_off"]}
+    return {
+        "outcome": r.outcome,
+        "carried": carried,
+        "goal": goal,
+        "longest_off_s": state["longest_off"],
+        "contacts": r.contacts,
+        "ball_out": r.ball_left_field,
+    }
 
 
 def rate(trial, n: int, key: str, seed: int = 0, **kwargs: Any) -> dict:

@@ -191,11 +191,13 @@ def test_a_diffbot_shoots_too():
 def test_pass_and_receive_complete_past_a_passive_opponent():
     rate, results = _rate(sb.pass_trial, range(5), "completed")
     assert rate >= 4 / 5, results
+    assert all(r["contacts"] == 0 and not r["ball_out"] for r in results)  # always: no contact, ball in play
 
 
 def test_clear_sends_the_ball_into_the_other_half():
     rate, results = _rate(sb.clear_trial, range(5), "cleared")
     assert rate >= 4 / 5, results
+    assert sum(r["contacts"] for r in results) == 0
 
 
 def test_steal_takes_the_ball_from_a_dribbling_opponent():
@@ -207,6 +209,7 @@ def test_steal_takes_the_ball_from_a_dribbling_opponent():
 def test_dribble_carries_the_ball_into_the_region(shoot):
     rate, results = _rate(sb.dribble_trial, range(3), "carried", shoot=shoot)
     assert rate == 1.0, results
+    assert all(r["contacts"] == 0 and not r["ball_out"] for r in results)
 
 
 # ------------------------------------------------------------------------------------------------ the counts
