@@ -7,3 +7,4 @@ team is built).
 from sslenv.policies import register_team
 
 register_team("formation", "playbook_agent.formation:FormationTeam")
+register_team("playbook", "playbook_agent.team:PlaybookTeam")

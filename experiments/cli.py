@@ -78,6 +78,16 @@ def _cmd_match(args: argparse.Namespace) -> int:
         f"{result.steps} steps, {result.sim_time_s:.1f} s simulated in {result.wall_time_s:.1f} s, "
         f"{result.kicks} kicks, {sum(1 for _, e in result.events if e.startswith('goal'))} goals"
     )
+    for colour, rows in result.play_statistics.items():
+        print(f"plays of {colour} ({getattr(args, colour)}):")
+        print(f"  {'play':32s} {'runs':>5s} {'seconds':>8s} {'succ':>5s} {'fail':>5s} {'compl':>5s} {'abort':>5s} "
+              f"{'goals+':>6s} {'goals-':>6s} {'weight':>8s}")  # fmt: skip
+        for r in sorted(rows, key=lambda r: -r.get("runs", 0)):
+            print(
+                f"  {r['play'][:32]:32s} {r.get('runs', 0):5d} {r.get('seconds', 0.0):8.1f} {r.get('success', 0):5d} "
+                f"{r.get('failure', 0):5d} {r.get('completed', 0):5d} {r.get('aborted', 0):5d} "
+                f"{r.get('goals_for', 0):6d} {r.get('goals_against', 0):6d} {r['weight']:8.3f}"
+            )
     if result.video:
         print(f"video: {result.video}")
     if args.json:

@@ -36,6 +36,7 @@ class MatchResult:
         events: (simulated time s, event) for every referee event.
         kicks: Kicks in the match.
         video: Path of the video written, if any.
+        play_statistics: Per team colour, the per-play statistics of a team that keeps them (the playbook).
     """
 
     blue: str
@@ -51,6 +52,7 @@ class MatchResult:
     events: list[tuple[float, str]] = field(default_factory=list)
     kicks: int = 0
     video: str | None = None
+    play_statistics: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
 
     @property
     def winner(self) -> str:
@@ -188,4 +190,7 @@ def play_match(
         events=events,
         kicks=env.match.world.kicks,
         video=path,
+        play_statistics={
+            t.value: p.play_statistics() for t, p in teams.items() if callable(getattr(p, "play_statistics", None))
+        },
     )

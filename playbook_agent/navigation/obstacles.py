@@ -395,8 +395,9 @@ class Obstacles:
                 s0 = start[:, None]
                 moving = (delta != 0.0)[:, None]
                 dl = np.where(moving, delta[:, None], 1.0)
-                t1 = (lo[None, :] - s0) / dl
-                t2 = (hi[None, :] - s0) / dl
+                with np.errstate(over="ignore"):  # a tiny delta gives ±inf: the slab test handles it
+                    t1 = (lo[None, :] - s0) / dl
+                    t2 = (hi[None, :] - s0) / dl
                 inside = (lo[None, :] < s0) & (s0 < hi[None, :])
                 tmin = np.where(moving, np.minimum(t1, t2), np.where(inside, -np.inf, np.inf))
                 tmax = np.where(moving, np.maximum(t1, t2), np.inf)

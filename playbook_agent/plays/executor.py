@@ -1,0 +1,258 @@
+"""The play executor (paper §3.1, SPEC §13): runs one play — assigns its roles to robots, sequences its steps
+on the active player's results, watches its DONE conditions and timeout, and takes shots and clears that
+present themselves.
+
+* **Role assignment** in priority order, every frame: role 1 takes the field robot whose cost for role 1's
+  current tactic (its estimated time) is lowest, role 2 the cheapest of the rest, and so on; the robot already
+  in a role gets a bias of ``switch_bias_s`` (0.3 s). ``assignment="hungarian"`` instead minimises the sum of
+  priority-weighted costs (scipy). Roles beyond the robots are dropped (lowest priority first); robots beyond
+  the roles get ``extra`` tactics. With ``dynamic=False`` the play's ``FIXEDROLES`` order is used.
+* **Sequencing**: the active player is the highest-priority role whose current tactic is a ball tactic. When
+  its tactic succeeds every role moves one step on (a role without a tactic at the new step keeps its
+  current one); when it fails, or is aborted, the play ends ``aborted``; after the last step it ends
+  ``completed``.
+* **Ends**: a DONE line that holds (its outcome), the timeout (no credit: ``timeout``).
+* **Opportunism**: every frame, for each field robot not the active player, the time it needs to get behind
+  the ball; when that is under ``opportunism_s`` (0.5 s) and the shot is open (offense; on our half, a clear),
+  the robot shoots (clears) instead of its role's tactic, kept with a 0.2 s hysteresis.
+
+The goalie is not part of the play: the caller runs it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from playbook_agent.evaluation import shot_aim
+from playbook_agent.plays.model import Play, Role
+from playbook_agent.plays.predicates import GameState, PredicateState
+from playbook_agent.skills import MotionRequest
+from playbook_agent.tactics import Tactic, TacticContext, TacticStatus, make_tactic
+
+__all__ = ["ExecutorConfig", "PlayExecutor", "PlayEnd"]
+
+_OUTCOME = {"succeeded": "success", "failed": "failure", "success": "success", "failure": "failure",
+            "completed": "completed", "aborted": "aborted"}  # fmt: skip
+
+
+@dataclass(frozen=True)
+class ExecutorConfig:
+    """Parameters of the executor.
+
+    Attributes:
+        switch_bias_s: Cost bonus of the robot already in a role (s).
+        assignment: ``"greedy"`` (the paper's priority order) or ``"hungarian"``.
+        dynamic: Assign roles by cost every frame; False uses the play's FIXEDROLES order.
+        opportunism_s: A robot that can be behind the ball within this time takes an open shot or a clear (s).
+        opportunism_hold_s: Hysteresis of the opportunistic switch (s).
+        open_shot_rad: Open angle a shot needs to count as one.
+    """
+
+    switch_bias_s: float = 0.3
+    assignment: str = "greedy"
+    dynamic: bool = True
+    opportunism_s: float = 0.5
+    opportunism_hold_s: float = 0.2
+    open_shot_rad: float = math.radians(4.0)
+
+    def __post_init__(self) -> None:
+        if self.assignment not in ("greedy", "hungarian"):
+            raise ValueError(f"assignment must be 'greedy' or 'hungarian', got {self.assignment!r}")
+
+
+@dataclass(frozen=True)
+class PlayEnd:
+    """How a play ended: ``outcome`` (success / failure / completed / aborted, or None for no credit) and why."""
+
+    outcome: str | None
+    reason: str
+    time: float
+
+
+@dataclass
+class _RoleState:
+    role: Role
+    step: int = -1
+    tactic: Tactic | None = None
+    robot: int | None = None
+
+
+@dataclass
+class _Opportunist:
+    robot: int
+    tactic: Tactic
+    since: float
+    last_good: float
+    kind: str
+
+
+@dataclass
+class PlayExecutor:
+    """Runs one play (see the module docstring).
+
+    Args:
+        play: The play.
+        field: The field in use (the play's lengths are scaled to it).
+        config: Parameters.
+    """
+
+    play: Play
+    field: Any
+    config: ExecutorConfig = field(default_factory=ExecutorConfig)
+    started: float | None = None
+    step: int = 0
+    ended: PlayEnd | None = None
+    roles: list[_RoleState] = field(default_factory=list)
+    extras: dict[int, Tactic] = field(default_factory=dict)
+    opportunist: _Opportunist | None = None
+    steps_taken: int = 0
+
+    def __post_init__(self) -> None:
+        self.roles = [_RoleState(r) for r in self.play.roles]
+
+    # ---------------------------------------------------------------------------------------------- helpers
+
+    def _tactic_for(self, rs: _RoleState) -> Tactic:
+        if rs.tactic is None or (rs.step != self.step and rs.role.changes_at(self.step)):
+            rs.tactic = rs.role.call_at(self.step).instantiate(self.field)
+            rs.step = self.step
+        return rs.tactic
+
+    def assignment(self) -> dict[int, int]:
+        """Role number → robot id as of the last frame."""
+        return {rs.role.number: rs.robot for rs in self.roles if rs.robot is not None}
+
+    def active_role(self) -> _RoleState | None:
+        """The highest-priority role whose current tactic is a ball tactic (the active player)."""
+        for rs in self.roles:
+            if rs.robot is not None and rs.tactic is not None and rs.tactic.ball:
+                return rs
+        return None
+
+    def _assign(self, ctx: TacticContext, live: list[_RoleState], robots: list[int]) -> None:
+        cfg = self.config
+        if not cfg.dynamic and self.play.fixed_roles:
+            order = [r for r in self.play.fixed_roles]
+            by_number = {rs.role.number: rs for rs in live}
+            for robot, number in zip(robots, order):
+                if number in by_number:
+                    by_number[number].robot = robot
+            return
+        costs = np.full((len(live), len(robots)), math.inf)
+        for i, rs in enumerate(live):
+            tactic = self._tactic_for(rs)
+            for j, r in enumerate(robots):
+                c = tactic.cost(ctx, r)
+                if rs.robot == r:
+                    c -= cfg.switch_bias_s
+                costs[i, j] = c
+        costs = np.where(np.isfinite(costs), costs, 1e6)
+        if cfg.assignment == "hungarian" and len(live) > 1:
+            from scipy.optimize import linear_sum_assignment
+
+            weights = np.array([2.0 ** (len(live) - i) for i in range(len(live))])[:, None]
+            rows, cols = linear_sum_assignment(costs * weights)
+            for i, j in zip(rows, cols):
+                live[i].robot = robots[j]
+            return
+        free = list(range(len(robots)))
+        for i, rs in enumerate(live):
+            j = min(free, key=lambda k: costs[i, k])
+            rs.robot = robots[j]
+            free.remove(j)
+
+    def _opportunism(self, ctx: TacticContext, robots: list[int], active: int | None) -> int | None:
+        """The robot taking an opportunistic shot or clear this frame, if any."""
+        cfg = self.config
+        now = ctx.time
+        b = ctx.world.ball
+        kind = "shoot" if b.x > -0.25 * ctx.field.half_length else "clear"
+        best, best_t = None, math.inf
+        for r in robots:
+            if r == active:
+                continue
+            probe = make_tactic("shoot") if kind == "shoot" else make_tactic("clear")
+            t = probe.cost(ctx, r)
+            if t < best_t:
+                best, best_t = r, t
+        good = False
+        if best is not None and best_t < cfg.opportunism_s:
+            if kind == "clear":
+                good = True
+            else:
+                aim = shot_aim(ctx.world, (b.x, b.y), ctx.field, exclude_ours=(best,))
+                good = aim.width >= cfg.open_shot_rad
+        op = self.opportunist
+        if op is not None:
+            if (best == op.robot and good) or now - op.last_good < cfg.opportunism_hold_s:
+                if best == op.robot and good:
+                    op.last_good = now
+                if op.tactic.status in (TacticStatus.SUCCEEDED, TacticStatus.FAILED):
+                    self.opportunist = None
+                    return None
+                return op.robot
+            self.opportunist = None
+        if good and best is not None:
+            self.opportunist = _Opportunist(best, make_tactic(kind), now, now, kind)
+            return best
+        return None
+
+    # ---------------------------------------------------------------------------------------------- frame
+
+    def tick(
+        self,
+        ctx: TacticContext,
+        robots: list[int],
+        game: GameState | None = None,
+        predicates: PredicateState | None = None,
+    ) -> dict[int, MotionRequest]:
+        """One frame: requests for the field robots ``robots`` (the goalie excluded). Sets :attr:`ended`."""
+        now = ctx.time
+        if self.started is None:
+            self.started = now
+        live = self.roles[: len(robots)]
+        for rs in self.roles[len(robots) :]:
+            rs.robot = None
+        if live:
+            self._assign(ctx, live, robots)
+        assigned = {rs.robot for rs in live}
+        ctx.roles = {rs.role.number: rs.robot for rs in live if rs.robot is not None}
+        ctx.opponent_roles = self.play.opponent_roles
+        requests: dict[int, MotionRequest] = {}
+        active = self.active_role()
+        opportunist = self._opportunism(ctx, robots, active.robot if active is not None else None)
+        for rs in live:
+            tactic = self._tactic_for(rs)
+            if rs.robot == opportunist and self.opportunist is not None:
+                requests[rs.robot] = self.opportunist.tactic.tick(ctx, rs.robot)
+            else:
+                requests[rs.robot] = tactic.tick(ctx, rs.robot)
+        for r in robots:
+            if r in assigned:
+                continue
+            extra = self.extras.get(r)
+            if extra is None:
+                extra = self.extras[r] = make_tactic("block", 0.6, 1.1, 0)
+            requests[r] = extra.tick(ctx, r)
+        # sequencing on the active player
+        active = self.active_role()
+        if active is not None and active.tactic is not None:
+            status = active.tactic.status
+            if status is TacticStatus.SUCCEEDED:
+                self.step += 1
+                self.steps_taken += 1
+                if self.step >= self.play.n_steps:
+                    self.ended = PlayEnd("completed", "last step done", now)
+            elif status in (TacticStatus.FAILED, TacticStatus.ABORTED):
+                self.ended = PlayEnd("aborted", f"{active.tactic.name} {status.value}", now)
+        if self.ended is None:
+            outcome = self.play.done_outcome(ctx, game, predicates)
+            if outcome is not None:
+                self.ended = PlayEnd(_OUTCOME.get(outcome, outcome), "DONE", now)
+            elif now - self.started > self.play.timeout:
+                self.ended = PlayEnd(None, "timeout", now)
+        return requests

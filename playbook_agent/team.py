@@ -1,0 +1,331 @@
+"""``PlaybookTeam``: the whole CMDragons'02 stack as a team policy (paper figure 2).
+
+Every control period: the env's raw frames → the tracker (through the latency, with our sent commands) →
+the team-frame world model → possession and the referee's game state → the play selector keeps the running
+play or picks an applicable one by weight → the play executor assigns roles and ticks tactics (the goalie
+outside the play) → each request through Nav2Point (ERRT, velocity check) and Go2Point → actions.
+
+Referee rules: HALT stops everyone; during STOP and the opponents' restarts every robot keeps 0.6 m from the
+ball below 1.4 m/s and nobody kicks (the env enforces kick rules too). Goals, penalties and free kicks are
+credited to the responsible play (SPEC §14); per-play statistics are kept in :attr:`PlaybookTeam.stats`.
+
+Usable in a plain PettingZoo loop (observation mode ``"frames"``) and as ``ssl-soccer match --blue playbook``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from playbook_agent.evaluation import PossessionTracker
+from playbook_agent.motion import MotionTarget
+from playbook_agent.plays.executor import ExecutorConfig, PlayExecutor
+from playbook_agent.plays.predicates import GameState, PredicateState
+from playbook_agent.plays.selector import PlaySelector, SelectorConfig
+from playbook_agent.skills import MotionRequest
+from playbook_agent.tactics import Tactic, TacticContext, make_tactic
+from playbook_agent.tactics.controller import RobotController
+from playbook_agent.world import WorldModel, WorldModelBuilder
+from sslenv.policies.base import TeamContext
+from sslenv.tracking import TrackerConfig
+from sslenv.types import RefereeCommand
+
+__all__ = ["PlaybookTeam", "DEFAULT_PLAYBOOK"]
+
+DEFAULT_PLAYBOOK = Path(__file__).resolve().parent.parent / "plays" / "default.plb"
+_KEEP_AWAY = 0.6
+_STOP_SPEED = 1.4
+
+# run when no play of the playbook applies; not part of the selection, never credited
+FALLBACK_PLAY = """
+PLAY Fallback (no play applies)
+APPLICABLE offense
+APPLICABLE defense
+TIMEOUT 5
+ROLE 1 active_def
+ROLE 2 block 300 700 1
+ROLE 3 block 300 700 -1
+ROLE 4 position_for_loose_ball { C { A -500 0 } 500 }
+ROLE 5 mark 1
+"""
+
+
+class PlaybookTeam:
+    """The playbook team (see the module docstring).
+
+    Args:
+        context: The team's context.
+        playbook: A ``.plb`` path, a loaded playbook (plays and weights), or None for the shipped default.
+        seed: Seed of the selector, the planners and region sampling.
+        tracker_config: Tracker parameters (default: matched to the context's control period).
+        executor: Executor parameters.
+        selector: Selector parameters.
+        weights: A JSON weights file to load (and ``opponent`` its entry) before the first play.
+        opponent: The opponent's name for saved weights.
+    """
+
+    observation = "frames"
+
+    def __init__(
+        self,
+        context: TeamContext,
+        playbook: Any = None,
+        seed: int = 0,
+        tracker_config: TrackerConfig | None = None,
+        executor: ExecutorConfig | None = None,
+        selector: SelectorConfig | None = None,
+        weights: str | Path | None = None,
+        opponent: str = "default",
+    ) -> None:
+        from playbook_agent.plays import load_playbook
+
+        if context.action_mode != "velocity":
+            raise ValueError(f"PlaybookTeam acts in 'velocity' action mode, not {context.action_mode!r}")
+        self.context = context
+        if playbook is None or isinstance(playbook, (str, Path)):
+            playbook = load_playbook(playbook if playbook is not None else DEFAULT_PLAYBOOK)
+        self.playbook = playbook
+        self.plays = {p.name: p for p in playbook.plays}
+        from playbook_agent.plays import parse_plays
+
+        self.fallback = parse_plays(FALLBACK_PLAY, "<fallback>")[0]
+        self.executor_config = executor or ExecutorConfig()
+        self.selector = PlaySelector({p.name: w for p, w in zip(playbook.plays, playbook.weights)}, selector, seed)
+        if weights is not None:
+            self.selector.load(weights, opponent)
+        n = context.n_robots
+        self._index = {a: i for i, a in enumerate(context.agents)}
+        if tracker_config is None:
+            tracker_config = TrackerConfig(
+                latency_s=context.control_dt,
+                command_delay_s=context.control_dt,
+                control_period_s=context.control_dt,
+                ball_rolling_decel=context.ball_decel,
+            )
+        self.world_builder = WorldModelBuilder(context.team, context.field, n, n, tracker_config, context.specs)
+        self.controllers = [
+            RobotController(spec, context.control_dt, context.field, context.kick_max_speed, seed=seed * 16 + i)
+            for i, spec in enumerate(context.specs)
+        ]
+        self.seed = seed
+        self.rng = np.random.default_rng(seed)
+        self.possession = PossessionTracker()
+        self.predicates = PredicateState()
+        self.game: GameState | None = None
+        self.goalie: Tactic = make_tactic("goalie")
+        self.executor: PlayExecutor | None = None
+        self.world: WorldModel | None = None
+        self.ctx: TacticContext | None = None
+        self._sent: np.ndarray | None = None
+        self.requests: dict[int, MotionRequest] = {}
+        self._score: tuple[int, int] | None = None
+        self._last_command: RefereeCommand | None = None
+        self.stats: dict[str, dict[str, float]] = defaultdict(
+            lambda: {
+                "runs": 0,
+                "seconds": 0.0,
+                "success": 0,
+                "failure": 0,
+                "completed": 0,
+                "aborted": 0,
+                "timeout": 0,
+                "goals_for": 0,
+                "goals_against": 0,
+            }  # fmt: skip
+        )
+
+    # ---------------------------------------------------------------------------------------------- episode
+
+    def reset(self, seed: int | None = None) -> None:
+        """A new episode: tracks, play state and planner caches are forgotten; the weights are kept (they are
+        what the team learns about its opponent)."""
+        if seed is not None:
+            self.seed = seed
+            self.rng = np.random.default_rng(seed)
+        self.world_builder.reset()
+        self.possession.reset()
+        self.predicates.reset()
+        for c in self.controllers:
+            c.reset()
+        self.goalie = make_tactic("goalie")
+        self.executor = None
+        self.game = None
+        self._sent = None
+        self._score = None
+        self._last_command = None
+        self.world = None
+
+    # ---------------------------------------------------------------------------------------------- plays
+
+    def _applicable(self, ctx: TacticContext, game: GameState) -> list[str]:
+        return [name for name, p in self.plays.items() if p.is_applicable(ctx, game, self.predicates)]
+
+    def _end_play(self, now: float, outcome: str | None, reason: str) -> None:
+        ex = self.executor
+        if ex is None:
+            return
+        if ex.play is self.fallback:
+            self.executor = None
+            return
+        name = ex.play.name
+        ran = now - (ex.started if ex.started is not None else now)
+        st = self.stats[name]
+        st["seconds"] += ran
+        if outcome is not None:
+            st[outcome] += 1
+        elif reason == "timeout":
+            st["timeout"] += 1
+        self.selector.end(now, outcome)
+        self.executor = None
+
+    def _choose_play(self, ctx: TacticContext, game: GameState, names: list[str]) -> None:
+        if not names:
+            self.executor = PlayExecutor(self.fallback, ctx.field, self.executor_config)
+            return
+        choice = self.selector.select(names, ctx.time)
+        if choice is None:
+            return
+        self.stats[choice]["runs"] += 1
+        self.executor = PlayExecutor(self.plays[choice], ctx.field, self.executor_config)
+
+    def _credit_events(self, referee: Any, now: float) -> None:
+        tc = self.context
+        score = (referee.score(tc.team), referee.score(tc.team.opponent))
+        if self._score is not None:
+            running = self.executor.play.name if self.executor is not None else None
+            if score[0] > self._score[0]:
+                play = self.selector.event("goal", True, now)
+                if running is not None:
+                    self.stats[running]["goals_for"] += 1
+                del play
+            if score[1] > self._score[1]:
+                self.selector.event("goal", False, now)
+                if running is not None:
+                    self.stats[running]["goals_against"] += 1
+        self._score = score
+        command = referee.command
+        if command is not self._last_command and command.kind in ("DIRECT_FREE", "PREPARE_PENALTY"):
+            kind = "free_kick" if command.kind == "DIRECT_FREE" else "penalty"
+            self.selector.event(kind, command.team is tc.team, now)
+        self._last_command = command
+
+    # ---------------------------------------------------------------------------------------------- frame
+
+    def act(self, observations: dict[str, Any]) -> dict[str, np.ndarray]:
+        """Track, select, execute, command."""
+        if not observations:
+            return {}
+        view = next(iter(observations.values()))
+        tc = self.context
+        referee = view.referee
+        world = self.world_builder.update(view.frames, self._sent, view.time, referee.defends_positive_x(tc.team))
+        self.world = world
+        now = world.time
+        command = referee.command
+        self.game = GameState.from_referee(referee, tc.team, self.game)
+        keep_away = command is RefereeCommand.STOP or (
+            command.team is tc.team.opponent and command.kind in ("DIRECT_FREE", "PREPARE_KICKOFF", "PREPARE_PENALTY")
+        )
+        goalie_id = referee.blue_goalie if tc.team.value == "blue" else referee.yellow_goalie
+        their_goalie = referee.yellow_goalie if tc.team.value == "blue" else referee.blue_goalie
+        ctx = TacticContext(
+            world=world,
+            field=tc.field,
+            specs=dict(enumerate(tc.specs)),
+            possession=self.possession.update(world).value,
+            ball_decel=tc.ball_decel,
+            kick_max_speed=tc.kick_max_speed,
+            goalie_id=goalie_id,
+            their_goalie_id=their_goalie,
+            keep_away=keep_away,
+            rng=self.rng,
+        )
+        self.ctx = ctx
+        self._credit_events(referee, now)
+        actions: dict[str, np.ndarray] = {}
+        sent = np.zeros((tc.n_robots, 3))
+        if command is RefereeCommand.HALT:
+            self._sent = sent
+            return {a: np.zeros(5, dtype=np.float32) for a in observations}
+        # a new set piece ends the running play (its situation is gone)
+        if self.executor is not None and command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY", "DIRECT_FREE", "STOP"):
+            if self._last_play_command is not command:
+                self._end_play(now, None, "restart")
+        self._last_play_command = command
+        if self.executor is not None and self.executor.ended is not None:
+            end = self.executor.ended
+            self._end_play(now, end.outcome, end.reason)
+        applicable: list[str] | None = None
+        if self.executor is not None and self.executor.play is self.fallback:
+            applicable = self._applicable(ctx, self.game)
+            if applicable:
+                self._end_play(now, None, "a play applies")
+        if self.executor is None:
+            if applicable is None:
+                applicable = self._applicable(ctx, self.game)
+            self._choose_play(ctx, self.game, applicable)
+        present = [r.id for r in world.ours if r.visible or r.age < 0.5]
+        field_robots = [r for r in present if r != goalie_id]
+        requests: dict[int, MotionRequest] = {}
+        if self.executor is not None:
+            requests = self.executor.tick(ctx, field_robots, self.game, self.predicates)
+        if goalie_id in present:
+            requests[goalie_id] = self.goalie.tick(ctx, goalie_id)
+        if keep_away or command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY"):
+            requests = {r: self._obey(ctx, r, q, keep_away) for r, q in requests.items()}
+        self.requests = requests
+        for agent in observations:
+            i = self._index[agent]
+            robot = world.our_robot(i)
+            request = requests.get(i)
+            if robot is None or request is None:
+                actions[agent] = np.zeros(5, dtype=np.float32)
+                continue
+            out = self.controllers[i](world, i, request)
+            sent[i] = out.command
+            actions[agent] = out.action.astype(np.float32)
+        self._sent = sent
+        return actions
+
+    _last_play_command: RefereeCommand | None = None
+
+    def _obey(self, ctx: TacticContext, robot_id: int, request: MotionRequest, keep_away: bool) -> MotionRequest:
+        """STOP and the opponents' restarts: 0.6 m from the ball, under 1.4 m/s, no kick. Our own kickoff or
+        penalty before NORMAL_START: no kick (the env would not let it fire anyway)."""
+        if not keep_away:
+            return MotionRequest(
+                request.target, 0.0, False, True, request.avoid_robots, False, request.defense_areas,
+                request.max_speed, request.max_accel, request.label + " (waiting for the start)",
+            )  # fmt: skip
+        b = ctx.world.ball
+        t = request.target
+        dx, dy = t.x - b.x, t.y - b.y
+        d = math.hypot(dx, dy)
+        x, y = t.x, t.y
+        if d < _KEEP_AWAY:
+            if d < 1e-6:
+                me = ctx.robot(robot_id)
+                dx, dy = (me.x - b.x, me.y - b.y) if me is not None else (-1.0, 0.0)
+                d = math.hypot(dx, dy) or 1.0
+            x, y = b.x + dx / d * _KEEP_AWAY, b.y + dy / d * _KEEP_AWAY
+        speed = min(request.max_speed or _STOP_SPEED, _STOP_SPEED)
+        return MotionRequest(
+            MotionTarget(x, y, t.theta, 0.0), 0.0, False, True, request.avoid_robots, False, request.defense_areas,
+            speed, request.max_accel, request.label + " (keep away)",
+        )  # fmt: skip
+
+    # ---------------------------------------------------------------------------------------------- report
+
+    def play_statistics(self) -> list[dict[str, Any]]:
+        """Per-play statistics (runs, seconds, outcomes, goals while running, current weight)."""
+        out = []
+        for name in self.plays:
+            st = dict(self.stats.get(name, {}))
+            if not st:
+                st = {"runs": 0, "seconds": 0.0}
+            out.append({"play": name, **st, "weight": round(self.selector.weights[name], 4)})
+        return out

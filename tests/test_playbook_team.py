@@ -1,0 +1,178 @@
+"""The play executor and PlaybookTeam: role assignment, sequencing, ends, the referee rules, and whole games
+in a plain PettingZoo loop."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from playbook_agent.plays import load_playbook, parse_plays
+from playbook_agent.plays.executor import ExecutorConfig, PlayExecutor
+from playbook_agent.tactics import TacticContext, TacticStatus
+from playbook_agent.world import BallState, RobotState, WorldModel
+from sslenv.field import get_field
+from sslenv.robots import omnibot
+from sslenv.types import Team
+
+FIELD = get_field("cmdragons2002")
+
+PLAY = """
+PLAY Test Pass
+APPLICABLE offense
+DONE failure {ball_x_lt -1000}
+TIMEOUT 3
+ROLE 1 pass 2
+  block 300 700 1
+ROLE 2 position for pass { C { A 800 300 } 200 }
+  receive pass
+ROLE 3 block 300 700 -1
+"""
+
+
+def robot(i, x, y, theta=0.0):
+    return RobotState(x, y, theta, 0.0, 0.0, 0.0, True, 0.0, i)
+
+
+def ctx_at(ball=(0.0, 0.0), ours=None, t=1.0):
+    ours = ours or [robot(0, -1.3, 0.0), robot(1, -0.2, 0.0), robot(2, 0.6, 0.4), robot(3, -0.8, -0.5)]
+    w = WorldModel(t, tuple(ours), (), BallState(ball[0], ball[1], 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
+    return TacticContext(w, FIELD, {r.id: omnibot() for r in ours}, possession="ours")
+
+
+def test_roles_go_in_priority_order_to_the_cheapest_robot_with_a_bias_for_the_current_one():
+    play = parse_plays(PLAY)[0]
+    ex = PlayExecutor(play, FIELD)
+    ex.tick(ctx_at(), [1, 2, 3])
+    assign = ex.assignment()
+    assert assign[1] == 1  # nearest the ball passes
+    assert assign[2] == 2  # nearest its pass region
+    assert set(assign.values()) == {1, 2, 3}
+    # robot 3 moves a little nearer the ball than robot 1: the 0.3 s bias keeps robot 1 in role 1
+    ex.tick(ctx_at(ours=[robot(0, -1.3, 0.0), robot(1, -0.25, 0.0), robot(2, 0.6, 0.4), robot(3, -0.2, -0.05)]),
+            [1, 2, 3])  # fmt: skip
+    assert ex.assignment()[1] == 1
+
+
+def test_hungarian_assignment_is_available():
+    play = parse_plays(PLAY)[0]
+    ex = PlayExecutor(play, FIELD, ExecutorConfig(assignment="hungarian"))
+    ex.tick(ctx_at(), [1, 2, 3])
+    assert sorted(ex.assignment().values()) == [1, 2, 3]
+    with pytest.raises(ValueError, match="assignment"):
+        ExecutorConfig(assignment="auction")
+
+
+def test_the_active_players_success_advances_every_role_and_the_last_step_completes_the_play():
+    play = parse_plays(PLAY)[0]
+    ex = PlayExecutor(play, FIELD)
+    ex.tick(ctx_at(), [1, 2, 3])
+    active = ex.active_role()
+    assert active is not None and active.role.number == 1 and active.tactic.name == "pass"
+    active.tactic.status = TacticStatus.SUCCEEDED
+    ex.tick(ctx_at(t=1.1), [1, 2, 3])  # the success is seen: step 2
+    assert ex.step == 1
+    ex.tick(ctx_at(t=1.2), [1, 2, 3])
+    tactics = {rs.role.number: rs.tactic.name for rs in ex.roles}
+    assert tactics == {1: "block", 2: "receive_pass", 3: "block"}  # role 3 keeps its tactic
+    active = ex.active_role()
+    assert active.role.number == 2
+    active.tactic.status = TacticStatus.SUCCEEDED
+    ex.tick(ctx_at(t=1.3), [1, 2, 3])
+    assert ex.ended is not None and ex.ended.outcome == "completed"
+
+
+def test_a_failed_active_tactic_aborts_the_play_and_done_and_timeout_end_it():
+    play = parse_plays(PLAY)[0]
+    ex = PlayExecutor(play, FIELD)
+    ex.tick(ctx_at(), [1, 2, 3])
+    ex.active_role().tactic.status = TacticStatus.FAILED
+    ex.tick(ctx_at(t=1.1), [1, 2, 3])
+    assert ex.ended.outcome == "aborted"
+    ex = PlayExecutor(play, FIELD)
+    ex.tick(ctx_at(ball=(-1.2, 0.0)), [1, 2, 3])
+    assert ex.ended.outcome == "failure" and ex.ended.reason == "DONE"
+    ex = PlayExecutor(play, FIELD)
+    ex.tick(ctx_at(t=1.0), [1, 2, 3])
+    ex.tick(ctx_at(t=4.5), [1, 2, 3])
+    assert ex.ended.outcome is None and ex.ended.reason == "timeout"
+
+
+def test_fewer_robots_than_roles_drop_the_lowest_priority_roles_and_extra_robots_get_a_default():
+    play = parse_plays(PLAY)[0]
+    ex = PlayExecutor(play, FIELD)
+    requests = ex.tick(ctx_at(), [1, 2])
+    assert set(requests) == {1, 2} and set(ex.assignment()) == {1, 2}
+    ex = PlayExecutor(play, FIELD)
+    ours = [robot(0, -1.3, 0.0), robot(1, -0.2, 0.0), robot(2, 0.6, 0.4), robot(3, -0.8, -0.5), robot(4, -0.5, 0.8)]
+    requests = ex.tick(ctx_at(ours=ours), [1, 2, 3, 4])
+    assert set(requests) == {1, 2, 3, 4} and 4 in ex.extras
+
+
+def test_the_default_playbook_has_twenty_plays_for_offense_defense_and_both_sides_set_pieces():
+    book = load_playbook("plays/default.plb")
+    assert len(book.plays) >= 20
+    names = {p.name for p in book.plays}
+    assert {"Naive Offense", "Corner Out and Cross"} <= names
+    predicates = {pred.name for p in book.plays for conj in p.applicable for pred in conj}
+    for needed in ("offense", "defense", "our_kickoff", "their_kickoff", "our_freekick", "their_freekick",
+                   "our_penalty", "their_penalty"):  # fmt: skip
+        assert needed in predicates
+
+
+# ------------------------------------------------------------------------------------------------ in the env
+
+
+def _loop(seed: int, seconds: float, **opts):
+    import experiments  # noqa: F401  (registers the playbook team)
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext, make_team
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames", "yellow": "vector"}, half_duration_s=seconds, **opts)
+    obs, _ = env.reset(seed=seed)
+    team = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=seed)
+    opp = make_team("scripted", TeamContext.from_env(env, "yellow"))
+    opp.reset(seed)
+    trace = []
+    stop_violations = 0
+    while env.agents:
+        actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        assert all(np.all(np.isfinite(a)) and a.shape == (5,) for a in actions.values())
+        trace.append(np.concatenate([actions[a] for a in sorted(actions)]))
+        actions.update(opp.act({a: o for a, o in obs.items() if a.startswith("yellow")}))
+        obs, *_ = env.step(actions)
+        ref = env.match.referee.state
+        if ref.command.name == "STOP" and env.match.time - ref.command_time > 1.5:
+            w = env.match.world
+            d = np.hypot(w.robots[:5, 0] - w.ball[0], w.robots[:5, 1] - w.ball[1])
+            stop_violations += int((d < 0.5).sum())
+    return team, np.array(trace), stop_violations
+
+
+def test_the_playbook_team_plays_in_a_plain_pettingzoo_loop_deterministically():
+    team, trace, stop_violations = _loop(seed=3, seconds=6.0)
+    assert sum(s["runs"] for s in team.play_statistics()) >= 1
+    assert stop_violations == 0
+    _, again, _ = _loop(seed=3, seconds=6.0)
+    assert np.array_equal(trace, again)
+
+
+def test_during_stop_every_request_keeps_away_from_the_ball_and_kicks_nothing():
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
+    obs, _ = env.reset(seed=1, options={"command": "STOP", "ball": (0.2, 0.1)})
+    team = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=1)
+    for _ in range(30):
+        actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        assert all(a[3] == 0.0 for a in actions.values())
+        ball = team.ctx.world.ball
+        for req in team.requests.values():
+            assert math.hypot(req.target.x - ball.x, req.target.y - ball.y) >= 0.6 - 1e-9
+            assert req.kick == 0.0 and req.max_speed is not None and req.max_speed <= 1.4
+        obs, *_ = env.step(actions)
+    assert len(team.requests) == 5
