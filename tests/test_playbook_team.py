@@ -176,3 +176,23 @@ def test_during_stop_every_request_keeps_away_from_the_ball_and_kicks_nothing():
             assert req.kick == 0.0 and req.max_speed is not None and req.max_speed <= 1.4
         obs, *_ = env.step(actions)
     assert len(team.requests) == 5
+
+
+def test_the_plays_readme_examples_parse_and_name_every_tactic_and_predicate():
+    import re
+    from pathlib import Path
+
+    from playbook_agent.plays.predicates import predicate_names
+    from playbook_agent.tactics import registered_tactics
+
+    text = Path("plays/README.md").read_text()
+    blocks = [
+        b
+        for b in re.findall(r"^```[a-z]*\n(.*?)^```", text, re.S | re.M)
+        if b.lstrip().startswith("PLAY") and "<" not in b
+    ]
+    assert blocks and all(parse_plays(b, "plays/README.md") for b in blocks)
+    for name in registered_tactics():
+        assert f"`{name}`" in text
+    for name in predicate_names():
+        assert f"`{name}`" in text
