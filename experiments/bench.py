@@ -210,11 +210,18 @@ def _bench_tactics(**kwargs: Any) -> dict[str, Any]:
     return bench_tactics(**kwargs)
 
 
+def _bench_agent(**kwargs: Any) -> dict[str, Any]:
+    from experiments.bench_agent import bench_agent
+
+    return bench_agent(**kwargs)
+
+
 BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "env": bench_env,
     "tracker": _bench_tracker,
     "motion": _bench_motion,
     "errt": _bench_errt,
     "tactics": _bench_tactics,
+    "agent": _bench_agent,
 }
 """Benchmark name → function returning the JSON record (keyword arguments: see each benchmark)."""

@@ -38,11 +38,11 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", choices=["env", "tracker", "motion", "errt", "tactics"], help="which benchmark")
+    b.add_argument("name", choices=["env", "tracker", "motion", "errt", "tactics", "agent"], help="which benchmark")
     b.add_argument("--json", action="store_true", help="print only the JSON record")
     b.add_argument("--repeats", type=int, help="env: repeats per scene (default 7)")
     b.add_argument("--steps", type=int, help="env: control steps per repeat (default 1500)")
-    b.add_argument("--seconds", type=float, help="tracker: simulated seconds per preset (default 60)")
+    b.add_argument("--seconds", type=float, help="tracker: simulated seconds per preset; agent: game length (60)")
     b.add_argument("--moves", type=int, help="motion: point-to-point moves in the suite (default 200)")
     b.add_argument("--scenes", type=int, help="errt: static scenes (default 300)")
     b.add_argument("--sequences", type=int, help="errt: replanning sequences (default 50)")
@@ -51,6 +51,16 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--trials", type=int, help="tactics: seeded trials per scenario (default 30)")
     b.add_argument("--seed", type=int, help="seed (default 0)")
 
+    t = sub.add_parser("tournament", help="many seeded games: win rates with Wilson 95% intervals")
+    t.add_argument("--blue", default="playbook", help="blue team: a registered name or path/to/file.py:ClassName")
+    t.add_argument("--yellow", default="scripted", help="yellow team, likewise")
+    t.add_argument("--games", type=int, default=50, help="number of games (default 50)")
+    t.add_argument("--minutes", type=float, default=2.0, help="length of each game, both halves (default 2)")
+    t.add_argument("--field", default="cmdragons2002", choices=sorted(FIELD_PRESETS))
+    t.add_argument("--realism", default="cmdragons2002", choices=sorted(REALISM_PRESETS))
+    t.add_argument("--seed", type=int, default=0, help="seed of the first game")
+    t.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
+    t.add_argument("--json", nargs="?", const="-", help="print the summary as JSON (or write it to a file)")
     sub.add_parser("teams", help="list the registered teams")
     return parser
 
@@ -117,6 +127,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
         "motion": ("moves", "seed"),
         "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
         "tactics": ("trials", "seed"),
+        "agent": ("seconds", "seed"),
     }[args.name]
     given = {k: v for k, v in options.items() if v is not None}
     wrong = sorted(set(given) - set(accepted))
@@ -135,6 +146,30 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_tournament(args: argparse.Namespace) -> int:
+    from experiments.tournament import run_tournament, save
+
+    summary = run_tournament(
+        args.blue, args.yellow, args.games, args.minutes, args.field, args.realism, args.seed, args.workers
+    )
+    if args.json == "-":
+        print(json.dumps(summary, indent=2))
+        return 0
+    lo, hi = summary["win_rate_wilson95"]
+    print(
+        f"{args.blue} (blue) vs {args.yellow} (yellow), {summary['games']} games of {args.minutes:g} min on "
+        f"{args.field} / {args.realism}: {summary['wins']} won, {summary['draws']} drawn, {summary['losses']} lost"
+    )
+    print(f"win rate {summary['win_rate']:.3f} (Wilson 95%: {lo:.3f}-{hi:.3f}); "
+          f"goals {summary['goals_for']} : {summary['goals_against']}")  # fmt: skip
+    for row in summary["blue_plays"][:12]:
+        rate = "-" if row["success_rate"] is None else f"{row['success_rate']:.2f}"
+        print(f"  {row['play'][:32]:32s} runs {int(row.get('runs', 0)):5d}  success rate {rate}")
+    if args.json:
+        print(f"summary: {save(summary, args.json)}")
+    return 0
+
+
 def _cmd_teams(_: argparse.Namespace) -> int:
     from sslenv.policies import registered_teams
 
@@ -146,7 +181,7 @@ def _cmd_teams(_: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``ssl-soccer``."""
     args = build_parser().parse_args(argv)
-    handlers = {"match": _cmd_match, "bench": _cmd_bench, "teams": _cmd_teams}
+    handlers = {"match": _cmd_match, "bench": _cmd_bench, "tournament": _cmd_tournament, "teams": _cmd_teams}
     try:
         return handlers[args.command](args)
     except (ValueError, FileNotFoundError) as error:

@@ -97,3 +97,20 @@ def test_bench_errt_command_includes_the_crossing_runs(capsys):
     assert record["crossing"]["runs"] == 1 and record["crossing"]["robots"] == 5
     names = [c["name"] for c in record["checks"]]
     assert any("crossing runs: collisions" in n for n in names) and any("replanning" in n for n in names)
+
+
+def test_tournament_reports_win_rates_with_wilson_intervals(capsys):
+    import json
+
+    from experiments.cli import main
+    from experiments.tournament import wilson_interval
+
+    assert main(["tournament", "--blue", "scripted", "--yellow", "idle", "--games", "2", "--minutes", "0.2",
+                 "--json"]) == 0  # fmt: skip
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["games"] == 2 and summary["wins"] + summary["draws"] + summary["losses"] == 2
+    lo, hi = summary["win_rate_wilson95"]
+    assert 0.0 <= lo <= summary["win_rate"] <= hi <= 1.0
+    assert wilson_interval(0, 10)[0] == 0.0 and wilson_interval(10, 10)[1] == pytest.approx(1.0)
+    assert wilson_interval(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
+    assert main(["tournament", "--games", "0"]) == 2

@@ -1,0 +1,73 @@
+"""``ssl-soccer bench agent``: the cost of the whole playbook stack (issue 6).
+
+* A full ``PlaybookTeam`` frame — tracking, play selection and execution, tactics, ERRT, Go2Point, the
+  velocity check — for 5 robots, timed around ``act()`` during a game against the scripted team
+  (``cmdragons2002`` field and realism): median and p99.
+* A playbook-vs-playbook 5 v 5 game on one core: simulated seconds per wall-clock second.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from typing import Any
+
+import numpy as np
+
+__all__ = ["bench_agent"]
+
+
+def _game(blue: str, yellow: str, seconds: float, seed: int, time_blue: bool) -> dict[str, Any]:
+    import experiments  # noqa: F401  (registers the playbook team)
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext, make_team, team_observation
+
+    observe = {"blue": team_observation(blue), "yellow": team_observation(yellow)}
+    env = ssl_soccer_v0.parallel_env(observe=observe, half_duration_s=seconds / 2)
+    obs, _ = env.reset(seed=seed)
+    teams = {
+        "blue": make_team(blue, TeamContext.from_env(env, "blue")),
+        "yellow": make_team(yellow, TeamContext.from_env(env, "yellow")),
+    }
+    teams["blue"].reset(seed + 1)
+    teams["yellow"].reset(seed + 2)
+    frame_times: list[float] = []
+    start = time.perf_counter()
+    while env.agents:
+        actions: dict[str, np.ndarray] = {}
+        for colour, team in teams.items():
+            mine = {a: o for a, o in obs.items() if a.startswith(colour)}
+            t0 = time.perf_counter()
+            actions.update(team.act(mine))
+            if colour == "blue" and time_blue:
+                frame_times.append(time.perf_counter() - t0)
+        obs, *_ = env.step(actions)
+    wall = time.perf_counter() - start
+    return {"sim_s": env.match.time, "wall_s": wall, "frame_times": frame_times}
+
+
+def bench_agent(seconds: float = 60.0, seed: int = 0) -> dict[str, Any]:
+    """Time the playbook team; returns the record with its ``checks``."""
+    from experiments.bench import check
+
+    timed = _game("playbook", "scripted", seconds, seed, time_blue=True)
+    ft = np.array(timed["frame_times"])
+    median_ms = float(statistics.median(ft)) * 1e3
+    p99_ms = float(np.percentile(ft, 99)) * 1e3
+    mirror = _game("playbook", "playbook", seconds, seed, time_blue=False)
+    speed = mirror["sim_s"] / mirror["wall_s"]
+    return {
+        "benchmark": "agent",
+        "seconds": seconds,
+        "seed": seed,
+        "frames": int(ft.size),
+        "frame_ms_median": median_ms,
+        "frame_ms_p99": p99_ms,
+        "frame_ms_max": float(ft.max()) * 1e3,
+        "playbook_vs_playbook_real_time_factor": speed,
+        "checks": [
+            check("PlaybookTeam frame, 5 robots (median)", median_ms, "ms", "<= 5.0"),
+            check("PlaybookTeam frame, 5 robots (p99)", p99_ms, "ms", "<= 15.0"),
+            check("playbook vs playbook 5v5 match, one core: simulated / wall time", speed, "x", ">= 10.0"),
+        ],
+    }

@@ -1,0 +1,134 @@
+"""Tournaments: many seeded games between two teams, with win rates and their Wilson 95 % intervals.
+
+``ssl-soccer tournament --blue playbook --yellow scripted --games 50 --minutes 2 --json out.json`` plays
+games with seeds ``seed, seed + 1, ...`` (each a full match of two halves, see
+:func:`experiments.match.play_match`), optionally in worker processes, and reports wins / draws / losses of
+blue, its win rate with a Wilson score interval, goals for and against, and — for a team that keeps them —
+per-play selection counts and success rates summed over the games.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any
+
+__all__ = ["run_tournament", "wilson_interval"]
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """The Wilson score interval of a binomial proportion (default 95 %).
+
+    >>> tuple(round(v, 3) for v in wilson_interval(48, 50))
+    (0.865, 0.989)
+    """
+    if n <= 0:
+        return (0.0, 1.0)
+    if not 0 <= successes <= n:
+        raise ValueError(f"successes must be in [0, n={n}], got {successes}")
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def _game(args: tuple[str, str, str, str, float, int]) -> dict[str, Any]:
+    import experiments  # noqa: F401  (registers the teams of the layers above sslenv)
+    from experiments.match import play_match
+
+    blue, yellow, field, realism, minutes, seed = args
+    r = play_match(blue, yellow, field=field, realism=realism, minutes=minutes, seed=seed, progress=False)
+    return {
+        "seed": seed,
+        "score_blue": r.score_blue,
+        "score_yellow": r.score_yellow,
+        "winner": r.winner,
+        "wall_s": r.wall_time_s,
+        "play_statistics": r.play_statistics,
+    }
+
+
+def _merge_plays(games: Sequence[dict[str, Any]], colour: str) -> list[dict[str, Any]]:
+    total: dict[str, dict[str, float]] = {}
+    for g in games:
+        for row in g["play_statistics"].get(colour, []):
+            t = total.setdefault(row["play"], {})
+            for k, v in row.items():
+                if k in ("play", "weight"):
+                    continue
+                t[k] = t.get(k, 0) + v
+    out = []
+    for name, t in total.items():
+        credited = t.get("success", 0) + t.get("failure", 0)
+        out.append({"play": name, **t, "success_rate": (t.get("success", 0) / credited) if credited else None})
+    return sorted(out, key=lambda r: -r.get("runs", 0))
+
+
+def run_tournament(
+    blue: str = "playbook",
+    yellow: str = "scripted",
+    games: int = 50,
+    minutes: float = 2.0,
+    field: str = "cmdragons2002",
+    realism: str = "cmdragons2002",
+    seed: int = 0,
+    workers: int = 1,
+) -> dict[str, Any]:
+    """Play ``games`` seeded games; returns the summary (see the module docstring).
+
+    Args:
+        blue: Blue team (registered name or ``file.py:Class``).
+        yellow: Yellow team.
+        games: Number of games (> 0).
+        minutes: Length of each game, both halves (min).
+        field: Field preset.
+        realism: Realism preset.
+        seed: Seed of the first game.
+        workers: Worker processes (1: in this process).
+    """
+    if games <= 0:
+        raise ValueError(f"games must be > 0, got {games}")
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    jobs = [(blue, yellow, field, realism, minutes, seed + k) for k in range(games)]
+    if workers == 1:
+        results = [_game(j) for j in jobs]
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            results = list(pool.map(_game, jobs))
+    wins = sum(r["winner"] == "blue" for r in results)
+    losses = sum(r["winner"] == "yellow" for r in results)
+    draws = games - wins - losses
+    lo, hi = wilson_interval(wins, games)
+    return {
+        "blue": blue,
+        "yellow": yellow,
+        "field": field,
+        "realism": realism,
+        "games": games,
+        "minutes": minutes,
+        "seed": seed,
+        "wins": wins,
+        "draws": draws,
+        "losses": losses,
+        "win_rate": wins / games,
+        "win_rate_wilson95": [lo, hi],
+        "loss_rate_wilson95": list(wilson_interval(losses, games)),
+        "goals_for": sum(r["score_blue"] for r in results),
+        "goals_against": sum(r["score_yellow"] for r in results),
+        "blue_plays": _merge_plays(results, "blue"),
+        "yellow_plays": _merge_plays(results, "yellow"),
+        "results": [{k: v for k, v in r.items() if k != "play_statistics"} for r in results],
+    }
+
+
+def save(summary: dict[str, Any], path: str | Path) -> Path:
+    """Write a tournament summary as JSON."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(summary, indent=2))
+    return path
