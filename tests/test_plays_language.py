@@ -152,10 +152,11 @@ def _check_table1(plays: list[Play]) -> None:
     assert corner.name == "Corner Out and Cross"
     assert corner.applicable == ((Predicate("offense"), Predicate("in_their_corner")),)
     assert corner.done == (
-        ("succeeded", (Predicate("offense", negated=True), Predicate("their_side"))),
-        ("succeeded", (Predicate("in_their_corner", negated=True),)),  # the continuation line
+        # the continuation line '!in-their-corner' continues (AND) the DONE success line it wraps
+        ("succeeded", (Predicate("offense", negated=True), Predicate("their_side"),
+                       Predicate("in_their_corner", negated=True))),
         ("failed", (Predicate("offense", negated=True),)),
-    )
+    )  # fmt: skip
     assert corner.fixed_roles == (1, 3, 4, 2)
     r1, r2, r3, r4 = corner.roles
     assert r1.steps == (TacticCall("pass", (2,)), TacticCall("block", (0.9, 1.4, -1)))
@@ -735,9 +736,11 @@ def test_table1_conditions_on_synthetic_worlds():
     assert corner.done_outcome(in_corner, None, state) is None
     middle = _ctx(ball=(0.0, 0.0), possession="ours")
     assert not corner.is_applicable(middle, None, PredicateState())
-    assert corner.done_outcome(middle, None, PredicateState()) == "succeeded"  # the ball left their corner
+    assert corner.done_outcome(middle, None, PredicateState()) is None  # still ours: the cross goes on
+    out = _ctx(ball=(0.5, 0.0), possession="theirs")
+    assert corner.done_outcome(out, None, PredicateState()) == "succeeded"  # out of the corner, on their side
     lost = _ctx(ball=(-0.5, 0.0), possession="theirs")
-    assert corner.done_outcome(lost, None, PredicateState()) == "succeeded"  # !in_their_corner comes first
+    assert corner.done_outcome(lost, None, PredicateState()) == "failed"
     assert naive.done_outcome(lost, None, PredicateState()) == "failed"
 
 

@@ -42,9 +42,12 @@ are required. Outcomes:
 ``succeeded``, ``failed``, ``completed``, ``aborted``).
 
 **Continuation lines.** A line made only of predicates directly after an ``APPLICABLE`` or ``DONE`` line (or
-after another such continuation line) is one more OR-ed line of the same clause: after ``DONE`` it has the
-same outcome. Table 1 of the paper, as its text comes out of the PDF, prints ``!in-their-corner`` alone on
-the line after ``DONE success !offense their-side``; it is read as a second ``DONE success`` line.
+after another such continuation line) continues that line: its predicates are AND-ed with it. Table 1 of the
+paper, as its text comes out of the PDF, prints ``!in-their-corner`` alone on the line after ``DONE success
+!offense their-side``; it is read as the wrapped end of that line (``DONE success !offense their-side
+!in-their-corner``). Read as a separate OR-ed line instead, the play would end "successfully" the moment the
+ball left the corner, before its cross could happen, so the paper's sequence (pass, receive, pass, receive,
+shoot) could never run.
 
 Predicates
 ==========

@@ -110,6 +110,7 @@ class PlayExecutor:
     extras: dict[int, Tactic] = field(default_factory=dict)
     opportunist: _Opportunist | None = None
     steps_taken: int = 0
+    _active: _RoleState | None = None
 
     def __post_init__(self) -> None:
         self.roles = [_RoleState(r) for r in self.play.roles]
@@ -129,8 +130,11 @@ class PlayExecutor:
     def active_role(self) -> _RoleState | None:
         """The highest-priority role whose current tactic is a ball tactic (the active player)."""
         for rs in self.roles:
-            if rs.robot is not None and rs.tactic is not None and rs.tactic.ball:
-                return rs
+            if rs.robot is None or rs.tactic is None or not rs.tactic.ball:
+                continue
+            if rs.tactic.status is TacticStatus.SUCCEEDED:
+                continue  # done (a role whose sequence ended on a ball tactic keeps it, but is not active)
+            return rs
         return None
 
     def _assign(self, ctx: TacticContext, live: list[_RoleState], robots: list[int]) -> None:
@@ -201,6 +205,20 @@ class PlayExecutor:
             return best
         return None
 
+    def _sequence(self, now: float) -> None:
+        """Step on (or abort) on the result of the role that was active last frame."""
+        active, self._active = self._active, None
+        if active is None or active.tactic is None or self.ended is not None:
+            return
+        status = active.tactic.status
+        if status is TacticStatus.SUCCEEDED:
+            self.step += 1
+            self.steps_taken += 1
+            if self.step >= self.play.n_steps:
+                self.ended = PlayEnd("completed", "last step done", now)
+        elif status in (TacticStatus.FAILED, TacticStatus.ABORTED):
+            self.ended = PlayEnd("aborted", f"{active.tactic.name} {status.value}", now)
+
     # ---------------------------------------------------------------------------------------------- frame
 
     def tick(
@@ -214,6 +232,7 @@ class PlayExecutor:
         now = ctx.time
         if self.started is None:
             self.started = now
+        self._sequence(now)
         live = self.roles[: len(robots)]
         for rs in self.roles[len(robots) :]:
             rs.robot = None
@@ -238,17 +257,7 @@ class PlayExecutor:
             if extra is None:
                 extra = self.extras[r] = make_tactic("block", 0.6, 1.1, 0)
             requests[r] = extra.tick(ctx, r)
-        # sequencing on the active player
-        active = self.active_role()
-        if active is not None and active.tactic is not None:
-            status = active.tactic.status
-            if status is TacticStatus.SUCCEEDED:
-                self.step += 1
-                self.steps_taken += 1
-                if self.step >= self.play.n_steps:
-                    self.ended = PlayEnd("completed", "last step done", now)
-            elif status in (TacticStatus.FAILED, TacticStatus.ABORTED):
-                self.ended = PlayEnd("aborted", f"{active.tactic.name} {status.value}", now)
+        self._active = active
         if self.ended is None:
             outcome = self.play.done_outcome(ctx, game, predicates)
             if outcome is not None:

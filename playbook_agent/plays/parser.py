@@ -170,11 +170,13 @@ class _Builder:
         role_checks: list[tuple[int, Any, int, Token | Tree]] = []
         for c in clauses:
             kind = c.data
+            # continuation lines (predicates only, right after an APPLICABLE or DONE line) continue that line:
+            # their predicates are AND-ed with it (table 1 wraps a DONE line this way)
             if kind == "applicable":
-                applicable += [self.conj(x) for x in c.children if isinstance(x, Tree)]
+                applicable.append(sum((self.conj(x) for x in c.children if isinstance(x, Tree)), ()))
             elif kind == "done":
                 outcome = OUTCOMES[str(c.children[0])]
-                done += [(outcome, self.conj(x)) for x in c.children[1:] if isinstance(x, Tree)]
+                done.append((outcome, sum((self.conj(x) for x in c.children[1:] if isinstance(x, Tree)), ())))
             elif kind == "timeout":
                 if timeout is not None:
                     raise self.error("a second TIMEOUT line in this play", c)

@@ -173,9 +173,14 @@ class KickSkill:
         along = rx * ux + ry * uy  # < 0: behind the ball
         lateral = -rx * uy + ry * ux
         heading_err = abs(wrap(heading - me.theta))
-        # kicked? the ball runs along the aim line, away from us
-        bvu = ball.vx * ux + ball.vy * uy
-        if self.armed_at is not None and bvu > cfg.kicked_speed and ball.x * ux + ball.y * uy > me.x * ux + me.y * uy:
+        # kicked? after we armed the kicker, the ball runs from us toward the aim (the direction from the
+        # robot, not from a ball predicted ahead: a lead past the target would turn it round)
+        ax, ay = aim[0] - me.x, aim[1] - me.y
+        an = math.hypot(ax, ay) or 1.0
+        bv_aim = (ball.vx * ax + ball.vy * ay) / an
+        kicked_speed = min(cfg.kicked_speed, 0.6 * max(kick_speed, 0.3))  # a soft pass counts too
+        away = math.hypot(ball.x - me.x, ball.y - me.y) > self.spec.radius + BALL_RADIUS + 0.03
+        if self.armed_at is not None and bv_aim > kicked_speed and away:
             self.status = SkillStatus.SUCCEEDED
         contact = self.spec.radius + BALL_RADIUS
         if not self.pushing and ball.speed < 0.5 and ball_on_front(me, ball.x, ball.y, self.spec, slack=0.02):

@@ -291,14 +291,18 @@ class Tactic:
         request) and a tactic whose inputs are missing degrades to holding position.
         """
         if self.robot_id != robot_id:
-            if self.robot_id is not None:
-                self.reset()
+            if self.robot_id is not None and self.status is not TacticStatus.SUCCEEDED:
+                self.reset()  # a role moved to another robot starts over (a success stays a success)
             self.robot_id = robot_id
         if self.started is None:
             self.started = ctx.time
         me = ctx.robot(robot_id)
         if me is None:
             return hold(0.0, 0.0, 0.0, "not tracked")
+        if self.ball and self.status is TacticStatus.SUCCEEDED:
+            # its action is done (the pass is away, the shot taken): stand and watch the ball
+            b = ctx.world.ball
+            return hold(me.x, me.y, math.atan2(b.y - me.y, b.x - me.x), "done")
         if not ctx.world.ball.visible and ctx.world.ball.age > 1.0 and self.needs_ball:
             return hold(me.x, me.y, me.theta, "ball lost")
         request = self._tick(ctx, me)
