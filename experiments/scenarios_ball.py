@@ -317,15 +317,19 @@ def deflection_trial(seed: int, drive: str = "omni", realism: str = "cmdragons20
 
 
 def active_def_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") -> dict:
-    """An opponent dribbles toward our goal from midfield; ``active_def`` must take the ball off it and
-    clear it. Success: the ball is cleared past the half-way line, or stolen and held, within 8 s, and no
-    goal against."""
+    """An opponent dribbles toward our goal from midfield; ``active_def`` (with our goalie behind it) must
+    take the ball off it and clear it. Success: our robot 1 sends the ball 0.25 m past the half-way line
+    within 8 s, no goal against."""
     rng = np.random.default_rng(seed)
     ox, oy = rng.uniform(0.0, 0.5), rng.uniform(-0.5, 0.5)
     goal = (-HX + 0.3, rng.uniform(-0.25, 0.25))
     heading = math.atan2(goal[1] - oy, goal[0] - ox)
     bx, by = ox + math.cos(heading) * 0.115, oy + math.sin(heading) * 0.115
-    robots = {"yellow_1": (ox, oy, heading), "blue_1": (-HX + 0.45, rng.uniform(-0.4, 0.4), 0.0)}
+    robots = {
+        "yellow_1": (ox, oy, heading),
+        "blue_1": (-HX + 0.45, rng.uniform(-0.4, 0.4), 0.0),
+        "blue_0": (-HX + 0.15, 0.0, 0.0),
+    }
     tactic = make_tactic("active_def")
 
     def until(env: Any, info: dict) -> str | None:
@@ -337,7 +341,7 @@ def active_def_trial(seed: int, drive: str = "omni", realism: str = "cmdragons20
         return None
 
     r = run_scenario(
-        {1: tactic}, robots, (bx, by), until=until, seconds=8.0, seed=seed, blue_robots=drive, realism=realism,
-        yellow=_dribbling_opponent((ox, oy), goal, 0.3),
+        {0: make_tactic("goalie"), 1: tactic}, robots, (bx, by), until=until, seconds=8.0, seed=seed,
+        blue_robots=drive, realism=realism, yellow=_dribbling_opponent((ox, oy), goal, 0.3),
     )  # fmt: skip
     return {"outcome": r.outcome, "defended": r.outcome == "cleared"}

@@ -181,6 +181,16 @@ class Clear(_KickTactic):
         x = f.half_length
         edge = f.half_width - 0.15
         others = obstacles_from_world(ctx.world, exclude_ours=(me.id,))
+        # already coming at the ball up-field? then clear straight on, where we are heading, if that way is
+        # open: no time spent going round the ball to line up on the "best" direction
+        dx, dy = b.x - me.x, b.y - me.y
+        d = math.hypot(dx, dy)
+        if d > 1e-6 and dx / d > 0.4 and d < 0.6:
+            reach = (x - b.x) / (dx / d)
+            py = max(-edge, min(edge, b.y + dy / d * reach))
+            quick = best_aim((b.x, b.y), (x, py - 0.3), (x, py + 0.3), others)
+            if quick.is_open and quick.width > math.radians(6):
+                return self._kick(ctx, me, quick.target, ctx.kick_max_speed, 0.2)
         aim = best_aim((b.x, b.y), (x, -edge), (x, edge), others, previous=self.aim, hysteresis=math.radians(8))
         self.aim = aim
         target = aim.target if aim.is_open else (x, 0.0)
