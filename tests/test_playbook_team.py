@@ -93,8 +93,17 @@ def test_a_failed_active_tactic_aborts_the_play_and_done_and_timeout_end_it():
     ex.tick(ctx_at(t=1.1), [1, 2, 3])
     assert ex.ended.outcome == "aborted"
     ex = PlayExecutor(play, FIELD)
-    ex.tick(ctx_at(ball=(-1.2, 0.0)), [1, 2, 3])
+    ex.tick(ctx_at(ball=(-1.2, 0.0), t=1.0), [1, 2, 3])
+    assert ex.ended is None  # a DONE line must hold for done_hold_s (0.3 s) first
+    ex.tick(ctx_at(ball=(-1.2, 0.0), t=1.2), [1, 2, 3])
+    assert ex.ended is None
+    ex.tick(ctx_at(ball=(-1.2, 0.0), t=1.31), [1, 2, 3])
     assert ex.ended.outcome == "failure" and ex.ended.reason == "DONE"
+    ex = PlayExecutor(play, FIELD)  # a flicker does not end it
+    ex.tick(ctx_at(ball=(-1.2, 0.0), t=1.0), [1, 2, 3])
+    ex.tick(ctx_at(ball=(0.0, 0.0), t=1.1), [1, 2, 3])
+    ex.tick(ctx_at(ball=(-1.2, 0.0), t=1.35), [1, 2, 3])
+    assert ex.ended is None
     ex = PlayExecutor(play, FIELD)
     ex.tick(ctx_at(t=1.0), [1, 2, 3])
     ex.tick(ctx_at(t=4.5), [1, 2, 3])

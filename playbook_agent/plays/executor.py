@@ -50,6 +50,10 @@ class ExecutorConfig:
         opportunism_s: A robot that can be behind the ball within this time takes an open shot or a clear (s).
         opportunism_hold_s: Hysteresis of the opportunistic switch (s).
         open_shot_rad: Open angle a shot needs to count as one.
+        done_hold_s: A DONE line must hold this long before it ends the play (0 ends it at once). Not in
+            the paper: possession flickers for a few frames whenever robots of both teams are near the ball,
+            and every flicker would otherwise end the play and restart every tactic (measured against the
+            scripted team: a two-play book restarted its attack play 205 times in 8 minutes).
     """
 
     switch_bias_s: float = 0.3
@@ -58,6 +62,7 @@ class ExecutorConfig:
     opportunism_s: float = 0.5
     opportunism_hold_s: float = 0.2
     open_shot_rad: float = math.radians(4.0)
+    done_hold_s: float = 0.3
 
     def __post_init__(self) -> None:
         if self.assignment not in ("greedy", "hungarian"):
@@ -111,6 +116,7 @@ class PlayExecutor:
     opportunist: _Opportunist | None = None
     steps_taken: int = 0
     _active: _RoleState | None = None
+    _done_since: tuple[str, float] | None = None
 
     def __post_init__(self) -> None:
         self.roles = [_RoleState(r) for r in self.play.roles]
@@ -260,7 +266,11 @@ class PlayExecutor:
         self._active = active
         if self.ended is None:
             outcome = self.play.done_outcome(ctx, game, predicates)
-            if outcome is not None:
+            if outcome is None:
+                self._done_since = None
+            elif self._done_since is None or self._done_since[0] != outcome:
+                self._done_since = (outcome, now)
+            if outcome is not None and now - self._done_since[1] >= self.config.done_hold_s - 1e-9:
                 self.ended = PlayEnd(_OUTCOME.get(outcome, outcome), "DONE", now)
             elif now - self.started > self.play.timeout:
                 self.ended = PlayEnd(None, "timeout", now)
