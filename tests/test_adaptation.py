@@ -31,9 +31,11 @@ def test_the_pass_denier_puts_two_robots_in_the_pass_lanes():
     lanes = [(ball, w.robots[k, 0:2]) for k in (2, 3)]
     for k in (8, 9):  # yellow 3 and 4
         p = w.robots[k, 0:2]
-        near = min(
-            abs(np.cross(b - a, p - a)) / (np.linalg.norm(b - a) or 1.0) for a, b in lanes
-        )  # distance from the nearer pass line
+        def off_line(a, b):
+            (ux, uy), (vx, vy) = b - a, p - a
+            return abs(ux * vy - uy * vx) / (math.hypot(ux, uy) or 1.0)
+
+        near = min(off_line(a, b) for a, b in lanes)  # distance from the nearer pass line
         assert near < 0.15, (k, p)
 
 
