@@ -5,11 +5,15 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from experiments.adaptation import PassDenier, plot_weights, run_adaptation
 from sslenv import ssl_soccer_v0
 from sslenv.policies.base import TeamContext
+
+
+def _off_line(a, b, p) -> float:
+    """Distance of point p from the line through a and b."""
+    (ux, uy), (vx, vy) = b - a, p - a
+    return abs(ux * vy - uy * vx) / (math.hypot(ux, uy) or 1.0)
 
 
 def test_the_pass_denier_puts_two_robots_in_the_pass_lanes():
@@ -31,11 +35,7 @@ def test_the_pass_denier_puts_two_robots_in_the_pass_lanes():
     lanes = [(ball, w.robots[k, 0:2]) for k in (2, 3)]
     for k in (8, 9):  # yellow 3 and 4
         p = w.robots[k, 0:2]
-        def off_line(a, b):
-            (ux, uy), (vx, vy) = b - a, p - a
-            return abs(ux * vy - uy * vx) / (math.hypot(ux, uy) or 1.0)
-
-        near = min(off_line(a, b) for a, b in lanes)  # distance from the nearer pass line
+        near = min(_off_line(a, b, p) for a, b in lanes)  # distance from the nearer pass line
         assert near < 0.15, (k, p)
 
 
