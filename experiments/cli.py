@@ -12,6 +12,7 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 __all__ = ["main", "build_parser"]
 
@@ -61,6 +62,12 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--seed", type=int, default=0, help="seed of the first game")
     t.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     t.add_argument("--json", nargs="?", const="-", help="print the summary as JSON (or write it to a file)")
+    ad = sub.add_parser("adapt", help="play-selection adaptation: adaptive vs frozen weights (issue 6)")
+    ad.add_argument("--games", type=int, default=50, help="games per side of the comparison (default 50)")
+    ad.add_argument("--seconds", type=float, default=120.0, help="length of each game (default 120)")
+    ad.add_argument("--seed", type=int, default=0)
+    ad.add_argument("--plot", help="write the weights-over-games plot here (PNG)")
+    ad.add_argument("--json", help="write the result as JSON here")
     sub.add_parser("teams", help="list the registered teams")
     return parser
 
@@ -170,6 +177,27 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_adapt(args: argparse.Namespace) -> int:
+    from experiments.adaptation import plot_weights, run_adaptation
+
+    if args.games < 2:
+        raise ValueError(f"--games must be >= 2 (an interval needs two games), got {args.games}")
+    result = run_adaptation(games=args.games, seconds=args.seconds, seed=args.seed)
+    for name in ("adaptive", "frozen"):
+        r = result[name]
+        lo, hi = r["goal_difference_95"]
+        print(f"{name:9s} goal difference per game {r['goal_difference_mean']:+.2f} (95%: {lo:+.2f} to {hi:+.2f})")
+    final = result["adaptive"]["final_weights"]
+    for play, w in sorted(final.items(), key=lambda kv: -kv[1])[:8]:
+        print(f"  {play[:32]:32s} weight {w:.3f}")
+    if args.plot:
+        print(f"plot: {plot_weights(result, args.plot)}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2, default=str))
+        print(f"result: {args.json}")
+    return 0
+
+
 def _cmd_teams(_: argparse.Namespace) -> int:
     from sslenv.policies import registered_teams
 
@@ -181,7 +209,13 @@ def _cmd_teams(_: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``ssl-soccer``."""
     args = build_parser().parse_args(argv)
-    handlers = {"match": _cmd_match, "bench": _cmd_bench, "tournament": _cmd_tournament, "teams": _cmd_teams}
+    handlers = {
+        "match": _cmd_match,
+        "bench": _cmd_bench,
+        "tournament": _cmd_tournament,
+        "adapt": _cmd_adapt,
+        "teams": _cmd_teams,
+    }
     try:
         return handlers[args.command](args)
     except (ValueError, FileNotFoundError) as error:
