@@ -124,6 +124,7 @@ class PlaybookTeam:
         self.requests: dict[int, MotionRequest] = {}
         self._score: tuple[int, int] | None = None
         self._last_command: RefereeCommand | None = None
+        self._last_play_command: RefereeCommand | None = None
         self.stats: dict[str, dict[str, float]] = defaultdict(
             lambda: {
                 "runs": 0,
@@ -157,6 +158,7 @@ class PlaybookTeam:
         self._sent = None
         self._score = None
         self._last_command = None
+        self._last_play_command = None
         self.world = None
 
     # ---------------------------------------------------------------------------------------------- plays
@@ -198,10 +200,9 @@ class PlaybookTeam:
         if self._score is not None:
             running = self.executor.play.name if self.executor is not None else None
             if score[0] > self._score[0]:
-                play = self.selector.event("goal", True, now)
+                self.selector.event("goal", True, now)
                 if running is not None:
                     self.stats[running]["goals_for"] += 1
-                del play
             if score[1] > self._score[1]:
                 self.selector.event("goal", False, now)
                 if running is not None:
@@ -290,8 +291,6 @@ class PlaybookTeam:
             actions[agent] = out.action.astype(np.float32)
         self._sent = sent
         return actions
-
-    _last_play_command: RefereeCommand | None = None
 
     def _obey(self, ctx: TacticContext, robot_id: int, request: MotionRequest, keep_away: bool) -> MotionRequest:
         """STOP and the opponents' restarts: 0.6 m from the ball, under 1.4 m/s, no kick. Our own kickoff or
