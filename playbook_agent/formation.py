@@ -15,10 +15,9 @@ from typing import Any
 import numpy as np
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionTarget
-from playbook_agent.world import WorldModel, WorldModelBuilder
+from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, keeps_away
 from sslenv.policies.base import TeamContext
 from sslenv.referee import kickoff_formation
-from sslenv.tracking import TrackerConfig
 from sslenv.types import RefereeCommand
 
 __all__ = ["FormationTeam"]
@@ -42,12 +41,7 @@ class FormationTeam:
         self.context = context
         n = context.n_robots
         self._index = {a: i for i, a in enumerate(context.agents)}
-        self._tracker_config = TrackerConfig(
-            latency_s=context.control_dt,  # look-ahead from now: when the command sent now takes effect
-            command_delay_s=context.control_dt,
-            control_period_s=context.control_dt,
-            ball_rolling_decel=context.ball_decel,
-        )
+        self._tracker_config = default_tracker_config(context.control_dt, context.ball_decel)
         self.world_builder = WorldModelBuilder(context.team, context.field, n, n, self._tracker_config, context.specs)
         self._go = [Go2Point(spec, context.control_dt, field=context.field) for spec in context.specs]
         self._go_slow = [
@@ -95,9 +89,7 @@ class FormationTeam:
         self.world = world
         command = referee.command
         halted = command is RefereeCommand.HALT
-        keep_away = command is RefereeCommand.STOP or (
-            command.team is ctx.team.opponent and command.kind in ("DIRECT_FREE", "PREPARE_KICKOFF", "PREPARE_PENALTY")
-        )
+        keep_away = keeps_away(command, ctx.team)
         targets = self.targets(world, keep_away)
         sent = np.zeros((ctx.n_robots, 3))
         actions: dict[str, np.ndarray] = {}

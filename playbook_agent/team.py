@@ -29,7 +29,7 @@ from playbook_agent.plays.selector import PlaySelector, SelectorConfig
 from playbook_agent.skills import MotionRequest
 from playbook_agent.tactics import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import RobotController
-from playbook_agent.world import WorldModel, WorldModelBuilder
+from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, goalie_ids, keeps_away
 from sslenv.policies.base import TeamContext
 from sslenv.tracking import TrackerConfig
 from sslenv.types import RefereeCommand
@@ -100,12 +100,7 @@ class PlaybookTeam:
         n = context.n_robots
         self._index = {a: i for i, a in enumerate(context.agents)}
         if tracker_config is None:
-            tracker_config = TrackerConfig(
-                latency_s=context.control_dt,
-                command_delay_s=context.control_dt,
-                control_period_s=context.control_dt,
-                ball_rolling_decel=context.ball_decel,
-            )
+            tracker_config = default_tracker_config(context.control_dt, context.ball_decel)
         self.world_builder = WorldModelBuilder(context.team, context.field, n, n, tracker_config, context.specs)
         self.controllers = [
             RobotController(spec, context.control_dt, context.field, context.kick_max_speed, seed=seed * 16 + i)
@@ -228,11 +223,8 @@ class PlaybookTeam:
         now = world.time
         command = referee.command
         self.game = GameState.from_referee(referee, tc.team, self.game)
-        keep_away = command is RefereeCommand.STOP or (
-            command.team is tc.team.opponent and command.kind in ("DIRECT_FREE", "PREPARE_KICKOFF", "PREPARE_PENALTY")
-        )
-        goalie_id = referee.blue_goalie if tc.team.value == "blue" else referee.yellow_goalie
-        their_goalie = referee.yellow_goalie if tc.team.value == "blue" else referee.blue_goalie
+        keep_away = keeps_away(command, tc.team)
+        goalie_id, their_goalie = goalie_ids(referee, tc.team)
         ctx = TacticContext(
             world=world,
             field=tc.field,

@@ -28,9 +28,18 @@ import numpy as np
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 from sslenv.tracking import TrackedBall, TrackedRobot, Tracker, TrackerConfig, wrap_angle
-from sslenv.types import DetectionFrame, RobotCommand, Team
+from sslenv.types import DetectionFrame, RefereeCommand, RobotCommand, Team
 
-__all__ = ["RobotState", "BallState", "WorldModel", "WorldModelBuilder", "to_team_frame"]
+__all__ = [
+    "BallState",
+    "RobotState",
+    "WorldModel",
+    "WorldModelBuilder",
+    "default_tracker_config",
+    "goalie_ids",
+    "keeps_away",
+    "to_team_frame",
+]
 
 
 def to_team_frame(x: float, y: float, flip: bool) -> tuple[float, float]:
@@ -281,3 +290,28 @@ class WorldModelBuilder:
             flip,
             snapshot.vision_time,
         )
+
+
+def default_tracker_config(control_dt: float, ball_decel: float) -> TrackerConfig:
+    """The tracker a team builds when it is not given one: the world model looks one control period ahead
+    (when the command sent now takes effect), with the default noise model."""
+    return TrackerConfig(
+        latency_s=control_dt,
+        command_delay_s=control_dt,
+        control_period_s=control_dt,
+        ball_rolling_decel=ball_decel,
+    )
+
+
+def keeps_away(command: RefereeCommand, team: Team) -> bool:
+    """The rules make ``team`` keep its distance from the ball: STOP, and the opponents' free kicks,
+    kickoffs and penalties."""
+    return command is RefereeCommand.STOP or (
+        command.team is team.opponent and command.kind in ("DIRECT_FREE", "PREPARE_KICKOFF", "PREPARE_PENALTY")
+    )
+
+
+def goalie_ids(referee: object, team: Team) -> tuple[int, int]:
+    """Our goalie's id and theirs, from a :class:`~sslenv.types.RefereeState`."""
+    blue, yellow = referee.blue_goalie, referee.yellow_goalie  # type: ignore[attr-defined]
+    return (blue, yellow) if team is Team.BLUE else (yellow, blue)

@@ -17,7 +17,7 @@ import numpy as np
 from playbook_agent.evaluation import PossessionTracker
 from playbook_agent.tactics.base import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import RobotController
-from playbook_agent.world import WorldModel, WorldModelBuilder
+from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, goalie_ids, keeps_away
 from sslenv.policies.base import TeamContext
 from sslenv.tracking import TrackerConfig
 from sslenv.types import RefereeCommand
@@ -54,12 +54,7 @@ class TacticTeam:
         n = context.n_robots
         self._index = {a: i for i, a in enumerate(context.agents)}
         if tracker_config is None:
-            tracker_config = TrackerConfig(
-                latency_s=context.control_dt,
-                command_delay_s=context.control_dt,
-                control_period_s=context.control_dt,
-                ball_rolling_decel=context.ball_decel,
-            )
+            tracker_config = default_tracker_config(context.control_dt, context.ball_decel)
         self.world_builder = WorldModelBuilder(context.team, context.field, n, n, tracker_config, context.specs)
         self.controllers = [
             RobotController(spec, context.control_dt, context.field, context.kick_max_speed, seed=seed * 16 + i)
@@ -101,11 +96,8 @@ class TacticTeam:
         world = self.world_builder.update(view.frames, self._sent, view.time, referee.defends_positive_x(tc.team))
         self.world = world
         command = referee.command
-        keep_away = command is RefereeCommand.STOP or (
-            command.team is tc.team.opponent and command.kind in ("DIRECT_FREE", "PREPARE_KICKOFF", "PREPARE_PENALTY")
-        )
-        goalie = referee.blue_goalie if tc.team.value == "blue" else referee.yellow_goalie
-        their_goalie = referee.yellow_goalie if tc.team.value == "blue" else referee.blue_goalie
+        keep_away = keeps_away(command, tc.team)
+        goalie, their_goalie = goalie_ids(referee, tc.team)
         ctx = TacticContext(
             world=world,
             field=tc.field,
