@@ -115,10 +115,8 @@ class Shoot(_KickTactic):
         self.aim = aim
         if aim.width < _NO_SHOT_WIDTH:
             return (f.half_length, 0.0), 0.08
-        # kick within a share of the open interval's half width
-        d = math.hypot(aim.target[0] - b.x, aim.target[1] - b.y)
+        # kick within a share of the open interval (its half width is 0.5 * width)
         tol = max(0.02, min(0.12, 0.4 * aim.width))
-        del d
         return aim.target, tol
 
     def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
