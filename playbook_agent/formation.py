@@ -85,7 +85,7 @@ class FormationTeam:
         view = next(iter(observations.values()))
         ctx = self.context
         referee = view.referee
-        world = self.world_builder.update(view.frames, self._sent, view.time, referee.defends_positive_x(ctx.team))
+        world = self.world_builder.update_from_view(view, self._sent)
         self.world = world
         command = referee.command
         halted = command is RefereeCommand.HALT

@@ -218,7 +218,7 @@ class PlaybookTeam:
         view = next(iter(observations.values()))
         tc = self.context
         referee = view.referee
-        world = self.world_builder.update(view.frames, self._sent, view.time, referee.defends_positive_x(tc.team))
+        world = self.world_builder.update_from_view(view, self._sent)
         self.world = world
         now = world.time
         command = referee.command

@@ -245,6 +245,17 @@ class WorldModelBuilder:
         self.tracker.reset()
         self._last_time = None
 
+    def update_from_view(self, view: object, sent_commands: np.ndarray | None) -> WorldModel:
+        """:meth:`update` from one agent's ``"frames"`` observation (:class:`~sslenv.soccer.env.TeamFrames`):
+        its frames, time and the side the referee says we defend."""
+        referee = view.referee  # type: ignore[attr-defined]
+        return self.update(
+            view.frames,
+            sent_commands,
+            view.time,
+            referee.defends_positive_x(self.team),  # type: ignore[attr-defined]
+        )
+
     def update(
         self,
         frames: Iterable[DetectionFrame],

@@ -48,6 +48,7 @@ from sslenv.field import FieldGeometry
 
 __all__ = [
     "BALL_DECEL",
+    "exit_distance",
     "ROBOT_MAX_SPEED",
     "ROBOT_ACCEL",
     "Intercept",
@@ -229,7 +230,7 @@ class Intercept:
     reachable: bool
 
 
-def _exit_distance(px: float, py: float, ux: float, uy: float, hx: float, hy: float) -> float:
+def exit_distance(px: float, py: float, ux: float, uy: float, hx: float, hy: float) -> float:
     """Path length from inside the box ``|x| <= hx, |y| <= hy`` along unit ``(ux, uy)`` to its edge (0 if out)."""
     if abs(px) > hx or abs(py) > hy:
         return 0.0
@@ -314,7 +315,7 @@ def intercept(
     if max_time is not None:
         horizon = min(horizon, _checks.positive("max_time", max_time, "s"))
     if s0 > 0.0 and field is not None:
-        exit_d = _exit_distance(bx, by, vx / s0, vy / s0, field.half_length, field.half_width)
+        exit_d = exit_distance(bx, by, vx / s0, vy / s0, field.half_length, field.half_width)
         horizon = min(horizon, _travel_time(s0, exit_d, decel))
     ux, uy = (vx / s0, vy / s0) if s0 > 0.0 else (0.0, 0.0)
 

@@ -60,6 +60,7 @@ from playbook_agent.evaluation import (
     ROBOT_RADIUS,
     Aim,
     best_point,
+    exit_distance,
     intercept,
     pass_evaluation,
     shot_aim,
@@ -491,7 +492,7 @@ def _path_data(ctx: TacticContext, frame: ScoringFrame) -> tuple[np.ndarray, np.
         else:
             ux, uy = vx / s0, vy / s0
             horizon = min(s0 / decel, _PATH_HORIZON)
-            exit_d = _exit_distance(bx, by, ux, uy, f.half_length, f.half_width)
+            exit_d = exit_distance(bx, by, ux, uy, f.half_length, f.half_width)
             disc = s0 * s0 - 2.0 * decel * exit_d
             if disc >= 0.0:
                 horizon = min(horizon, 2.0 * exit_d / (s0 + math.sqrt(disc)) if exit_d > 0 else 0.0)
@@ -505,21 +506,6 @@ def _path_data(ctx: TacticContext, frame: ScoringFrame) -> tuple[np.ndarray, np.
         return path, times, t_opp, stop
 
     return ctx.memo(_PATH_KEY, build)
-
-
-def _exit_distance(px: float, py: float, ux: float, uy: float, hx: float, hy: float) -> float:
-    if abs(px) > hx or abs(py) > hy:
-        return 0.0
-    out = math.inf
-    if ux > 0.0:
-        out = (hx - px) / ux
-    elif ux < 0.0:
-        out = (-hx - px) / ux
-    if uy > 0.0:
-        out = min(out, (hy - py) / uy)
-    elif uy < 0.0:
-        out = min(out, (-hy - py) / uy)
-    return out
 
 
 def _robot_times(d: np.ndarray) -> np.ndarray:
@@ -629,7 +615,7 @@ def _reference_intercept(frame: ScoringFrame, p: tuple[float, float], speed: flo
     # the ball leaves the field (the walls stop it there, near enough): be at the exit point
     b, v = frame.ball, frame.ball_velocity
     ux, uy = (v[0] / speed, v[1] / speed) if speed > 0 else (0.0, 0.0)
-    exit_d = _exit_distance(b[0], b[1], ux, uy, f.half_length, f.half_width)
+    exit_d = exit_distance(b[0], b[1], ux, uy, f.half_length, f.half_width)
     disc = speed * speed - 2.0 * frame.decel * exit_d
     t_exit = 2.0 * exit_d / (speed + math.sqrt(max(disc, 0.0))) if exit_d > 0 else 0.0
     ex, ey = b[0] + ux * exit_d, b[1] + uy * exit_d

@@ -93,7 +93,7 @@ class TacticTeam:
         view = next(iter(observations.values()))
         tc = self.context
         referee = view.referee
-        world = self.world_builder.update(view.frames, self._sent, view.time, referee.defends_positive_x(tc.team))
+        world = self.world_builder.update_from_view(view, self._sent)
         self.world = world
         command = referee.command
         keep_away = keeps_away(command, tc.team)
