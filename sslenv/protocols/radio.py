@@ -455,9 +455,9 @@ def _number(field_name: str, value: object) -> float:
 
 def _quantize(field_name: str, value: object, scale: float, low_raw: int, high_raw: int, unit: str) -> int:
     """``value`` (SI) → wire integer, or :class:`RadioRangeError` naming the field and the SI range."""
-    v = _number(field_name, value)
-    if math.isfinite(v):
-        raw = round(v * scale)
+    scaled = _number(field_name, value) * scale
+    if math.isfinite(scaled):
+        raw = round(scaled)
         if low_raw <= raw <= high_raw:
             return raw
     raise RadioRangeError(field_name, value, low_raw / scale, high_raw / scale, unit)
