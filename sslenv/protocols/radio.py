@@ -455,12 +455,13 @@ def _number(field_name: str, value: object) -> float:
 
 def _quantize(field_name: str, value: object, scale: float, low_raw: int, high_raw: int, unit: str) -> int:
     """``value`` (SI) → wire integer, or :class:`RadioRangeError` naming the field and the SI range."""
-    scaled = _number(field_name, value) * scale
+    number = _number(field_name, value)
+    scaled = number * scale
     if math.isfinite(scaled):
         raw = round(scaled)
         if low_raw <= raw <= high_raw:
             return raw
-    raise RadioRangeError(field_name, value, low_raw / scale, high_raw / scale, unit)
+    raise RadioRangeError(field_name, number, low_raw / scale, high_raw / scale, unit)
 
 
 def _integer(field_name: str, value: object, low: int, high: int) -> int:
@@ -472,7 +473,7 @@ def _integer(field_name: str, value: object, low: int, high: int) -> int:
         else:
             raise RadioProtocolError(f"{field_name}={value!r} is not an integer") from None
     if not low <= v <= high:
-        raise RadioRangeError(field_name, value, low, high)
+        raise RadioRangeError(field_name, v, low, high)
     return v
 
 
