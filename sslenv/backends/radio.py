@@ -478,6 +478,8 @@ class RadioLink:
                 logger.warning("radio: no command for %.3f s; stopping all robots", now - self._last_command)
             if self._last_stop is not None and now - self._last_stop < self.watchdog_s:
                 return False
+            if not self.link_up:  # nothing can be written; the first tick after a reopen sends the stop
+                return False
             if not self._send_batch(self._stop_records(), now, halt_all=True, watchdog=True):
                 return False
             self._last_stop = now
