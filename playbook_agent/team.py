@@ -66,6 +66,10 @@ class PlaybookTeam:
         selector: Selector parameters.
         weights: A JSON weights file to load (and ``opponent`` its entry) before the first play.
         opponent: The opponent's name for saved weights.
+        decide: ``"vision"`` (default): the team decides — play, roles, tactics, ERRT — on control steps that
+            bring new vision frames (or a new referee command), as the 2002 system ran once per camera frame;
+            the steps in between only re-run Go2Point and the velocity check from the predicted state toward
+            the waypoints already chosen. ``"every_step"``: decide on every control step.
     """
 
     observation = "frames"
@@ -80,11 +84,15 @@ class PlaybookTeam:
         selector: SelectorConfig | None = None,
         weights: str | Path | None = None,
         opponent: str = "default",
+        decide: str = "vision",
     ) -> None:
         from playbook_agent.plays import load_playbook
 
         if context.action_mode != "velocity":
             raise ValueError(f"PlaybookTeam acts in 'velocity' action mode, not {context.action_mode!r}")
+        if decide not in ("vision", "every_step"):
+            raise ValueError(f"decide must be 'vision' or 'every_step', got {decide!r}")
+        self.decide = decide
         self.context = context
         if playbook is None or isinstance(playbook, (str, Path)):
             playbook = load_playbook(playbook if playbook is not None else DEFAULT_PLAYBOOK)
@@ -243,7 +251,17 @@ class PlaybookTeam:
         sent = np.zeros((tc.n_robots, 3))
         if command is RefereeCommand.HALT:
             self._sent = sent
+            self.requests = {}
             return {a: np.zeros(5, dtype=np.float32) for a in observations}
+        if (
+            self.decide == "vision"
+            and not view.frames
+            and self.requests
+            and command is self._last_play_command
+            and self.executor is not None
+            and not keep_away  # the ball may roll during STOP: keep its distance every step
+        ):
+            return self._repeat(observations, world, sent)
         # a new set piece ends the running play (its situation is gone)
         if self.executor is not None and command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY", "DIRECT_FREE", "STOP"):
             if self._last_play_command is not command:
@@ -279,6 +297,23 @@ class PlaybookTeam:
                 actions[agent] = np.zeros(5, dtype=np.float32)
                 continue
             out = self.controllers[i](world, i, request)
+            sent[i] = out.command
+            actions[agent] = out.action.astype(np.float32)
+        self._sent = sent
+        return actions
+
+    def _repeat(self, observations: dict[str, Any], world: WorldModel, sent: np.ndarray) -> dict[str, np.ndarray]:
+        """A step without new vision: the last decision's requests, Go2Point from the predicted state."""
+        actions: dict[str, np.ndarray] = {}
+        for agent in observations:
+            i = self._index[agent]
+            request = self.requests.get(i)
+            if request is None or world.our_robot(i) is None:
+                actions[agent] = np.zeros(5, dtype=np.float32)
+                continue
+            out = self.controllers[i].repeat(world, i)
+            if out is None:
+                out = self.controllers[i](world, i, request)
             sent[i] = out.command
             actions[agent] = out.action.astype(np.float32)
         self._sent = sent

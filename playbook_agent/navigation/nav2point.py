@@ -9,6 +9,7 @@ to pass through at ``pass_speed`` while keeping the final orientation.
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass, replace
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
@@ -58,6 +59,12 @@ class Nav2Point:
         seed: Seed of the planner's private generator.
         safety: Parameters of the velocity check under the planner (:mod:`~playbook_agent.navigation.safety`);
             ``False`` switches it off.
+        reuse_path: Path reuse (not in the 2002 system, which replanned every frame): when the straight line to
+            the target is blocked but last call's smoothed path — from the robot's new position, through its
+            remaining waypoints, to the (slightly moved) target — is still free, it is taken again without a
+            search, at most this many calls in a row before a fresh plan (so a shorter way that opened up is
+            found within a few frames). 0 switches it off (every call searches, the paper's behaviour).
+        reuse_goal_shift: How far the target may have moved since the reused path was planned (m).
     """
 
     def __init__(
@@ -71,9 +78,19 @@ class Nav2Point:
         margin: float = 0.03,
         seed: int | None = None,
         safety: SafetyConfig | bool | None = None,
+        reuse_path: int = 4,
+        reuse_goal_shift: float = 0.10,
     ) -> None:
         if not (math.isfinite(pass_speed) and pass_speed >= 0):
             raise ValueError(f"pass_speed must be a finite speed >= 0 m/s, got {pass_speed!r}")
+        if not (isinstance(reuse_path, int) and reuse_path >= 0):
+            raise ValueError(f"reuse_path must be an int >= 0 (calls in a row), got {reuse_path!r}")
+        if not (math.isfinite(reuse_goal_shift) and reuse_goal_shift >= 0):
+            raise ValueError(f"reuse_goal_shift must be a finite distance >= 0 m, got {reuse_goal_shift!r}")
+        self.reuse_path = reuse_path
+        self.reuse_goal_shift = float(reuse_goal_shift)
+        self._last_path: tuple[tuple[float, float], ...] | None = None
+        self._reused = 0
         self.spec = spec
         self.field = field
         self.pass_speed = min(pass_speed, spec.max_speed * 0.9)
@@ -94,6 +111,8 @@ class Nav2Point:
     def reset(self, seed: int | None = None) -> None:
         """Forget the waypoint cache (a new episode)."""
         self.planner.reset(seed)
+        self._last_path = None
+        self._reused = 0
 
     def __call__(
         self,
@@ -135,7 +154,12 @@ class Nav2Point:
                 robot_radius=self.spec.radius,
                 margin=self.margin,
             )
-        plan = self.planner.plan((me.x, me.y), (target.x, target.y), obstacles)
+        plan = self._reuse((me.x, me.y), (target.x, target.y), obstacles) if self.reuse_path else None
+        if plan is None:
+            plan = self.planner.plan((me.x, me.y), (target.x, target.y), obstacles)
+            self._reused = 0
+            ok = plan.status == "reached" and not plan.escaped and len(plan.smoothed) > 2
+            self._last_path = plan.smoothed if ok else None
         goal = plan.goal
         wx, wy = plan.waypoint
         final = math.hypot(wx - goal[0], wy - goal[1]) < 1e-9 and plan.status in ("trivial", "reached")
@@ -149,6 +173,34 @@ class Nav2Point:
         if self.safety is not None and avoid_robots:
             motion, verdict = self.check_velocity(world, robot_id, motion)
         return NavCommand(motion, waypoint, final, plan, obstacles, verdict)
+
+    def _reuse(self, start: tuple[float, float], goal: tuple[float, float], obstacles: Obstacles) -> PlanResult | None:
+        """Last call's path again, when it is still free (see ``reuse_path``); None when a search is needed."""
+        last = self._last_path
+        if last is None or self._reused >= self.reuse_path:
+            return None
+        t0 = time.perf_counter()
+        sx, sy = start
+        gx, gy = goal
+        end = last[-1]
+        if math.hypot(gx - end[0], gy - end[1]) > self.reuse_goal_shift:
+            return None
+        if obstacles.clamp_to_bounds(goal) != (gx, gy) or not obstacles._point_free_xy(gx, gy):
+            return None  # the planner moves such goals; let it
+        if not obstacles._point_free_xy(sx, sy) or obstacles._segment_free_xy(sx, sy, gx, gy):
+            return None  # an escape, or a straight line: the planner's own cheap cases
+        via = list(last[1:-1])
+        while len(via) > 1 and obstacles._segment_free_xy(sx, sy, via[1][0], via[1][1]):
+            via.pop(0)  # already past the first waypoint: head for the next one
+        path = [(sx, sy), *via, (gx, gy)]
+        for a, b in zip(path, path[1:]):
+            if not obstacles._segment_free_xy(a[0], a[1], b[0], b[1]):
+                return None
+        self._reused += 1
+        self._last_path = tuple(path)
+        return PlanResult(
+            "reached", tuple(path), tuple(path), path[1], (gx, gy), False, False, False, 0, 0, time.perf_counter() - t0
+        )
 
     def check_velocity(
         self, world: WorldModel, robot_id: int, motion: MotionCommand, safety: VelocitySafety | None = None

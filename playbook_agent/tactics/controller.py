@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand
+from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
 from playbook_agent.skills.base import MotionRequest
 from playbook_agent.world import WorldModel
@@ -64,11 +64,14 @@ class RobotController:
         self._contact_check = VelocitySafety(
             spec.max_speed, spec.max_accel, spec.radius, SafetyConfig(clearance=0.0), forward_only=spec.is_diff
         )
+        # what the last full call steered toward, for :meth:`repeat`: (request, Go2Point target, final)
+        self._last: tuple[MotionRequest, MotionTarget, bool] | None = None
 
     def reset(self, seed: int | None = None) -> None:
         """Forget the planner's cache."""
         for nav in self._navs.values():
             nav.reset(seed)
+        self._last = None
 
     def _capped(self, max_speed: float | None, max_accel: float | None) -> tuple[Nav2Point, Go2Point]:
         key = (max_speed, max_accel)
@@ -100,6 +103,7 @@ class RobotController:
             motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
             if request.avoid_robots:  # no planner, but still no driving into robots
                 motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check)
+            self._last = (request, request.target, True)
         else:
             cmd = nav(
                 world,
@@ -110,6 +114,27 @@ class RobotController:
                 avoid_robots=request.avoid_robots,
             )
             motion, final = cmd.motion, cmd.final
+            self._last = (request, cmd.waypoint, final)
+        return self._output(motion, request, final)
+
+    def repeat(self, world: WorldModel, robot_id: int) -> ControlOutput | None:
+        """The last call's request again without replanning: Go2Point from the robot's new state toward the
+        waypoint the planner chose last time, under the same velocity check. For control steps between two
+        vision frames, where the world model has only been predicted forward (the obstacles are where the
+        planner already put them). None before the first call."""
+        if self._last is None:
+            return None
+        me = world.our_robot(robot_id)
+        if me is None:
+            raise ValueError(f"robot {robot_id} is not in the world model")
+        request, waypoint, final = self._last
+        nav, go = self._capped(request.max_speed, request.max_accel)
+        motion = go(waypoint, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
+        if request.avoid_robots:
+            motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check if request.direct else None)
+        return self._output(motion, request, final)
+
+    def _output(self, motion: MotionCommand, request: MotionRequest, final: bool) -> ControlOutput:
         kick = request.kick / self.kick_max_speed if request.kick > 0 else 0.0
         action = motion.to_action(self.spec, kick=min(kick, 1.0), dribble=1.0 if request.dribble else 0.0)
         if not np.all(np.isfinite(action)):
