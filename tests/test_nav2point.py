@@ -148,3 +148,28 @@ def test_the_planner_alone_dodges_a_slow_rammer_and_the_velocity_check_widens_th
         alone, checked = _rammed(safety=False, speed=speed), _rammed(safety=True, speed=speed)
         assert checked > 2 * 0.09 + 0.02, f"{speed} m/s: came within {checked:.3f} m"
         assert checked > alone + 0.02, f"{speed} m/s: {checked:.3f} m with the check, {alone:.3f} m without"
+
+
+def test_a_still_free_path_is_reused_without_a_search_and_a_blocked_one_is_not():
+    wall = [(0.0, y) for y in (-0.3, -0.1, 0.1, 0.3)]
+    spec = ssl_soccer_v0.parallel_env().specs[0]
+    world = _static_world(wall)
+    nav = Nav2Point(spec, 1 / 60, world.field, seed=0, reuse_path=3)
+    first = nav(world, 0, MotionTarget(1.0, 0.0, 0.0))
+    assert first.plan.status == "reached" and first.plan.nodes > 0
+    again = [nav(world, 0, MotionTarget(1.0, 0.02, 0.0)) for _ in range(3)]  # target moved 2 cm: still reused
+    assert all(c.plan.nodes == 0 and c.plan.iterations == 0 for c in again)
+    assert all(c.plan.waypoint == pytest.approx(first.plan.waypoint) for c in again)
+    assert all(c.obstacles.path_free(c.plan.smoothed).all() for c in again)
+    assert nav(world, 0, MotionTarget(1.0, 0.02, 0.0)).plan.nodes > 0  # at most reuse_path times in a row
+    # a robot now stands on the old path: searched again, and the new path avoids it
+    wx, wy = first.plan.waypoint
+    blocked = _static_world(wall + [(wx, wy)])
+    nav(world, 0, MotionTarget(1.0, 0.0, 0.0))
+    cmd = nav(blocked, 0, MotionTarget(1.0, 0.0, 0.0))
+    assert cmd.plan.nodes > 0 and cmd.obstacles.path_free(cmd.plan.smoothed).all()
+    # switched off: every call searches
+    off = Nav2Point(spec, 1 / 60, world.field, seed=0, reuse_path=0)
+    assert all(off(world, 0, MotionTarget(1.0, 0.0, 0.0)).plan.nodes > 0 for _ in range(3))
+    with pytest.raises(ValueError, match="reuse_path"):
+        Nav2Point(spec, 1 / 60, world.field, reuse_path=-1)

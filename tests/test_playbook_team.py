@@ -254,3 +254,39 @@ def test_table_1_corner_out_and_cross_runs_its_sequence_in_the_simulator():
         reached.append(next((k for k, step in enumerate(expected) if step not in seen), len(expected)))
     assert sum(r == len(expected) for r in reached) >= 2, reached
     assert sum(r >= 3 for r in reached) >= 6, reached
+
+
+@pytest.mark.parametrize("decide", ["vision", "every_step"])
+def test_the_team_decides_once_per_vision_frame_and_steers_every_step(decide):
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})  # cmdragons2002: 30 Hz vision, 60 Hz control
+    obs, _ = env.reset(seed=3, options={"command": "FORCE_START", "ball": (0.5, 0.3)})
+    team = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=3, decide=decide)
+    decisions = 0
+    tick = team.goalie.tick
+
+    def counted(*args, **kwargs):
+        nonlocal decisions
+        decisions += 1
+        return tick(*args, **kwargs)
+
+    team.goalie.tick = counted
+    steps = with_frames = moving = 0
+    for _ in range(120):
+        mine = {a: o for a, o in obs.items() if a.startswith("blue")}
+        with_frames += bool(next(iter(mine.values())).frames)
+        actions = team.act(mine)
+        moving += any(np.abs(a[:3]).max() > 1e-3 for a in actions.values())
+        steps += 1
+        obs, *_ = env.step(actions)
+    assert with_frames < steps * 0.7  # the camera is slower than the control loop
+    if decide == "vision":
+        assert decisions <= with_frames + 2  # (+ the first steps, before any request exists)
+    else:  # every step once the goalie is tracked (the first few steps see no robots yet)
+        assert decisions >= steps - 10 and decisions > with_frames + 30
+    assert moving > steps * 0.8  # Go2Point still steers on the steps in between
+    with pytest.raises(ValueError, match="decide"):
+        PlaybookTeam(TeamContext.from_env(env, "blue"), decide="sometimes")

@@ -205,12 +205,10 @@ def test_goalie_arc_and_shot_and_clear():
         g = make_tactic("goalie")
         req = g.tick(ctx, 0)
         x, y = req.target.x, req.target.y
-        assert in_own_area(x, y, 0.0) and x >= -HL + 0.10 - 1e-9 and abs(y) <= 0.25 + 1e-9
+        assert in_own_area(x, y, 0.0) and x >= -HL + 0.12 - 1e-9 and abs(y) <= 0.25 + 1e-9
         assert req.defense_areas == "none" and req.avoid_ball is False
         if abs(ball[1]) < 0.5:
             assert (x, y) == pytest.approx(goalie_arc_spot(ball, GOAL, FIELD))
-        if ball == (-1.2, -1.0):  # near our goal line, wide of the post: flush against that post
-            assert (x, y) == pytest.approx((-HL + 0.10, -0.25))
     assert goalie_arc_spot((0.0, 0.0), GOAL, FIELD) == pytest.approx((-HL + 0.19, 0.0), abs=1e-3)
     # a shot at the far post: to the ball's path
     ball, v = (-0.4, 0.0), (-3.0, -0.8)

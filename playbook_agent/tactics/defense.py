@@ -133,11 +133,7 @@ class DefenseConfig:
         goalie_max_y: Largest ``|y|`` of the goalie's arc position (m).
         goalie_min_x: The goalie stays at least this far in front of the goal line (m).
         clear_speed: The goalie clears balls slower than this inside our defense area (m/s).
-        clear_origin_back: The goalie clears along the line from this far behind our goal centre through the
-            ball (m).
-        post_zone_depth: A ball within this distance of our goal line ...
-        post_zone_inset: ... and at most this far inside a post (or wide of it) puts the goalie at that post (m).
-        goalie_post_x: The goalie's distance from the goal line at a post (m).
+        clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
     """
 
     stand_off: float = 0.14
@@ -159,10 +155,7 @@ class DefenseConfig:
     goalie_max_y: float = 0.25
     goalie_min_x: float = 0.12
     clear_speed: float = 0.4
-    clear_origin_back: float = 0.3
-    post_zone_depth: float = 0.3
-    post_zone_inset: float = 0.03
-    goalie_post_x: float = 0.10
+    clear_y_fraction: float = 0.6
 
 
 DEFAULT_CONFIG = DefenseConfig()
@@ -810,9 +803,6 @@ class Goalie(_ShotAware):
         f = ctx.field
         if not self._ball_known(ctx):
             return goalie_arc_spot((0.0, 0.0), (-f.half_length, 0.0), f, self.config)
-        post = self._post_spot(ctx)
-        if post is not None:  # also against a ball moving along the goal line: it meets the goalie's side
-            return post
         shot = self._shot_spot(ctx, me)
         if shot is not None:
             return self._inside(ctx, shot, ctx.world.ball)
@@ -822,18 +812,6 @@ class Goalie(_ShotAware):
         self._aim = aim
         target = aim.target if aim.width > 0 else (-f.half_length, 0.0)
         return goalie_arc_spot((b.x, b.y), target, f, self.config)
-
-    def _post_spot(self, ctx: TacticContext) -> Point | None:
-        """A ball near our goal line, at or wide of a post: stand flush against that post on the goal line.
-
-        From there the open angle is a sliver, and a ball rolled or crossed along the goal line meets the
-        goalie's side instead of slipping between its back and the line (the arc spot leaves that gap)."""
-        b = ctx.world.ball
-        f = ctx.field
-        c = self.config
-        if b.x > -f.half_length + c.post_zone_depth or abs(b.y) < f.goal_width / 2 - c.post_zone_inset:
-            return None
-        return -f.half_length + c.goalie_post_x, math.copysign(c.goalie_max_y, b.y)
 
     def _inside(self, ctx: TacticContext, p: Point, ball: Any) -> Point:
         """A shot spot kept in front of the goal walls and inside our defense area (moved along the path)."""
@@ -859,7 +837,7 @@ class Goalie(_ShotAware):
         self.mode = "arc"
         spot = self._spot(ctx, me)
         assert spot is not None
-        shooting = self._ball_known(ctx) and self._post_spot(ctx) is None and self._shot_spot(ctx, me) is not None
+        shooting = self._ball_known(ctx) and self._shot_spot(ctx, me) is not None
         x, y = self._legal(ctx, spot)
         if ctx.keep_away:  # the area comes first
             x = _clamp(x, -ctx.field.half_length + self.config.goalie_min_x, -ctx.field.half_length + 0.2)
@@ -875,16 +853,8 @@ class Goalie(_ShotAware):
             self._skill_robot = me.id
         b = ctx.world.ball
         f = ctx.field
-        # away from the goal: along the line from a point behind the goal centre through the ball, so the
-        # line-up spot behind the ball is on the goal's side, where the goalie already is (lining up for a
-        # kick toward midfield from beside a ball near the goal line pushes the ball into the goal)
-        ox, oy = -f.half_length - self.config.clear_origin_back, 0.0
-        dx, dy = b.x - ox, b.y - oy
-        n = math.hypot(dx, dy) or 1.0
-        aim = (
-            _clamp(b.x + dx / n, -f.half_length, f.half_length),
-            _clamp(b.y + dy / n, -f.half_width + 0.1, f.half_width - 0.1),
-        )
+        side = 1.0 if b.y >= 0 else -1.0
+        aim = (0.0, side * self.config.clear_y_fraction * f.half_width)
         request = self._skill(ctx.world, me, aim, ctx.kick_max_speed, ctx.ball_decel, defense_areas="none")
         if self._skill.status is SkillStatus.SUCCEEDED:
             self._skill.reset()
