@@ -678,8 +678,8 @@ def decode_referee(data: bytes, limits: RefereeLimits | None = None, *, time_off
         if team.goalkeeper > limits.max_robot_id:
             raise ProtocolError("range", f"goalkeeper {team.goalkeeper} > {limits.max_robot_id}")
     raw_command, raw_stage = int(msg.command), int(msg.stage)
-    command = _COMMANDS.get(raw_command) or _COMMAND_FALLBACK.get(raw_command)
-    stage = _STAGES.get(raw_stage) or _STAGE_FALLBACK.get(raw_stage)
+    command = _COMMANDS.get(raw_command, _COMMAND_FALLBACK.get(raw_command))
+    stage = _STAGES.get(raw_stage, _STAGE_FALLBACK.get(raw_stage))
     if command is None or stage is None:
         raise ProtocolError("range", f"unknown command {raw_command} or stage {raw_stage}")
     stage_left = msg.stage_time_left / _US
@@ -692,7 +692,7 @@ def decode_referee(data: bytes, limits: RefereeLimits | None = None, *, time_off
     next_command = None
     if msg.HasField("next_command"):
         raw = int(msg.next_command)
-        next_command = _COMMANDS.get(raw) or _COMMAND_FALLBACK.get(raw)
+        next_command = _COMMANDS.get(raw, _COMMAND_FALLBACK.get(raw))
     state = RefereeState(
         command=command,
         stage=stage,
@@ -774,6 +774,7 @@ def encode_grsim_replacement(teleport: Teleport) -> bytes:
     """A ``grSim_Packet`` placing robots and/or the ball (grSim's robot heading is in degrees)."""
     pkt = grSim_Packet_pb2.grSim_Packet()
     rep = pkt.replacement
+    rep.SetInParent()
     for (team, rid), (x, y, th) in teleport.robots.items():
         r = rep.robots.add()
         r.x, r.y, r.dir = float(x), float(y), math.degrees(float(th))
