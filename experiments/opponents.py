@@ -263,6 +263,14 @@ class OpponentTeam:
         gy = max(-reach, min(reach, gy))
         return (gx, gy), math.atan2(by - gy, bx - gx)
 
+    def _goalie(self, view: DecodedObservation, keep_away: bool) -> tuple[tuple[float, float], float | None, str]:
+        """The goalie's plan: :meth:`_goalie_target`, or clearing a slow ball out of the own defense area."""
+        bx, by = predict(view.ball)
+        if self._in_own_area(bx, by) and not keep_away and math.hypot(view.ball.vx, view.ball.vy) < 0.5:
+            return (0.0, by * 2.0), None, "kick"  # clear the ball up-field
+        target, heading = self._goalie_target(view)
+        return target, heading, "go"
+
     def _in_own_area(self, x: float, y: float) -> bool:
         f = self.context.field
         return x < -f.half_length + f.defense_depth + 0.05 and abs(y) < f.defense_width / 2 + 0.05
@@ -287,7 +295,7 @@ class CircleDefendersTeam(OpponentTeam):
     """The paper's figure-5 strategy with a fixed role assignment.
 
     * robot 0 — **goalie**: on the line 0.12 m in front of its goal line, between the ball and the goal centre
-      (clamped to the posts less 0.04 m);
+      (clamped to the posts less 0.04 m); it clears a slow ball out of its defense area;
     * robots 1 and 2 — **circle defenders** on circles of ``radii`` (default 1.0 m and 1.6 m) about the own goal
       centre, at the ball's bearing from it, bearings clamped to ``max_bearing`` (default ±0.65 rad, which keeps
       the 1.6 m circle on the 2002 field); they move along their circle (steps of ≤ 0.2 rad toward the
@@ -332,10 +340,7 @@ class CircleDefendersTeam(OpponentTeam):
         bx, by = predict(view.ball)
         gx = -f.half_length
         plans: dict[int, tuple[tuple[float, float], float | None, str]] = {}
-        target, heading = self._goalie_target(view)
-        plans[0] = (target, heading, "go")
-        if self._in_own_area(bx, by) and not keep_away and math.hypot(view.ball.vx, view.ball.vy) < 0.5:
-            plans[0] = ((0.0, by * 2.0), None, "kick")  # clear the ball up-field
+        plans[0] = self._goalie(view, keep_away)
         bearing = max(-self.max_bearing, min(self.max_bearing, math.atan2(by, bx - gx)))
         for k, radius in enumerate(self.radii):
             i = 1 + k
@@ -362,7 +367,8 @@ class CircleDefendersTeam(OpponentTeam):
 class StaticWallTeam(OpponentTeam):
     """Robots that hold fixed spots, and one attacker.
 
-    * robot 0 — **goalie** standing still at the goal centre, 0.12 m in front of the goal line;
+    * robot 0 — **goalie** standing still at the goal centre, 0.12 m in front of the goal line (it leaves the
+      spot only to clear a slow ball out of its defense area);
     * robots 1 … n−2 — hold ``spots`` (in fractions of (half-length, half-width), team frame; default
       (−0.5, 0.4), (−0.5, −0.4), (−0.15, 0.0): a wall across the own half), facing the ball;
     * the last robot — **attacker** driving the ball at the opponents' goal.
@@ -404,6 +410,8 @@ class StaticWallTeam(OpponentTeam):
                 plans[i] = ((sx, sy), math.atan2(by - sy, bx - sx), "go")
             else:
                 plans[i] = self._attack(view)
+        if self._in_own_area(bx, by) and not keep_away and math.hypot(view.ball.vx, view.ball.vy) < 0.5:
+            plans[0] = ((0.0, by * 2.0), None, "kick")  # clear the ball up-field
         return plans
 
 
@@ -411,7 +419,7 @@ class LeftAttackTeam(OpponentTeam):
     """Attacks always down its own left wing (+y in its team frame; an observer in its own team frame sees
     the attack on its right, −y).
 
-    * robot 0 — **goalie** (the scripted goalie line);
+    * robot 0 — **goalie** (the scripted goalie line; clears a slow ball out of its defense area);
     * robots 1, 2 — **defenders** at (−0.6, ±0.3) × (half-length, half-width), facing the ball;
     * robot 3 — **attacker**: while the ball is short of ``shoot_x`` (0.5 × half-length) it pushes the ball
       (no kick) toward the wing point ``lane_y`` (0.6) × half-width, 0.5 m ahead of the ball; beyond, it shoots
@@ -444,8 +452,7 @@ class LeftAttackTeam(OpponentTeam):
         bx, by = predict(view.ball)
         lane = self.lane_y * f.half_width
         plans: dict[int, tuple[tuple[float, float], float | None, str]] = {}
-        target, heading = self._goalie_target(view)
-        plans[0] = (target, heading, "go")
+        plans[0] = self._goalie(view, keep_away)
         for k, i in enumerate((1, 2)):
             sx, sy = -0.6 * f.half_length, (0.3 if k == 0 else -0.3) * f.half_width
             plans[i] = ((sx, sy), math.atan2(by - sy, bx - sx), "go")
@@ -465,7 +472,7 @@ class LeftAttackTeam(OpponentTeam):
 class SwarmTeam(OpponentTeam):
     """Sends three robots to the ball.
 
-    * robot 0 — **goalie** (the scripted goalie line);
+    * robot 0 — **goalie** (the scripted goalie line; clears a slow ball out of its defense area);
     * robot 1 — **chaser** driving the ball at the opponents' goal and kicking;
     * robots 2, 3 — **pressers** at ``press_distance`` (0.2 m) from the ball on either side of the chaser's
       line (±90° off the ball → goal direction), so three robots are within 0.3 m of the ball most of the time;
@@ -495,8 +502,7 @@ class SwarmTeam(OpponentTeam):
         f = self.context.field
         bx, by = predict(view.ball)
         plans: dict[int, tuple[tuple[float, float], float | None, str]] = {}
-        target, heading = self._goalie_target(view)
-        plans[0] = (target, heading, "go")
+        plans[0] = self._goalie(view, keep_away)
         plans[1] = self._attack(view)
         ux, uy = f.half_length - bx, -by
         n = math.hypot(ux, uy) or 1.0

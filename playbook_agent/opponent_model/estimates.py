@@ -6,7 +6,7 @@ Every function reads an :class:`~playbook_agent.opponent_model.model.OpponentMod
 
 * :func:`static_positions` — spots robots hold (static-occupancy clusters): send a robot there;
 * :func:`lanes`, :func:`busiest_lane_point`, :func:`recurring_paths` — used trajectories: block them;
-* :func:`attack_sides` — where their ball possession enters our half (left / centre / right): defend there;
+* :func:`attack_sides` — where they have the ball in our half (left / centre / right): defend there;
 * :func:`capabilities`, :func:`team_capability` — max speed and acceleration: prediction and intercepts;
 * :func:`robots_to_ball` — how many robots they send to the ball: the number of our defenders;
 * :func:`role_structure`, :func:`goalie_estimate` — "goalie + circle r=1.00 + circle r=1.60 + attacker + support";
@@ -188,7 +188,7 @@ class RecurringPath:
     length_m: float
 
 
-def recurring_paths(model: OpponentModel, match_m: float = 0.2, min_count: float = 3.0) -> list[RecurringPath]:
+def recurring_paths(model: OpponentModel, match_m: float = 0.15, min_count: float = 3.0) -> list[RecurringPath]:
     """Trips clustered greedily: a trip joins the first path (most frequent first) whose mean trip is within
     ``match_m`` mean point-to-point distance (same direction); paths of at least ``min_count`` trips are
     returned, most frequent first."""
@@ -275,14 +275,15 @@ def most_occupied_cell(
 
 @dataclass(frozen=True)
 class AttackSides:
-    """Where the ball is while they have it (our team frame: left = +y, looking from our goal up-field).
+    """Where the ball is while they are at it first (their nearest robot within 0.3 m of it and nearer than
+    ours; our team frame: left = +y, looking from our goal up-field).
 
     Attributes:
         left: Share with y > ``band`` × half-width.
         centre: Share in between.
         right: Share with y < −``band`` × half-width.
         mean_y: Mean ball y (m).
-        seconds: Decayed seconds of their possession in ``region`` (s).
+        seconds: Decayed seconds of their ball in ``region`` (s).
         region: ``"our_half"``, or ``"field"`` when our half had less than ``min_seconds``.
     """
 
@@ -303,8 +304,9 @@ class AttackSides:
 
 
 def attack_sides(model: OpponentModel, band: float = 1 / 3, min_seconds: float = 1.0) -> AttackSides:
-    """Left / centre / right shares of their ball possession in our half (x < 0), or on the whole field
-    when our half has less than ``min_seconds`` of it."""
+    """Left / centre / right shares of their ball (see :class:`AttackSides`) in our half (x < 0), or on the
+    whole field when our half has less than ``min_seconds`` of it. Measured against ``left-attack`` (6 seeds ×
+    120 s, ``scripted`` observer): 52–88 % on its side, where the SPEC possession gave the wrong side once."""
     grid = model.grid
     ball = model.their_ball * model.clock.scale
     xs, ys = grid.centres()
@@ -318,7 +320,8 @@ def attack_sides(model: OpponentModel, band: float = 1 / 3, min_seconds: float =
     edge = band * model.field.half_width
     left = float(w[ys > edge].sum()) / total
     right = float(w[ys < -edge].sum()) / total
-    return AttackSides(left, 1.0 - left - right, right, float((w * ys).sum()) / total, total, region)
+    centre = float(w[np.abs(ys) <= edge].sum()) / total
+    return AttackSides(left, centre, right, float((w * ys).sum()) / total, total, region)
 
 
 # ------------------------------------------------------------------------------------------ capabilities
@@ -422,14 +425,19 @@ class BallEngagement:
     not always within 0.3 m of it: the ball is kicked away, the robot goes round it to line up, the other team
     contests it (measured against ``swarm``, whose three ball robots aim at 0.2 m: two of them within 0.3 m
     most of the time, three only 9 %). So the estimate is per robot: a robot is *sent to the ball* when it
-    spends at least ``share`` (45 %) of the ball-seen time within the model's ``follow_ball_m`` (0.5 m) of it
-    — measured shares: 0.54–0.69 for the ball robots of ``swarm``, ``circle-defenders``, ``static-wall`` and
-    ``left-attack``, at most 0.32 for their other robots.
+    follows it: the mean of two shares is at least ``score`` (0.45) — its *follow share*, the share of the
+    ball-seen time within the model's ``follow_ball_m`` (0.5 m) of the ball, and its *tracking* τ = 1 −
+    E|r − b|² / E|r̄ − b|² (robot r, ball b, r̄ the robot's mean position: 0 for a robot that stays put, 1 for
+    one glued to the ball). The second keeps out defenders the ball keeps coming to (a circle defender in the
+    ball's way spends up to a third of its time within 0.5 m of it). Measured over 6 seeds × 120 s against
+    ``swarm``, ``circle-defenders``, ``static-wall`` and ``left-attack``: score 0.48–0.85 for every ball robot,
+    at most 0.42 for every other robot (the swarm's defender and the left-attack's wing support come closest).
 
     Attributes:
         sent: The number of robots sent to the ball (the estimate).
         sent_ids: Their ids.
         follow_share: Per robot, share of its ball-seen time within ``follow_ball_m`` of the ball.
+        tracking: Per robot, τ (see above).
         near_share_robot: Per robot, share within ``near_ball_m`` (0.3 m).
         typical_near: Median number within 0.3 m over the time at least one is.
         mean_near: Mean of that count over the same time.
@@ -442,6 +450,7 @@ class BallEngagement:
     sent: int
     sent_ids: tuple[int, ...]
     follow_share: dict[int, float]
+    tracking: dict[int, float]
     near_share_robot: dict[int, float]
     typical_near: int
     mean_near: float
@@ -467,7 +476,7 @@ def _median_count(hist: np.ndarray) -> tuple[int, float, float]:
     return median, mean, total
 
 
-def robots_to_ball(model: OpponentModel, share: float = 0.45, min_seconds: float = 5.0) -> BallEngagement:
+def robots_to_ball(model: OpponentModel, score: float = 0.45, min_seconds: float = 5.0) -> BallEngagement:
     """The number of robots they send to the ball (see :class:`BallEngagement`); robots with less than
     ``min_seconds`` of ball-seen data are not counted."""
     k = model.clock.scale
@@ -478,15 +487,27 @@ def robots_to_ball(model: OpponentModel, share: float = 0.45, min_seconds: float
     dist = tuple(float(v) / total for v in near) if total > 0 else tuple(0.0 for _ in near)
     follow: dict[int, float] = {}
     close: dict[int, float] = {}
+    taus: dict[int, float] = {}
     sent: list[int] = []
     for rid in model.robot_ids:
         s = model.slot(rid)
-        seen = float(model.ball_slot_seconds[s] * k)
-        follow[rid] = float(model.follow_seconds[s] * k / seen) if seen > 0 else 0.0
-        close[rid] = float(model.near_seconds[s] * k / seen) if seen > 0 else 0.0
-        if seen >= min_seconds and follow[rid] >= share:
+        seen = float(model.ball_slot_seconds[s])
+        follow[rid] = float(model.follow_seconds[s] / seen) if seen > 0 else 0.0
+        close[rid] = float(model.near_seconds[s] / seen) if seen > 0 else 0.0
+        taus[rid] = _tracking(model.ball_pair[s], seen)
+        if seen * k >= min_seconds and (follow[rid] + taus[rid]) / 2 >= score:
             sent.append(rid)
-    return BallEngagement(len(sent), tuple(sent), follow, close, typical, mean, engaged, dist, total)
+    return BallEngagement(len(sent), tuple(sent), follow, taus, close, typical, mean, engaged, dist, total)
+
+
+def _tracking(pair: np.ndarray, weight: float) -> float:
+    """τ = 1 − E|r − b|² / E|r̄ − b|² from the sums of :attr:`OpponentModel.ball_pair` (0 without data)."""
+    if not weight > 0:
+        return 0.0
+    rx, ry, rr, bx, by, bb, rb = pair / weight
+    d2 = rr - 2.0 * rb + bb
+    dbar2 = bb - 2.0 * (rx * bx + ry * by) + rx * rx + ry * ry
+    return float(1.0 - d2 / dbar2) if dbar2 > 1e-9 else 0.0
 
 
 # ------------------------------------------------------------------------------------------ roles
@@ -725,7 +746,7 @@ class OpponentSummary:
         d["goalie"].pop("y_edges")
         d["goalie"].pop("y_seconds")
         d["robots"] = {str(k): v for k, v in d["robots"].items()}
-        for key in ("follow_share", "near_share_robot"):
+        for key in ("follow_share", "tracking", "near_share_robot"):
             d["ball"][key] = {str(k): v for k, v in d["ball"][key].items()}
         d["predicates"] = self.predicates()
         return d

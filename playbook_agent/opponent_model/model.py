@@ -14,7 +14,9 @@ robots):
   seen); per frame, a histogram of how many are within 0.3 m (and of how many are "engaged": within 0.3 m
   or closing on the ball, see below);
 * **possession** (the playbook's :class:`~playbook_agent.evaluation.PossessionTracker`): seconds theirs / ours /
-  loose, and where the ball is while it is theirs (a grid);
+  loose; and where the ball is while they are *at it first* (their nearest robot within ``near_ball_m`` and
+  nearer than ours: a grid — the SPEC possession, 0.3 s alone at the ball, is rare in contested play and
+  left too few samples to tell an attack side in a two-minute game);
 * **goalie**: which robot it is (the referee's id when given, else the robot in their defense area nearest
   their goal centre), a histogram of its y, and the sums of a linear fit of its y on the ball's y.
 
@@ -194,6 +196,7 @@ _DATA = (
     "near_seconds",
     "follow_seconds",
     "ball_slot_seconds",
+    "ball_pair",
     "goalie_seconds",
     "dist_hist",
     "bearing",
@@ -275,6 +278,8 @@ class OpponentModel:
         self.near_seconds = np.zeros(n_slots)
         self.follow_seconds = np.zeros(n_slots)
         self.ball_slot_seconds = np.zeros(n_slots)
+        # Σw·rx, Σw·ry, Σw·|r|², Σw·bx, Σw·by, Σw·|b|², Σw·r·b (robot r, ball b; weight Σw is ball_slot_seconds)
+        self.ball_pair = np.zeros((n_slots, 7))
         self.goalie_seconds = np.zeros(n_slots)
         self.dist_hist = np.zeros((n_slots, len(self.distance_edges) - 1))
         self.bearing = np.zeros((n_slots, 3))  # Σw, Σwφ, Σwφ² of the bearing from their goal centre (rad)
@@ -375,6 +380,7 @@ class OpponentModel:
         live = self._live
         seen = [False] * self.capacity
         near = engaged = 0
+        their_nearest = math.inf
         goalie_slot, goalie_d, goalie_y = -1, math.inf, 0.0
         area_x = gx - self.field.defense_depth - 0.15
         area_y = self.field.defense_width / 2 + 0.15
@@ -450,7 +456,17 @@ class OpponentModel:
             if ball_ok:
                 dbx, dby = bx - x, by - y
                 db = math.hypot(dbx, dby)
+                if db < their_nearest:
+                    their_nearest = db
                 self.ball_slot_seconds[s] += w
+                bp = self.ball_pair[s]
+                bp[0] += w * x
+                bp[1] += w * y
+                bp[2] += w * (x * x + y * y)
+                bp[3] += w * bx
+                bp[4] += w * by
+                bp[5] += w * (bx * bx + by * by)
+                bp[6] += w * (x * bx + y * by)
                 if db <= c.follow_ball_m:
                     self.follow_seconds[s] += w
                 if db <= c.near_ball_m:
@@ -489,9 +505,15 @@ class OpponentModel:
             state = self.possession.update(world)
             k = 0 if state is Possession.THEIRS else 1 if state is Possession.OURS else 2
             self.possession_seconds[k] += w
-            if k == 0:
-                ix, iy = grid.index(bx, by)
-                self.their_ball[ix, iy] += w
+            if their_nearest <= c.near_ball_m:
+                our_nearest = math.inf
+                for r in world.ours:
+                    d = math.hypot(r.x - bx, r.y - by)
+                    if d < our_nearest:
+                        our_nearest = d
+                if their_nearest < our_nearest:
+                    ix, iy = grid.index(bx, by)
+                    self.their_ball[ix, iy] += w
 
     def _break(self, s: int) -> None:
         """Robot slot ``s`` lost continuity: no differencing across the gap, its trip is dropped."""
