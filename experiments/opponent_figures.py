@@ -196,11 +196,21 @@ def plot_model(model: OpponentModel, out_dir: str | Path, prefix: str = "opponen
     fig, ax = plt.subplots(figsize=size)
     occ = model.occupancy_grid()
     x0, x1, y0, y1 = model.grid.extent
+    from matplotlib.colors import PowerNorm
+
     shown = np.where(occ > 0, occ, np.nan)
-    im = ax.imshow(shown.T, origin="lower", extent=(x0, x1, y0, y1), cmap="Greys", interpolation="nearest")
+    top = float(np.nanmax(shown)) if np.isfinite(shown).any() else 1.0
+    im = ax.imshow(
+        shown.T,
+        origin="lower",
+        extent=(x0, x1, y0, y1),
+        cmap="Greys",
+        norm=PowerNorm(0.5, vmin=0.0, vmax=top),  # square-root scale: the goalie's cell does not wash out the rest
+        interpolation="nearest",
+    )
     draw_field(ax, field, color="tab:green")
     _overlay_estimates(ax, model, roles)
-    fig.colorbar(im, ax=ax, shrink=0.75, label="seconds per 0.1 m cell (decayed)")
+    fig.colorbar(im, ax=ax, shrink=0.75, label="seconds per 0.1 m cell (decayed; square-root scale)")
     ax.set_title(f"{title}: occupancy — {roles.summary}", fontsize=9)
     paths.append(_save(fig, out / f"{prefix}_occupancy.png", dpi))
 
@@ -240,7 +250,10 @@ def plot_model(model: OpponentModel, out_dir: str | Path, prefix: str = "opponen
         a.set_ylabel("seconds")
         a.set_yscale("log")
         a.legend(fontsize=7)
-    axes[0].set_title(f"{title}: speed and acceleration histograms (max: 98th / 95th percentile)", fontsize=9)
+    axes[0].set_title(
+        f"{title}: speed and acceleration histograms (max: 98th pct of the moving speeds, 90th of the accelerations)",
+        fontsize=9,
+    )
     fig.tight_layout()
     paths.append(_save(fig, out / f"{prefix}_speeds.png", dpi))
     return paths
