@@ -1,0 +1,76 @@
+"""The CLI pieces: ``experiments.run_backend.run`` on each backend, and ``bench_hardware``'s record."""
+
+from __future__ import annotations
+
+import socket
+import threading
+import time
+
+import pytest
+
+from experiments.run_backend import run
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_run_on_the_embedded_sim() -> None:
+    record = run("sim", team="ballchaser", duration_s=1.0)
+    assert record["steps"] == 60 and record["sim_time_s"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("backend", ["simproto", "grsim"])
+def test_run_over_the_network_against_the_embedded_sim(backend: str) -> None:
+    pytest.importorskip("google.protobuf")
+    record = run(backend, team="playbook", embedded=True, duration_s=1.0)
+    assert record["steps"] == 60
+    assert record["vision"]["dropped"] == {} and record["vision"]["accepted"] >= 25
+    assert record["geometry"] == "cmdragons2002"
+
+
+def test_run_real_needs_a_serial_port() -> None:
+    with pytest.raises(ValueError, match="serial"):
+        run("real")
+    with pytest.raises(ValueError, match="unknown backend"):
+        run("gazebo")
+
+
+def test_real_time_serve_and_run() -> None:
+    pytest.importorskip("google.protobuf")
+    from experiments.run_backend import serve
+
+    ports = tuple(_free_port() for _ in range(5))
+    ready = threading.Event()
+    out: dict = {}
+    kwargs = {
+        "ports": ports[:3],
+        "vision": ("224.5.23.2", ports[3]),
+        "referee": ("224.5.23.1", ports[4]),
+        "duration_s": 2.0,
+        "on_start": lambda _: ready.set(),
+    }
+    thread = threading.Thread(target=lambda: out.update(serve(**kwargs)), daemon=True)
+    thread.start()
+    assert ready.wait(10.0)
+    record = run(
+        "simproto", team="ballchaser", duration_s=1.0, sim_ports=ports[:3], vision_port=ports[3], referee_port=ports[4]
+    )
+    thread.join(10.0)
+    assert record["vision"]["accepted"] >= 15 and out["commands"]["blue"] >= 30
+
+
+def test_bench_hardware_record() -> None:
+    pytest.importorskip("google.protobuf")
+    from experiments.bench_hardware import bench_hardware
+
+    start = time.perf_counter()
+    record = bench_hardware(seconds=1.0)
+    assert time.perf_counter() - start < 30
+    assert record["dropped"] == {} and record["datagrams"] >= 25
+    for check in record["checks"]:
+        assert set(check) == {"name", "value", "unit", "target", "met"}
+        assert check["unit"] == "ms" and check["target"].startswith("<= ")
+        assert isinstance(check["value"], float) and isinstance(check["met"], bool)
