@@ -8,3 +8,6 @@ from sslenv.policies import register_team
 
 register_team("formation", "playbook_agent.formation:FormationTeam")
 register_team("playbook", "playbook_agent.team:PlaybookTeam")
+register_team("playbook-model", "playbook_agent.team:ModelPlaybookTeam")
+
+import experiments.opponents  # noqa: E402,F401  (registers the fixed-strategy opponents of issue 7)

@@ -216,6 +216,14 @@ def _bench_agent(**kwargs: Any) -> dict[str, Any]:
     return bench_agent(**kwargs)
 
 
+def _bench_opponent_model(**kwargs: Any) -> dict[str, Any]:
+    from experiments.bench_opponent_model import bench_opponent_model
+
+    if "opponents" in kwargs:
+        kwargs["opponents"] = tuple(o.strip() for o in str(kwargs["opponents"]).split(",") if o.strip())
+    return bench_opponent_model(**kwargs)
+
+
 BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "env": bench_env,
     "tracker": _bench_tracker,
@@ -223,5 +231,6 @@ BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "errt": _bench_errt,
     "tactics": _bench_tactics,
     "agent": _bench_agent,
+    "opponent-model": _bench_opponent_model,
 }
 """Benchmark name → function returning the JSON record (keyword arguments: see each benchmark)."""

@@ -39,7 +39,7 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     b = sub.add_parser("bench", help="run a benchmark")
-    b.add_argument("name", choices=["env", "tracker", "motion", "errt", "tactics", "agent"], help="which benchmark")
+    b.add_argument("name", choices=sorted(_BENCH_OPTIONS), help="which benchmark")
     b.add_argument("--json", action="store_true", help="print only the JSON record")
     b.add_argument("--repeats", type=int, help="env: repeats per scene (default 7)")
     b.add_argument("--steps", type=int, help="env: control steps per repeat (default 1500)")
@@ -51,6 +51,10 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--picture", help="errt: write a PNG of example scenes, trees and paths")
     b.add_argument("--trials", type=int, help="tactics: seeded trials per scenario (default 30)")
     b.add_argument("--seed", type=int, help="seed (default 0)")
+    b.add_argument("--games", type=int, help="opponent-model: games per opponent and arm (default 50)")
+    b.add_argument("--minutes", type=float, help="opponent-model: length of each game (default 2)")
+    b.add_argument("--workers", type=int, help="opponent-model: worker processes (default 1)")
+    b.add_argument("--opponents", help="opponent-model: comma-separated opponents (default: the four built for it)")
 
     t = sub.add_parser("tournament", help="many seeded games: win rates with Wilson 95% intervals")
     t.add_argument("--blue", default="playbook", help="blue team: a registered name or path/to/file.py:ClassName")
@@ -112,30 +116,24 @@ def _cmd_match(args: argparse.Namespace) -> int:
     return 0
 
 
+_BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
+    "env": ("repeats", "steps", "seed"),
+    "tracker": ("seconds", "seed"),
+    "motion": ("moves", "seed"),
+    "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
+    "tactics": ("trials", "seed"),
+    "agent": ("seconds", "seed"),
+    "opponent-model": ("games", "minutes", "workers", "opponents", "seed"),
+}
+"""Each benchmark's options (the CLI flags it accepts)."""
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from experiments.bench import BENCHMARKS
 
-    names = (
-        "repeats",
-        "steps",
-        "seconds",
-        "moves",
-        "scenes",
-        "sequences",
-        "crossing_runs",
-        "picture",
-        "trials",
-        "seed",
-    )
+    names = sorted({k for v in _BENCH_OPTIONS.values() for k in v})
     options = {k: getattr(args, k) for k in names}
-    accepted = {
-        "env": ("repeats", "steps", "seed"),
-        "tracker": ("seconds", "seed"),
-        "motion": ("moves", "seed"),
-        "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
-        "tactics": ("trials", "seed"),
-        "agent": ("seconds", "seed"),
-    }[args.name]
+    accepted = _BENCH_OPTIONS[args.name]
     given = {k: v for k, v in options.items() if v is not None}
     wrong = sorted(set(given) - set(accepted))
     if wrong:

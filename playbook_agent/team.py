@@ -66,6 +66,14 @@ class PlaybookTeam:
         selector: Selector parameters.
         weights: A JSON weights file to load (and ``opponent`` its entry) before the first play.
         opponent: The opponent's name for saved weights.
+        opponent_model: Collect an :class:`~playbook_agent.opponent_model.OpponentModel` during play and use it
+            (SPEC §15): its summary, refreshed every ``model_period_s``, feeds the ``opp_*`` predicates and the
+            model's tactics through ``ctx.opponent``, and its estimate of the opponents' top speed and
+            acceleration replaces the default robot model in pass-safety and intercept estimates. ``True`` makes
+            a fresh model (or loads ``model_dir``'s file for ``opponent``); an ``OpponentModel`` is used as given.
+        model_dir: A directory the model is loaded from (if a file for ``opponent`` is there) and saved to by
+            :meth:`save_model`.
+        model_period_s: How often the summary is recomputed (s).
         decide: ``"vision"`` (default): the team decides — play, roles, tactics, ERRT — on control steps that
             bring new vision frames (or a new referee command), as the 2002 system ran once per camera frame;
             the steps in between only re-run Go2Point and the velocity check from the predicted state toward
@@ -85,6 +93,9 @@ class PlaybookTeam:
         weights: str | Path | None = None,
         opponent: str = "default",
         decide: str = "vision",
+        opponent_model: Any = False,
+        model_dir: str | Path | None = None,
+        model_period_s: float = 1.0,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -94,6 +105,12 @@ class PlaybookTeam:
             raise ValueError(f"decide must be 'vision' or 'every_step', got {decide!r}")
         self.decide = decide
         self.context = context
+        self.opponent_name = opponent
+        self.model_dir = Path(model_dir) if model_dir is not None else None
+        self.model_period_s = float(model_period_s)
+        self.opponent_model = self._make_model(opponent_model, context, opponent)
+        self.opponent_summary: Any = None
+        self._summary_time = -math.inf
         if playbook is None or isinstance(playbook, (str, Path)):
             playbook = load_playbook(playbook if playbook is not None else DEFAULT_PLAYBOOK)
         self.playbook = playbook
@@ -151,6 +168,9 @@ class PlaybookTeam:
             self.seed = seed
             self.rng = np.random.default_rng(seed)
         self.world_builder.reset()
+        if self.opponent_model is not None:  # its data are kept, like the weights: they describe the opponent
+            self.opponent_model.new_episode()
+        self._summary_time = -math.inf
         self.possession.reset()
         self.predicates.reset()
         for c in self.controllers:
@@ -163,6 +183,52 @@ class PlaybookTeam:
         self._last_command = None
         self._last_play_command = None
         self.world = None
+
+    # ---------------------------------------------------------------------------------------------- opponent model
+
+    def _make_model(self, spec: Any, context: TeamContext, opponent: str) -> Any:
+        from playbook_agent.opponent_model import OpponentModel
+
+        if spec is False or spec is None:
+            return None
+        if isinstance(spec, OpponentModel):
+            return spec
+        if spec is not True:
+            raise TypeError(f"opponent_model must be a bool or an OpponentModel, got {type(spec).__name__}")
+        model = OpponentModel(context.field, name=opponent)
+        if self.model_dir is not None and model.path_for(self.model_dir).exists():
+            return OpponentModel.load(self.model_dir, opponent)
+        return model
+
+    def save_model(self, directory: str | Path | None = None) -> Path | None:
+        """Save the opponent model (to ``directory``, else ``model_dir``); None without a model or a place."""
+        where = directory if directory is not None else self.model_dir
+        if self.opponent_model is None or where is None:
+            return None
+        return self.opponent_model.save(where, self.opponent_name)
+
+    def _observe_opponent(self, world: WorldModel, their_goalie: int | None) -> None:
+        from playbook_agent.opponent_model import summarize
+
+        model = self.opponent_model
+        model.update(world, their_goalie)
+        if world.time - self._summary_time >= self.model_period_s or world.time < self._summary_time:
+            self._summary_time = world.time
+            self.opponent_summary = summarize(model)
+
+    def _opponent_dynamics(self) -> tuple[float, float]:
+        """The opponents' speed and acceleration for estimates: the model's (with 10 % margin) once it is
+        confident, else the default robot model's."""
+        from playbook_agent.evaluation.ball import ROBOT_ACCEL, ROBOT_MAX_SPEED
+
+        s = self.opponent_summary
+        speed, accel = ROBOT_MAX_SPEED, ROBOT_ACCEL
+        if s is not None and s.observed_seconds >= s.min_seconds:
+            if math.isfinite(s.team.max_speed) and s.team.speed_seconds >= 2.0:
+                speed = min(max(1.1 * s.team.max_speed, 0.3), 5.0)
+            if math.isfinite(s.team.max_accel) and s.team.accel_seconds >= 1.0:
+                accel = min(max(1.1 * s.team.max_accel, 0.5), 10.0)
+        return speed, accel
 
     # ---------------------------------------------------------------------------------------------- plays
 
@@ -233,6 +299,9 @@ class PlaybookTeam:
         self.game = GameState.from_referee(referee, tc.team, self.game)
         keep_away = keeps_away(command, tc.team)
         goalie_id, their_goalie = goalie_ids(referee, tc.team)
+        if self.opponent_model is not None:
+            self._observe_opponent(world, their_goalie)
+        opp_speed, opp_accel = self._opponent_dynamics()
         ctx = TacticContext(
             world=world,
             field=tc.field,
@@ -244,6 +313,9 @@ class PlaybookTeam:
             their_goalie_id=their_goalie,
             keep_away=keep_away,
             rng=self.rng,
+            opponent=self.opponent_summary,
+            opponent_speed=opp_speed,
+            opponent_accel=opp_accel,
         )
         self.ctx = ctx
         self._credit_events(referee, now)
@@ -355,3 +427,12 @@ class PlaybookTeam:
                 st = {"runs": 0, "seconds": 0.0}
             out.append({"play": name, **st, "weight": round(self.selector.weights[name], 4)})
         return out
+
+
+class ModelPlaybookTeam(PlaybookTeam):
+    """The playbook with the opponent model on (registered as ``playbook-model``): the same team as
+    ``playbook`` otherwise, for the model's with/without comparison."""
+
+    def __init__(self, context: TeamContext, **kwargs: Any) -> None:
+        kwargs.setdefault("opponent_model", True)
+        super().__init__(context, **kwargs)

@@ -407,4 +407,34 @@ register_predicate("ball_absy_lt", _ball_absy_lt, 1, "|ball y| < a mm (scaled by
 register_predicate(
     "n_opponents_our_side", _n_opponents_our_side, 1, "at least a opponents have x < 0 (a is a count)", ("a",)
 )
+
+
+def _opponent_flag(name: str) -> Callable[[PredicateEnv], bool]:
+    """A predicate read from the opponent model's summary (``ctx.opponent``); False without a model or before
+    the model is confident (the summary's own rule: ``min_seconds`` of observation)."""
+
+    def fn(env: PredicateEnv) -> bool:
+        summary = getattr(env.ctx, "opponent", None)
+        if summary is None:
+            return False
+        flags = env.ctx.memo(("opponent_flags", id(summary)), summary.predicates)
+        return bool(flags.get(name, False))
+
+    return fn
+
+
+_OPPONENT = [
+    ("opp_model_ready", "the opponent model has enough data (20 s of observation by default)"),
+    ("opp_static_positions", "an opponent field robot holds a spot (static for half its time)"),
+    ("opp_circle_defense", "an opponent defends on a circle around their goal"),
+    ("opp_attacks_left", "at least half of their possession in our half is on our left (y > 0, team frame)"),
+    ("opp_attacks_centre", "at least half of their possession in our half is in the centre third"),
+    ("opp_attacks_right", "at least half of their possession in our half is on our right (y < 0)"),
+    ("opp_swarms_ball", "they typically send 2 or more robots to the ball (within 0.3 m)"),
+    ("opp_single_chaser", "they typically send exactly one robot to the ball"),
+    ("opp_fast", "an opponent robot's estimated top speed is above 1.8 m/s"),
+    ("opp_central_goalie", "their goalie hardly follows the ball's y (gain below 0.1)"),
+]
+for _name, _doc in _OPPONENT:
+    register_predicate(_name, _opponent_flag(_name), 0, "opponent model: " + _doc)
 del _name, _fn, _n, _doc

@@ -30,6 +30,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from playbook_agent.evaluation.ball import ROBOT_ACCEL, ROBOT_MAX_SPEED
 from playbook_agent.skills.base import MotionRequest, hold
 from playbook_agent.world import RobotState, WorldModel
 from sslenv.field import FieldGeometry
@@ -83,6 +84,12 @@ class TacticContext:
         their_goalie_id: Their goalie's id, or None if unknown.
         keep_away: The rules say keep 0.5 m from the ball (STOP, their restarts).
         rng: The team's seeded generator (region sampling).
+        opponent: What the opponent model says about this opponent
+            (:class:`~playbook_agent.opponent_model.OpponentSummary`), or None without a model; read by the
+            ``opp_*`` predicates and the model's tactics (``disrupt_static``, ``block_lane``, ``guard_attack_side``).
+        opponent_speed: The opponents' speed bound in intercept and pass-safety estimates (m/s): the default
+            robot model's, or the model's estimate of their top speed once it is confident.
+        opponent_accel: Their acceleration in those estimates (m/s²).
         cache: Per-frame memo for evaluations several tactics share (cleared each frame by the owner).
     """
 
@@ -98,6 +105,9 @@ class TacticContext:
     their_goalie_id: int | None = None
     keep_away: bool = False
     rng: np.random.Generator = field(default_factory=lambda: np.random.default_rng(0))
+    opponent: Any = None
+    opponent_speed: float = ROBOT_MAX_SPEED
+    opponent_accel: float = ROBOT_ACCEL
     cache: dict[Any, Any] = field(default_factory=dict)
 
     @property

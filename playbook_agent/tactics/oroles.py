@@ -127,6 +127,8 @@ def _pass_score(ctx: TacticContext, r: RobotState, candidates: list[RobotState])
             mates,
             max_kick_speed=ctx.kick_max_speed,
             decel=ctx.ball_decel,
+            opponent_speed=ctx.opponent_speed,
+            opponent_accel=ctx.opponent_accel,
         )
     except ValueError:
         return 0.0

@@ -159,9 +159,15 @@ class ScoringFrame:
         decel: Ball rolling deceleration (m/s²).
         kick_max_speed: Largest kick speed (m/s).
         keep_away: Keep 0.5 m from the ball (STOP, their restarts).
+        opp_speed: The opponents' speed bound in intercept estimates (m/s; the default robot model's, or the
+            opponent model's estimate).
+        opp_accel: Their acceleration in those estimates (m/s²).
     """
 
     __slots__ = (
+        "opp_speed",
+        "opp_accel",
+        "_cover",
         "ball",
         "ball_velocity",
         "ball_lost",
@@ -192,7 +198,12 @@ class ScoringFrame:
         decel: float,
         kick_max_speed: float,
         keep_away: bool,
+        opp_speed: float = ROBOT_MAX_SPEED,
+        opp_accel: float = ROBOT_ACCEL,
     ) -> None:
+        self.opp_speed = float(opp_speed)
+        self.opp_accel = float(opp_accel)
+        self._cover = _cover_table(self.opp_speed, self.opp_accel)
         self.ball = ball
         self.ball_velocity = ball_velocity
         self.ball_lost = ball_lost
@@ -296,6 +307,8 @@ def _build_frame(ctx: TacticContext) -> ScoringFrame:
         float(ctx.ball_decel),
         float(ctx.kick_max_speed),
         bool(ctx.keep_away),
+        float(ctx.opponent_speed),
+        float(ctx.opponent_accel),
     )
 
 
@@ -446,7 +459,7 @@ def _safety(frame: ScoringFrame, ux: np.ndarray, uy: np.ndarray, dist: np.ndarra
     arrival = 2.0 * dist / (s0 + np.sqrt(np.maximum(disc, 0.0)))
     t = arrival[:, None] * _FLIGHT_FRACTIONS  # (m, t)
     along = t * (s0[:, None] - 0.5 * decel * t)
-    covered = np.interp(t, _COVER_T, _COVER_D)
+    covered = np.interp(t, *frame._cover)
     opp = frame.theirs
     gaps = np.hypot(
         (frame.ball[0] + ux[:, None] * along)[:, None, :] - opp[:, 0, None],
@@ -464,15 +477,26 @@ def pass_safeties(frame: ScoringFrame, points: np.ndarray) -> np.ndarray:
     return _safety(frame, *_lane_geometry(frame, points))
 
 
-def _robot_reach(t: np.ndarray) -> np.ndarray:
-    """Distance the default robot model covers from rest in ``t`` s (as ``pass_evaluation``)."""
-    t_ramp = ROBOT_MAX_SPEED / ROBOT_ACCEL
-    return np.where(t <= t_ramp, 0.5 * ROBOT_ACCEL * t * t, ROBOT_MAX_SPEED * (t - 0.5 * t_ramp))
+def _robot_reach(t: np.ndarray, speed: float = ROBOT_MAX_SPEED, accel: float = ROBOT_ACCEL) -> np.ndarray:
+    """Distance the robot model covers from rest in ``t`` s (as ``pass_evaluation``)."""
+    t_ramp = speed / accel
+    return np.where(t <= t_ramp, 0.5 * accel * t * t, speed * (t - 0.5 * t_ramp))
 
 
-# the model is a parabola then a line: a table of its knots, exact at them, interpolated in between
-_COVER_T = np.concatenate([np.linspace(0.0, ROBOT_MAX_SPEED / ROBOT_ACCEL, 33), [60.0]])
-_COVER_D = _robot_reach(_COVER_T)
+_COVER_TABLES: dict[tuple[float, float], tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _cover_table(speed: float, accel: float) -> tuple[np.ndarray, np.ndarray]:
+    """The model is a parabola then a line: a table of its knots, exact at them, interpolated in between
+    (kept per (speed, accel), rounded to 1 cm/s and 1 cm/s²)."""
+    key = (round(speed, 2), round(accel, 2))
+    table = _COVER_TABLES.get(key)
+    if table is None:
+        t = np.concatenate([np.linspace(0.0, key[0] / key[1], 33), [60.0]])
+        table = (t, _robot_reach(t, *key))
+        if len(_COVER_TABLES) < 256:
+            _COVER_TABLES[key] = table
+    return table
 
 
 def _path_data(ctx: TacticContext, frame: ScoringFrame) -> tuple[np.ndarray, np.ndarray, float, tuple]:
@@ -502,28 +526,34 @@ def _path_data(ctx: TacticContext, frame: ScoringFrame) -> tuple[np.ndarray, np.
             stop = (float(path[-1, 0]), float(path[-1, 1]))
         t_opp = math.inf
         if len(frame.theirs):
-            t_opp = float(_times_to_path(frame.theirs, path, times).min())
+            t_opp = float(_times_to_path(frame.theirs, path, times, frame.opp_speed, frame.opp_accel).min())
         return path, times, t_opp, stop
 
     return ctx.memo(_PATH_KEY, build)
 
 
-def _robot_times(d: np.ndarray) -> np.ndarray:
-    """The default robot model's time from rest over ``d`` m (as ``robot_time_to_point``)."""
-    d_ramp = 0.5 * ROBOT_MAX_SPEED * ROBOT_MAX_SPEED / ROBOT_ACCEL
+def _robot_times(d: np.ndarray, speed: float = ROBOT_MAX_SPEED, accel: float = ROBOT_ACCEL) -> np.ndarray:
+    """The robot model's time from rest over ``d`` m (as ``robot_time_to_point``)."""
+    d_ramp = 0.5 * speed * speed / accel
     return np.where(
         d <= d_ramp,
-        np.sqrt(2.0 * np.maximum(d, 0.0) / ROBOT_ACCEL),
-        d / ROBOT_MAX_SPEED + 0.5 * ROBOT_MAX_SPEED / ROBOT_ACCEL,
+        np.sqrt(2.0 * np.maximum(d, 0.0) / accel),
+        d / speed + 0.5 * speed / accel,
     )
 
 
-def _times_to_path(starts: np.ndarray, path: np.ndarray, times: np.ndarray) -> np.ndarray:
+def _times_to_path(
+    starts: np.ndarray,
+    path: np.ndarray,
+    times: np.ndarray,
+    speed: float = ROBOT_MAX_SPEED,
+    accel: float = ROBOT_ACCEL,
+) -> np.ndarray:
     """Earliest time each start point (``(m, 2)``) can be at the ball on its sampled path (s, ``(m,)``): the
     first sample it reaches no later than the ball, else its arrival at the last one (where the ball stops,
     or meets the wall)."""
     d = np.hypot(starts[:, None, 0] - path[:, 0], starts[:, None, 1] - path[:, 1]) - _REACH
-    arrive = _robot_times(d)
+    arrive = _robot_times(d, speed, accel)
     meet = np.where(arrive <= times, times, math.inf)
     meet[:, -1] = np.maximum(arrive[:, -1], times[-1])
     return meet.min(axis=1)
@@ -580,7 +610,10 @@ def reference_score(kind: str, ctx: TacticContext, point: tuple[float, float], r
     if kind == "loose_ball":
         speed = ctx.world.ball.speed
         t_us = _reference_intercept(frame, p, speed)
-        t_opp = min((_reference_intercept(frame, (r.x, r.y), speed) for r in w.theirs), default=math.inf)
+        t_opp = min(
+            (_reference_intercept(frame, (r.x, r.y), speed, frame.opp_speed, frame.opp_accel) for r in w.theirs),
+            default=math.inf,
+        )
         _, _, _, stop = _path_data(ctx, frame)
         edge = max(-1.0, min(1.0, t_opp - t_us)) if math.isfinite(t_opp) else 1.0
         return -t_us + 0.5 * edge - 0.1 * math.hypot(p[0] - stop[0], p[1] - stop[1])
@@ -598,6 +631,8 @@ def reference_score(kind: str, ctx: TacticContext, point: tuple[float, float], r
         frame.mates(robot_id),
         max_kick_speed=frame.kick_max_speed,
         decel=frame.decel,
+        opponent_speed=frame.opp_speed,
+        opponent_accel=frame.opp_accel,
     )
     if kind == "pass":
         return (ev.score + _OPEN_BONUS * ev.open_score) * (0.4 + 0.6 * quality)
@@ -607,7 +642,13 @@ def reference_score(kind: str, ctx: TacticContext, point: tuple[float, float], r
     raise ValueError(f"unknown positioning score kind {kind!r}; expected one of {KINDS}")
 
 
-def _reference_intercept(frame: ScoringFrame, p: tuple[float, float], speed: float) -> float:
+def _reference_intercept(
+    frame: ScoringFrame,
+    p: tuple[float, float],
+    speed: float,
+    robot_speed: float = ROBOT_MAX_SPEED,
+    robot_accel: float = ROBOT_ACCEL,
+) -> float:
     f = frame.field
     hit = intercept(frame.ball, frame.ball_velocity, p, decel=frame.decel, reach=_REACH, field=f)
     if hit.reachable:
@@ -620,7 +661,7 @@ def _reference_intercept(frame: ScoringFrame, p: tuple[float, float], speed: flo
     t_exit = 2.0 * exit_d / (speed + math.sqrt(max(disc, 0.0))) if exit_d > 0 else 0.0
     ex, ey = b[0] + ux * exit_d, b[1] + uy * exit_d
     d = max(0.0, math.hypot(ex - p[0], ey - p[1]) - _REACH)
-    return max(t_exit, float(_robot_times(np.array(d))))
+    return max(t_exit, float(_robot_times(np.array(d), robot_speed, robot_accel)))
 
 
 # --------------------------------------------------------------------------------------------- the tactics

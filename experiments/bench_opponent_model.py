@@ -1,0 +1,157 @@
+"""``ssl-soccer bench opponent-model``: does the opponent model pay (issue 7)?
+
+In one run:
+
+* the cost of :meth:`~playbook_agent.opponent_model.OpponentModel.update` per frame for 5 opponents
+  (:func:`~playbook_agent.opponent_model.bench_update`), target ≤ 0.2 ms median;
+* for each fixed-strategy opponent of :mod:`experiments.opponents` (default: ``circle-defenders``,
+  ``static-wall``, ``left-attack``, ``swarm``), the same seeded series of games twice: the playbook with the
+  model (``playbook-model``: predicates, the model's tactics, its speed estimate in intercepts) and without it
+  (``playbook``). Each series is played by one team carried from game to game, as in a tournament against a
+  known opponent: the model keeps what it learned (and so do the play weights, in both arms). Reported per
+  opponent: wins, draws, losses, the win rate with its Wilson 95 % interval, goals, the mean goal difference
+  with a 95 % interval, and the paired difference of goal differences (same seeds) with its interval and a
+  paired t-test p-value.
+
+Targets (issue 7): better against each opponent (mean paired difference > 0), significantly (p < 0.05)
+against at least two.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+__all__ = ["bench_opponent_model", "play_series", "DEFAULT_OPPONENTS"]
+
+DEFAULT_OPPONENTS = ("circle-defenders", "static-wall", "left-attack", "swarm")
+
+
+def play_series(
+    blue: str, yellow: str, games: int, minutes: float, seed: int, field: str = "cmdragons2002"
+) -> dict[str, Any]:
+    """``games`` seeded games of ``blue`` against ``yellow``, both teams carried from game to game (reset
+    between games). Returns the per-game scores and the blue team's opponent-model seconds at the end."""
+    import experiments  # noqa: F401  (registers the teams)
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext, make_team, team_observation
+
+    observe = {"blue": team_observation(blue), "yellow": team_observation(yellow)}
+    env = ssl_soccer_v0.parallel_env(observe=observe, half_duration_s=minutes * 30.0, field=field)
+    teams: dict[str, Any] = {}
+    scores = []
+    for g in range(games):
+        obs, _ = env.reset(seed=seed + g)
+        if not teams:
+            teams = {c: make_team(n, TeamContext.from_env(env, c)) for c, n in (("blue", blue), ("yellow", yellow))}
+        teams["blue"].reset(seed + g)
+        teams["yellow"].reset(seed + 1000 + g)
+        while env.agents:
+            actions: dict[str, Any] = {}
+            for colour, team in teams.items():
+                actions.update(team.act({a: o for a, o in obs.items() if a.startswith(colour)}))
+            obs, *_ = env.step(actions)
+        ref = env.match.referee.raw_state
+        scores.append((int(ref.score_blue), int(ref.score_yellow)))
+    model = getattr(teams.get("blue"), "opponent_model", None)
+    return {
+        "blue": blue,
+        "yellow": yellow,
+        "scores": scores,
+        "model_seconds": model.observed_seconds() if model is not None else None,
+    }
+
+
+def _mean_interval(values: list[float]) -> tuple[float, float, float]:
+    mean = statistics.fmean(values)
+    if len(values) < 2:
+        return mean, -math.inf, math.inf
+    half = 1.96 * statistics.stdev(values) / math.sqrt(len(values))
+    return mean, mean - half, mean + half
+
+
+def _record(scores: list[tuple[int, int]]) -> dict[str, Any]:
+    from experiments.tournament import wilson_interval
+
+    wins = sum(a > b for a, b in scores)
+    draws = sum(a == b for a, b in scores)
+    diffs = [a - b for a, b in scores]
+    mean, lo, hi = _mean_interval([float(d) for d in diffs])
+    return {
+        "wins": wins,
+        "draws": draws,
+        "losses": len(scores) - wins - draws,
+        "win_rate": wins / len(scores),
+        "win_rate_wilson95": list(wilson_interval(wins, len(scores))),
+        "goals_for": sum(a for a, _ in scores),
+        "goals_against": sum(b for _, b in scores),
+        "goal_difference_mean": mean,
+        "goal_difference_95": [lo, hi],
+    }
+
+
+def _paired(with_model: list[tuple[int, int]], without: list[tuple[int, int]]) -> dict[str, Any]:
+    d = [float((a - b) - (c - e)) for (a, b), (c, e) in zip(with_model, without)]
+    mean, lo, hi = _mean_interval(d)
+    p = 1.0
+    if len(d) > 1 and statistics.stdev(d) > 0:
+        from scipy.stats import ttest_rel
+
+        p = float(ttest_rel([a - b for a, b in with_model], [a - b for a, b in without]).pvalue)
+    elif len(d) > 1 and mean != 0:
+        p = 0.0  # every game moved the same way
+    return {"difference_mean": mean, "difference_95": [lo, hi], "p_value": p}
+
+
+def bench_opponent_model(
+    games: int = 50,
+    minutes: float = 2.0,
+    seed: int = 0,
+    opponents: tuple[str, ...] = DEFAULT_OPPONENTS,
+    workers: int = 1,
+    update_frames: int = 3000,
+) -> dict[str, Any]:
+    """Run the benchmark (see the module docstring); returns the record with its ``checks``."""
+    from experiments.bench import check
+    from playbook_agent.opponent_model import bench_update
+
+    if games < 2:
+        raise ValueError(f"games must be >= 2 (an interval needs two games), got {games}")
+    cost = bench_update(update_frames, 5)
+    jobs = [(arm, opp) for opp in opponents for arm in ("playbook-model", "playbook")]
+    if workers > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = [pool.submit(play_series, arm, opp, games, minutes, seed) for arm, opp in jobs]
+            runs = [f.result() for f in futures]
+    else:
+        runs = [play_series(arm, opp, games, minutes, seed) for arm, opp in jobs]
+    by = {(r["blue"], r["yellow"]): r for r in runs}
+    per_opponent = {}
+    better = significant = 0
+    for opp in opponents:
+        w, wo = by[("playbook-model", opp)], by[("playbook", opp)]
+        paired = _paired(w["scores"], wo["scores"])
+        better += paired["difference_mean"] > 0
+        significant += paired["difference_mean"] > 0 and paired["p_value"] < 0.05
+        per_opponent[opp] = {
+            "with_model": _record(w["scores"]),
+            "without_model": _record(wo["scores"]),
+            "paired": paired,
+            "model_seconds": w["model_seconds"],
+        }
+    checks = [
+        check("OpponentModel.update, 5 opponents (median)", cost["median_ms"], "ms", "<= 0.2"),
+        check("opponents where the model improves the goal difference", better, "opponents", f">= {len(opponents)}"),
+        check("opponents where it does so significantly (paired t, p < 0.05)", significant, "opponents", ">= 2"),
+    ]
+    return {
+        "benchmark": "opponent-model",
+        "games": games,
+        "minutes": minutes,
+        "seed": seed,
+        "update": cost,
+        "opponents": per_opponent,
+        "checks": checks,
+    }

@@ -1,0 +1,126 @@
+"""Tactics whose target comes from the opponent model (SPEC §15, issue 7): a spot the opponents hold, the lane
+they use most in our half, the side their attacks come from.
+
+Each reads ``ctx.opponent`` (an :class:`~playbook_agent.opponent_model.OpponentSummary`, set by a
+:class:`~playbook_agent.team.PlaybookTeam` built with ``opponent_model=True``). Without a model, or before it
+is confident (``opp_model_ready``), each falls back to the same idea from the current frame alone, so a play
+using them still does something sensible — and the difference the model makes is measurable:
+
+* ``disrupt_static d`` — stand ``d`` m from the opponent's static position nearest their goal (the one that
+  holds a spot longest there, e.g. a circle or wall defender), toward the ball: between it and the ball, where
+  it would block a pass or a shot from. Fallback: their field robot nearest their goal now.
+* ``block_lane`` — stand on the busiest cell of the opponents' movement lanes in our half, facing the ball
+  (the model's ``lane_our_half``). Fallback: between the ball and our goal, 1 m out.
+* ``guard_attack_side`` — hold a defensive spot 0.9 m in front of our goal line, on the side (our team frame)
+  their attacks come from, toward the ball. Fallback: the ball's side.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from playbook_agent.tactics.base import Param, TacticContext, register_tactic
+from playbook_agent.tactics.defense import _DefenseTactic, defend_point_spot
+from playbook_agent.world import RobotState
+
+__all__ = ["DisruptStatic", "BlockLane", "GuardAttackSide", "model_ready"]
+
+Point = tuple[float, float]
+
+
+def model_ready(ctx: TacticContext) -> Any:
+    """The opponent summary when the model is confident, else None."""
+    summary = getattr(ctx, "opponent", None)
+    if summary is None or summary.observed_seconds < summary.min_seconds:
+        return None
+    return summary
+
+
+def _toward(a: Point, b: Point, d: float) -> Point:
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    n = math.hypot(dx, dy)
+    if n < 1e-9:
+        return a
+    d = min(d, n)
+    return a[0] + dx / n * d, a[1] + dy / n * d
+
+
+@register_tactic
+class DisruptStatic(_DefenseTactic):
+    """Stand between the opponents' static position nearest their goal and the ball (see the module docstring)."""
+
+    name = "disrupt_static"
+    params = (Param("d", "number", 0.25, doc="distance from the static spot toward the ball (m)"),)
+    doc = "stand d m from the opponents' static spot nearest their goal, toward the ball (opponent model)"
+    field_robot = True
+
+    def target(self, ctx: TacticContext) -> Point | None:
+        """The static spot (team frame), from the model or, without one, the frame."""
+        f = ctx.field
+        goal = (f.half_length, 0.0)
+        summary = model_ready(ctx)
+        if summary is not None:
+            spots = [
+                s for s in summary.statics if s.robot_id != ctx.their_goalie_id and s.x > 0.0 and s.fraction >= 0.3
+            ]
+            if spots:
+                s = min(spots, key=lambda s: math.hypot(s.x - goal[0], s.y - goal[1]) - 0.5 * s.fraction)
+                return s.x, s.y
+        theirs = [r for r in ctx.world.theirs if r.id != ctx.their_goalie_id and r.x > 0.0]
+        if not theirs:
+            return None
+        r = min(theirs, key=lambda r: math.hypot(r.x - goal[0], r.y - goal[1]))
+        return r.x, r.y
+
+    def _spot(self, ctx: TacticContext, me: RobotState) -> Point | None:
+        t = self.target(ctx)
+        if t is None:
+            self.reason = "no opponent in their half"
+            return None
+        b = ctx.world.ball
+        self.reason = ""
+        return _toward(t, (b.x, b.y), self.d)
+
+
+@register_tactic
+class BlockLane(_DefenseTactic):
+    """Stand on the busiest opponent lane in our half (see the module docstring)."""
+
+    name = "block_lane"
+    params = ()
+    doc = "stand on the busiest cell of the opponents' movement lanes in our half (opponent model)"
+    field_robot = True
+
+    def _spot(self, ctx: TacticContext, me: RobotState) -> Point | None:
+        summary = model_ready(ctx)
+        if summary is not None and summary.lane_our_half is not None:
+            x, y, _ = summary.lane_our_half
+            return x, y
+        b = ctx.world.ball
+        f = ctx.field
+        return defend_point_spot((-f.half_length, 0.0), (b.x, b.y), 1.0, 1.0, 0.0)
+
+
+@register_tactic
+class GuardAttackSide(_DefenseTactic):
+    """Defend the side of our half the opponents attack from (see the module docstring)."""
+
+    name = "guard_attack_side"
+    params = (Param("r", "number", 0.25, doc="how far from the guard spot toward the ball it may step (m)"),)
+    doc = "hold a spot 0.9 m out from our goal line on the side their attacks come from (opponent model)"
+    field_robot = True
+
+    def side(self, ctx: TacticContext) -> float:
+        """+1 (our left, y > 0), −1 (right) or 0 (centre)."""
+        summary = model_ready(ctx)
+        if summary is not None and summary.attacks.seconds >= 1.0:
+            return {"left": 1.0, "right": -1.0, "centre": 0.0}.get(summary.attacks.side, 0.0)
+        b = ctx.world.ball
+        return 1.0 if b.y > 0.1 else -1.0 if b.y < -0.1 else 0.0
+
+    def _spot(self, ctx: TacticContext, me: RobotState) -> Point | None:
+        f = ctx.field
+        c = (-f.half_length + 0.9, self.side(ctx) * 0.45 * f.half_width)
+        b = ctx.world.ball
+        return defend_point_spot(c, (b.x, b.y), 0.0, self.r, 0.14)

@@ -1,0 +1,124 @@
+"""The opponent model in the playbook (issue 7): predicates, tactic targets, prediction, the team's pipeline."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from playbook_agent.opponent_model import OpponentModel, summarize
+from playbook_agent.plays import parse_plays
+from playbook_agent.plays.predicates import GameState, PredicateState, evaluate_condition
+from playbook_agent.tactics import TacticContext, make_tactic
+from playbook_agent.tactics.positioning import scoring_frame
+from playbook_agent.world import BallState, RobotState, WorldModel
+from sslenv.field import get_field
+from sslenv.robots import omnibot
+from sslenv.types import Team
+
+FIELD = get_field("cmdragons2002")
+
+
+def _world(t: float, theirs, ball=(0.3, 0.0), ours=((-0.5, 0.0),)) -> WorldModel:
+    them = tuple(RobotState(x, y, 0.0, vx, vy, 0.0, True, 0.0, k) for k, (x, y, vx, vy) in enumerate(theirs))
+    us = tuple(RobotState(x, y, 0.0, 0.0, 0.0, 0.0, True, 0.0, k) for k, (x, y) in enumerate(ours))
+    return WorldModel(t, us, them, BallState(ball[0], ball[1], 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
+
+
+def _static_then_summary(seconds: float = 30.0, spot=(0.9, 0.35), speed: float = 1.2):
+    """A model of an opponent with a static robot at ``spot`` and a shuttling one (up to ``speed``)."""
+    model = OpponentModel(FIELD, name="test")
+    dt = 1 / 60
+    for k in range(int(seconds / dt)):
+        t = k * dt
+        y = 0.6 * math.sin(t * speed / 0.6)
+        vy = speed * math.cos(t * speed / 0.6)
+        model.update(_world(t, [(spot[0], spot[1], 0.0, 0.0), (-0.3, y, 0.0, vy)]))
+    return model, summarize(model)
+
+
+def _ctx(world: WorldModel, summary=None, **kw) -> TacticContext:
+    return TacticContext(world=world, field=FIELD, specs={0: omnibot()}, opponent=summary, **kw)
+
+
+def test_opponent_predicates_are_false_without_a_model_and_follow_the_summary():
+    model, summary = _static_then_summary()
+    world = _world(30.0, [(0.9, 0.35, 0.0, 0.0), (-0.3, 0.0, 0.0, 1.2)])
+    (play,) = parse_plays("PLAY p\nAPPLICABLE opp_static_positions\nROLE 1 stop\n")
+    game = GameState()
+    assert not evaluate_condition(play.applicable, _ctx(world), game, PredicateState())
+    assert summary.predicates()["opp_static_positions"]
+    assert evaluate_condition(play.applicable, _ctx(world, summary), game, PredicateState())
+    # too little data: still false
+    _, early = _static_then_summary(seconds=5.0)
+    assert not early.predicates()["opp_model_ready"]
+    assert not evaluate_condition(play.applicable, _ctx(world, early), game, PredicateState())
+
+
+def test_disrupt_static_stands_between_the_static_spot_and_the_ball_from_the_model():
+    _, summary = _static_then_summary(spot=(0.9, 0.35))
+    ball = (0.2, -0.3)
+    # now the static robot has stepped away (say, to challenge): the model still knows its spot
+    world = _world(30.0, [(0.5, -0.6, 0.0, 0.0), (-0.3, 0.0, 0.0, 1.2)], ball=ball, ours=((0.0, 0.0),))
+    t = make_tactic("disrupt_static", 0.25)
+    spot = t.target_point(_ctx(world, summary), 0)
+    ux, uy = ball[0] - 0.9, ball[1] - 0.35
+    n = math.hypot(ux, uy)
+    assert spot == pytest.approx((0.9 + 0.25 * ux / n, 0.35 + 0.25 * uy / n), abs=0.06)
+    # without the model: the opponent nearest their goal now
+    plain = t.target_point(_ctx(world), 0)
+    assert math.hypot(plain[0] - 0.5, plain[1] + 0.6) == pytest.approx(0.25, abs=0.02)
+
+
+def test_block_lane_and_guard_attack_side_use_the_model_and_fall_back_without_it():
+    model, summary = _static_then_summary()
+    world = _world(30.0, [(0.9, 0.35, 0.0, 0.0), (-0.3, 0.0, 0.0, 1.2)], ball=(0.5, 0.8), ours=((-0.8, 0.0),))
+    lane = summary.lane_our_half
+    assert lane is not None and abs(lane[0] + 0.3) <= 0.1  # the shuttle runs along x = -0.3
+    spot = make_tactic("block_lane").target_point(_ctx(world, summary), 0)
+    assert spot == pytest.approx(lane[:2], abs=0.02)
+    fallback = make_tactic("block_lane").target_point(_ctx(world), 0)
+    assert math.hypot(fallback[0] + FIELD.half_length, fallback[1]) == pytest.approx(1.0, abs=0.02)
+    guard = make_tactic("guard_attack_side")
+    assert guard.side(_ctx(world)) == 1.0  # no model: the ball's side
+    spot = guard.target_point(_ctx(world), 0)
+    assert spot[0] < -FIELD.half_length + 1.2 and spot[1] > 0.2
+
+
+def test_the_models_speed_estimate_reaches_the_pass_and_intercept_estimates():
+    slow = _ctx(_world(0.0, [(0.0, 0.3, 0.0, 0.0)]), opponent_speed=0.8, opponent_accel=1.0)
+    default = _ctx(_world(0.0, [(0.0, 0.3, 0.0, 0.0)]))
+    fs, fd = scoring_frame(slow), scoring_frame(default)
+    assert (fs.opp_speed, fs.opp_accel) == (0.8, 1.0) and fd.opp_speed == 2.0
+    from playbook_agent.tactics.positioning import pass_safeties
+
+    points = np.array([[0.8, 0.0], [0.6, 0.6]])
+    assert (pass_safeties(fs, points) >= pass_safeties(fd, points)).all()
+    assert (pass_safeties(fs, points) > pass_safeties(fd, points)).any()  # a slow opponent intercepts less
+
+
+def test_the_team_collects_the_model_uses_its_speed_and_saves_it(tmp_path):
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
+    obs, _ = env.reset(seed=2, options={"command": "FORCE_START"})
+    ctx = TeamContext.from_env(env, "blue")
+    team = PlaybookTeam(ctx, seed=2, opponent_model=True, model_dir=tmp_path, opponent="them", model_period_s=0.5)
+    plain = PlaybookTeam(ctx, seed=2)
+    assert plain.opponent_model is None and plain.opponent_summary is None
+    for _ in range(90):
+        mine = {a: o for a, o in obs.items() if a.startswith("blue")}
+        actions = team.act(mine)
+        obs, *_ = env.step(actions)
+    assert team.opponent_model.observed_seconds() > 1.0
+    assert team.opponent_summary is not None and team.ctx.opponent is team.opponent_summary
+    assert team.ctx.opponent_speed == 2.0  # not confident yet: the default model
+    path = team.save_model()
+    assert path is not None and path.exists()
+    again = PlaybookTeam(ctx, seed=2, opponent_model=True, model_dir=tmp_path, opponent="them")
+    assert again.opponent_model.observed_seconds() == pytest.approx(team.opponent_model.observed_seconds())
+    with pytest.raises(TypeError, match="opponent_model"):
+        PlaybookTeam(ctx, opponent_model="yes")
