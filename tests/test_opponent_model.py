@@ -108,16 +108,16 @@ def test_more_robots_than_slots_duplicates_and_non_finite_states_are_handled():
     def make(t):
         out = [robot(i, -1.0 + 0.15 * i, 0.3, 0.2, 0.0) for i in range(12)]
         out.append(robot(3, 1.0, 1.0))  # a duplicate id: the first one counts
-        out.append(robot(20, math.nan, 0.0))  # not finite: skipped (but 20 gets no slot either: slots are full)
+        out.append(robot(20, math.nan, 0.0))  # not finite: skipped, no slot
         return out
 
     feed(model, 1.0, make)
-    assert model.robot_ids == list(range(8)) and model.ignored_ids == {8, 9, 10, 11, 20}
+    assert model.robot_ids == list(range(8)) and model.ignored_ids == {8, 9, 10, 11}
     occ = model.occupancy_grid(3)
     assert occ[model.grid.index(1.0, 1.0)] == 0.0 and occ.sum() > 0.9
     few = OpponentModel(FIELD)
-    feed(few, 1.0, lambda t: [robot(7, 0.0, 0.0), robot(2, math.inf, 0.0, 0.0)])
-    assert few.robot_ids == [7, 2] and few.observed_seconds(2) == 0.0 and few.observed_seconds(7) > 0.9
+    feed(few, 1.0, lambda t: [robot(7, 0.0, 0.0), robot(2, math.inf, 0.0, 0.0), robot(5, 0.3, 0.0, visible=False)])
+    assert few.robot_ids == [7, 5] and few.observed_seconds(5) == 0.0 and few.observed_seconds(7) > 0.9
     assert est.summarize(few).roles.roles == ()  # too little data for roles
 
 

@@ -388,8 +388,9 @@ def capabilities(
     The maximum is a high quantile of the decayed histogram restricted to samples above a floor (moving
     faster than ``speed_floor`` m/s, accelerating harder than ``accel_floor`` m/s²), so time standing still
     does not dilute it and single-frame noise spikes do not set it: the 98th percentile of the moving speeds,
-    the 95th of the accelerations (their estimate jitters more, see the model's docstring). Measured with the
-    ``cmdragons2002`` vision noise on a robot capped at 1.5 m/s and 2 m/s²: +4 % and +9 %.
+    the 90th of the accelerations (their estimate jitters more, see the model's docstring). Measured with the
+    ``cmdragons2002`` vision noise on shuttling robots capped at 1.0–1.7 m/s and 1.5–3 m/s² (60 s): speeds
+    −1.5…+1.8 %, accelerations −1.7…+7.6 %.
     """
     return {
         rid: _capability(model, rid, speed_quantile, accel_quantile, speed_floor, accel_floor)

@@ -27,17 +27,20 @@ is touched per frame beyond the bins hit). So any count the model reports is its
 
 Estimators (documented choices):
 
-* Speed is the tracker's filtered velocity (Kalman filter, team frame). Speed, acceleration and lane samples
+* Velocities are the tracker's filtered ones (Kalman filter, team frame). Speed, acceleration and lane samples
   are taken only from robots that are *fresh* (``visible`` and detected within ``max_age_s``) and have been
   continuously fresh for ``settle_s`` (a new or restarted track's velocity is still converging). A robot
   missing from the world model, not fresh, or jumping farther than it could move (a placed robot, a track
   that restarted) breaks its continuity: nothing is ever differenced across a gap.
+* Speed (for the speed histogram) is the speed of the mean tracked velocity over the last
+  ``speed_window_s`` (0.2 s): the 30 Hz Kalman velocity of a noisy track jitters by a few cm/s and
+  overshoots at the end of a ramp, which put the 98th percentile 8 % above a 1 m/s cap; the 0.2 s mean
+  brings it within 2 %. Lanes and static samples use the instantaneous tracked speed.
 * Acceleration is the magnitude of the least-squares slope of the tracked velocity over the last
   ``accel_window_s`` (0.3 s, about 18 frames at 60 Hz; running sums, O(1) per frame), taken only when the
-  window is full and spans no gap. The tracked velocity of a vision-noised 30 Hz track jitters; shorter
-  windows put that jitter into the acceleration (measured on a 2 m/s² shuttle with the ``cmdragons2002``
-  noise: 98th percentile 3.1 m/s² with a 0.15 s window, 2.24 with 0.3 s, 2.13 with 0.4 s), longer ones miss
-  short pushes.
+  window spans no gap. Shorter windows put the velocity jitter into the acceleration, longer ones miss short
+  pushes: on the 2002 preset's noise, the 90th percentile of a shuttle's accelerations (caps 1.5–3 m/s²) is
+  +6…32 % off with a 0.15 s window, +2…19 % with 0.2 s, −2…+8 % with 0.3 s, −5…+4 % with 0.4 s.
 * Position cells clip to the grid's edge cells; speeds and accelerations above the top bin go into it.
 * Engaged with the ball: within ``near_ball_m``, or within ``engage_radius_m`` and closing on the ball at
   ``closing_speed`` or more (radial velocity toward it, m/s).
@@ -48,8 +51,8 @@ in one world model count once, non-finite states not at all.
 
 Saved per opponent as ``<directory>/<name>.npz`` (:meth:`OpponentModel.save`, :meth:`OpponentModel.load`).
 
-Measured (:func:`bench_update`, this machine, one core, 5 + 5 robots on the 2002 field): see
-``bench_update`` — about 60 µs median per frame.
+Measured (:func:`bench_update`, CPython 3.11 on one shared core of the development machine): 0.062 ms median,
+0.08 ms 95th percentile per frame with 5 opponents on the 2002 field; 0.13 ms with 11 on division A.
 """
 
 from __future__ import annotations
@@ -234,7 +237,7 @@ class OpponentModel:
         ...     ball = BallState(0.0, 0.0, 0.0, 0.0, True, 0.0)
         ...     model.update(WorldModel(k / 60, (), them, ball, Team.BLUE, get_field("cmdragons2002")))
         >>> round(model.observed_seconds(3), 2), model.robot_ids
-        (1.98, [3])
+        (1.97, [3])
     """
 
     def __init__(
@@ -391,6 +394,9 @@ class OpponentModel:
         ks, ka = (nbins_s + 1) / c.speed_max, (nbins_a + 1) / c.accel_max
         ndist = len(self.dist_hist[0]) - 1
         for r in world.theirs:
+            x, y, vx, vy = r.x, r.y, r.vx, r.vy
+            if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx) and math.isfinite(vy)):
+                continue
             rid = r.id
             s = slots.get(rid)
             if s is None:
@@ -399,12 +405,7 @@ class OpponentModel:
                     continue
                 s = len(slots)
                 slots[rid] = s
-            if seen[s]:
-                continue
-            x, y, vx, vy = r.x, r.y, r.vx, r.vy
-            if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(vx) and math.isfinite(vy)):
-                continue
-            if not (r.visible and r.age <= c.max_age_s):
+            if seen[s] or not (r.visible and r.age <= c.max_age_s):
                 continue
             seen[s] = True
             if live[s]:
