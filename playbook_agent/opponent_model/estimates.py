@@ -189,34 +189,42 @@ class RecurringPath:
 
 
 def recurring_paths(model: OpponentModel, match_m: float = 0.15, min_count: float = 3.0) -> list[RecurringPath]:
-    """Trips clustered greedily: a trip joins the first path (most frequent first) whose mean trip is within
-    ``match_m`` mean point-to-point distance (same direction); paths of at least ``min_count`` trips are
-    returned, most frequent first."""
-    trips = model.trips()
-    trips.sort(key=lambda t: -t[2])
-    clusters: list[dict] = []
-    for rid, pts, w, duration in trips:
-        if w <= 0:
-            continue
-        for c in clusters:
-            mean = c["sum"] / c["w"]
-            if float(np.hypot(*(mean - pts).T).mean()) <= match_m:
-                c["sum"] += w * pts
-                c["w"] += w
-                c["dur"] += w * duration
-                c["ids"].add(rid)
-                break
-        else:
-            clusters.append({"sum": w * pts, "w": w, "dur": w * duration, "ids": {rid}})
+    """Trips clustered greedily: the heaviest trip not yet in a path seeds one, and every other free trip
+    within ``match_m`` root-mean-square point-to-point distance of the seed (same direction) joins it; paths
+    of at least ``min_count`` (decayed) trips are returned, most frequent first, with the weighted mean trip.
+
+    Vectorised (one Gram matrix of the flattened trips): about 1 ms for a full ring buffer of 400 trips."""
+    trips = [t for t in model.trips() if t[2] > 0]
+    if not trips:
+        return []
+    ids = np.array([t[0] for t in trips])
+    pts = np.stack([t[1] for t in trips])  # (n, P, 2)
+    w = np.array([t[2] for t in trips])
+    dur = np.array([t[3] for t in trips])
+    flat = pts.reshape(len(trips), -1)
+    sq = (flat**2).sum(axis=1)
+    d2 = np.maximum(sq[:, None] + sq[None, :] - 2.0 * flat @ flat.T, 0.0) / pts.shape[1]
+    dist = np.sqrt(d2)  # (n, n) root-mean-square point distance
+    free = np.ones(len(trips), dtype=bool)
     out: list[RecurringPath] = []
-    for c in clusters:
-        if c["w"] < min_count:
+    for seed in np.argsort(-w, kind="stable"):
+        if not free[seed]:
             continue
-        mean = c["sum"] / c["w"]
+        members = free & (dist[seed] <= match_m)
+        free &= ~members
+        wm = w[members]
+        count = float(wm.sum())
+        if count < min_count:
+            continue
+        mean = (pts[members] * wm[:, None, None]).sum(axis=0) / count
         length = float(np.hypot(*np.diff(mean, axis=0).T).sum())
         out.append(
             RecurringPath(
-                tuple((float(x), float(y)) for x, y in mean), c["w"], tuple(sorted(c["ids"])), c["dur"] / c["w"], length
+                tuple((float(x), float(y)) for x, y in mean),
+                count,
+                tuple(sorted({int(r) for r in ids[members]})),
+                float((dur[members] * wm).sum() / count),
+                length,
             )
         )
     out.sort(key=lambda p: -p.count)
