@@ -72,6 +72,16 @@ def build_parser() -> argparse.ArgumentParser:
     ad.add_argument("--seed", type=int, default=0)
     ad.add_argument("--plot", help="write the weights-over-games plot here (PNG)")
     ad.add_argument("--json", help="write the result as JSON here")
+    mo = sub.add_parser("model", help="opponent model: collect it over games (or load one) and draw its figures")
+    mo.add_argument("--from", dest="source", help="a saved model (.npz) to draw instead of collecting one")
+    mo.add_argument("--opponent", default="circle-defenders", help="the opponent team to watch (a registered name)")
+    mo.add_argument("--observer", default="scripted", help="the team playing against it while the model watches")
+    mo.add_argument("--games", type=int, default=1)
+    mo.add_argument("--seconds", type=float, default=120.0, help="length of each game (s)")
+    mo.add_argument("--field", default="cmdragons2002", choices=sorted(FIELD_PRESETS))
+    mo.add_argument("--seed", type=int, default=0)
+    mo.add_argument("--out", default="opponent_model", help="directory for the images and the saved model")
+    mo.add_argument("--json", action="store_true", help="print the model's summary as JSON")
     sub.add_parser("teams", help="list the registered teams")
     return parser
 
@@ -175,6 +185,36 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_model(args: argparse.Namespace) -> int:
+    from experiments.opponent_figures import collect, plot_model
+    from playbook_agent.opponent_model import OpponentModel, summarize
+
+    out = Path(args.out)
+    if args.source:
+        src = Path(args.source)
+        if not src.is_file():
+            raise ValueError(f"--from {args.source!r}: no such model file (expected a .npz written by a model's save)")
+        model = OpponentModel.load(src.parent, src.stem)
+    else:
+        if args.games < 1:
+            raise ValueError(f"--games must be >= 1, got {args.games}")
+        model = collect(args.opponent, args.games, args.seconds, args.seed, observer=args.observer, field=args.field)
+        print(f"model saved: {model.save(out, args.opponent)}")
+    summary = summarize(model)
+    if args.json:
+        print(json.dumps(summary.to_dict(), indent=2, default=str))
+    else:
+        print(f"observed {summary.observed_seconds:.1f} s; roles: {summary.roles.summary}")
+        team = summary.team
+        print(f"attacks from: {summary.attacks.side}; robots sent to the ball: {summary.ball.sent}; "
+              f"top speed {team.max_speed:.2f} m/s, acceleration {team.max_accel:.2f} m/s²")  # fmt: skip
+        for name, value in summary.predicates().items():
+            print(f"  {name:22s} {value}")
+    for path in plot_model(model, out):
+        print(f"figure: {path}")
+    return 0
+
+
 def _cmd_adapt(args: argparse.Namespace) -> int:
     from experiments.adaptation import plot_weights, run_adaptation
 
@@ -210,6 +250,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     handlers = {
         "match": _cmd_match,
         "bench": _cmd_bench,
+        "model": _cmd_model,
         "tournament": _cmd_tournament,
         "adapt": _cmd_adapt,
         "teams": _cmd_teams,

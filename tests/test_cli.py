@@ -114,3 +114,16 @@ def test_tournament_reports_win_rates_with_wilson_intervals(capsys):
     assert wilson_interval(0, 10)[0] == 0.0 and wilson_interval(10, 10)[1] == pytest.approx(1.0)
     assert wilson_interval(5, 10) == pytest.approx((0.2366, 0.7634), abs=1e-4)
     assert main(["tournament", "--games", "0"]) == 2
+
+
+def test_model_command_collects_saves_and_redraws(tmp_path, capsys):
+    from experiments.cli import main
+
+    assert main(["model", "--opponent", "static-wall", "--seconds", "8", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "roles:" in out and (tmp_path / "static-wall.npz").exists()
+    assert len(list(tmp_path.glob("opponent_model_*.png"))) == 4
+    assert main(["model", "--from", str(tmp_path / "static-wall.npz"), "--out", str(tmp_path / "again")]) == 0
+    assert len(list((tmp_path / "again").glob("*.png"))) == 4
+    assert main(["model", "--from", str(tmp_path / "nothing.npz")]) != 0
+    assert "no such model file" in capsys.readouterr().err
