@@ -173,3 +173,23 @@ def test_a_still_free_path_is_reused_without_a_search_and_a_blocked_one_is_not()
     assert all(off(world, 0, MotionTarget(1.0, 0.0, 0.0)).plan.nodes > 0 for _ in range(3))
     with pytest.raises(ValueError, match="reuse_path"):
         Nav2Point(spec, 1 / 60, world.field, reuse_path=-1)
+
+
+def test_an_unreachable_goal_gets_a_smaller_budget_until_it_moves():
+    from playbook_agent.navigation import ERRTConfig
+
+    # our robot walled in by a ring of opponents: the goal outside cannot be reached
+    ring = [(-1.0 + 0.3 * math.cos(a), 0.3 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 12, endpoint=False)]
+    world = _static_world(ring)
+    spec = ssl_soccer_v0.parallel_env().specs[0]
+    nav = Nav2Point(spec, 1 / 60, world.field, ERRTConfig(max_nodes=400), seed=0, unreachable_budget=50)
+    first = nav(world, 0, MotionTarget(0.5, 0.0, 0.0))
+    assert first.plan.status in ("partial", "failed") and first.plan.iterations == 400
+    again = nav(world, 0, MotionTarget(0.52, 0.0, 0.0))
+    assert again.plan.status in ("partial", "failed") and again.plan.iterations == 50
+    moved = nav(world, 0, MotionTarget(0.5, 0.8, 0.0))  # a different goal: the full budget again
+    assert moved.plan.iterations == 400
+    full = Nav2Point(spec, 1 / 60, world.field, ERRTConfig(max_nodes=400), seed=0, unreachable_budget=None)
+    assert [full(world, 0, MotionTarget(0.5, 0.0, 0.0)).plan.iterations for _ in range(2)] == [400, 400]
+    with pytest.raises(ValueError, match="unreachable_budget"):
+        Nav2Point(spec, 1 / 60, world.field, unreachable_budget=-5)

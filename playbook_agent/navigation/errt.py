@@ -283,6 +283,7 @@ class ERRTPlanner:
         goal: Sequence[float],
         obstacles: Obstacles,
         bounds: Rect | None = None,
+        max_nodes: int | None = None,
     ) -> PlanResult:
         """Plan from ``start`` to ``goal`` among ``obstacles``.
 
@@ -292,6 +293,8 @@ class ERRTPlanner:
             obstacles: The obstacles.
             bounds: Sampling and validity rectangle ``(xmin, ymin, xmax, ymax)`` (m); intersected with the
                 obstacles' bounds. Default: the obstacles' bounds.
+            max_nodes: This plan's iteration budget instead of the configuration's (e.g. a smaller one while
+                the goal stays unreachable); None: ``config.max_nodes``.
 
         Returns:
             The :class:`PlanResult`.
@@ -330,11 +333,14 @@ class ERRTPlanner:
             return self._finish(
                 "trivial", prefix, tree_path, work, goal_pt, goal_moved, goal_clamped, escaped, 0, 0, t0, box
             )
-        if cfg.max_nodes == 0:
+        budget = cfg.max_nodes if max_nodes is None else int(max_nodes)
+        if budget < 0:
+            raise ValueError(f"max_nodes must be >= 0 or None, got {max_nodes!r}")
+        if budget == 0:
             return self._finish(
                 "failed", prefix, [root], work, goal_pt, goal_moved, goal_clamped, escaped, 0, 0, t0, box
             )
-        status, tree_path, nodes, iterations = self._grow(root, goal_pt, work, box, t0)
+        status, tree_path, nodes, iterations = self._grow(root, goal_pt, work, box, t0, budget)
         return self._finish(
             status, prefix, tree_path, work, goal_pt, goal_moved, goal_clamped, escaped, nodes, iterations, t0, box
         )
@@ -373,10 +379,9 @@ class ERRTPlanner:
         return np.column_stack([box[0] + u[:, 0] * (box[2] - box[0]), box[1] + u[:, 1] * (box[3] - box[1])])
 
     def _grow(
-        self, root: Point, goal: Point, work: Obstacles, box: Rect, t0: float
+        self, root: Point, goal: Point, work: Obstacles, box: Rect, t0: float, n_max: int
     ) -> tuple[PlanStatus, list[Point], int, int]:
         cfg = self._config
-        n_max = cfg.max_nodes
         step = cfg.step
         tol2 = cfg.goal_tolerance * cfg.goal_tolerance
         pg = cfg.goal_probability

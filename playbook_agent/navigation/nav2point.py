@@ -65,6 +65,10 @@ class Nav2Point:
             search, at most this many calls in a row before a fresh plan (so a shorter way that opened up is
             found within a few frames). 0 switches it off (every call searches, the paper's behaviour).
         reuse_goal_shift: How far the target may have moved since the reused path was planned (m).
+        unreachable_budget: Iteration budget of a plan toward a goal (within ``reuse_goal_shift``) that the
+            previous plan could not reach (status partial or failed): such goals (a spot walled in by robots)
+            otherwise cost the full budget every frame while nothing changes. The waypoint cache still carries
+            the partial path. None: always the full budget (the paper's behaviour).
     """
 
     def __init__(
@@ -80,6 +84,7 @@ class Nav2Point:
         safety: SafetyConfig | bool | None = None,
         reuse_path: int = 4,
         reuse_goal_shift: float = 0.10,
+        unreachable_budget: int | None = 100,
     ) -> None:
         if not (math.isfinite(pass_speed) and pass_speed >= 0):
             raise ValueError(f"pass_speed must be a finite speed >= 0 m/s, got {pass_speed!r}")
@@ -87,6 +92,10 @@ class Nav2Point:
             raise ValueError(f"reuse_path must be an int >= 0 (calls in a row), got {reuse_path!r}")
         if not (math.isfinite(reuse_goal_shift) and reuse_goal_shift >= 0):
             raise ValueError(f"reuse_goal_shift must be a finite distance >= 0 m, got {reuse_goal_shift!r}")
+        if unreachable_budget is not None and not (isinstance(unreachable_budget, int) and unreachable_budget >= 0):
+            raise ValueError(f"unreachable_budget must be an int >= 0 or None, got {unreachable_budget!r}")
+        self.unreachable_budget = unreachable_budget
+        self._unreachable: tuple[float, float] | None = None
         self.reuse_path = reuse_path
         self.reuse_goal_shift = float(reuse_goal_shift)
         self._last_path: tuple[tuple[float, float], ...] | None = None
@@ -113,6 +122,7 @@ class Nav2Point:
         self.planner.reset(seed)
         self._last_path = None
         self._reused = 0
+        self._unreachable = None
 
     def __call__(
         self,
@@ -156,7 +166,13 @@ class Nav2Point:
             )
         plan = self._reuse((me.x, me.y), (target.x, target.y), obstacles) if self.reuse_path else None
         if plan is None:
-            plan = self.planner.plan((me.x, me.y), (target.x, target.y), obstacles)
+            budget = None
+            u = self._unreachable
+            if u is not None and math.hypot(target.x - u[0], target.y - u[1]) <= self.reuse_goal_shift:
+                budget = self.unreachable_budget
+            plan = self.planner.plan((me.x, me.y), (target.x, target.y), obstacles, max_nodes=budget)
+            unreached = plan.status in ("partial", "failed") and self.unreachable_budget is not None
+            self._unreachable = (target.x, target.y) if unreached else None
             self._reused = 0
             ok = plan.status == "reached" and not plan.escaped and len(plan.smoothed) > 2
             self._last_path = plan.smoothed if ok else None
