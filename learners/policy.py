@@ -1,0 +1,271 @@
+"""Trained RL models as team policies: :class:`RLTeam` (``rl:path/to/model.zip``), the model files' metadata and
+its checks, and the self-play snapshot pool's team.
+
+A model file is a Stable-Baselines3 ``.zip`` with one more member, ``sslenv_meta.json``: the field, team size,
+observation layout size and action layout it was trained for (:func:`save_model`). :func:`load_model` checks
+them against the match it is used in and says what differs.
+
+``register_rl_teams()`` makes ``rl:PATH`` a team name everywhere (``ssl-soccer match --blue rl:runs/x/model.zip``):
+through ``sslenv.policies.base.register_team_prefix`` where sslenv has it, else by registering the given paths
+one by one. Nothing here imports torch or Stable-Baselines3 until a model is loaded.
+"""
+
+from __future__ import annotations
+
+import json
+import zipfile
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sslenv.policies.base import TeamContext
+
+__all__ = [
+    "META_NAME",
+    "META_FORMAT",
+    "ModelMeta",
+    "RLTeam",
+    "PoolTeam",
+    "load_model",
+    "model_meta",
+    "read_meta",
+    "register_rl_teams",
+    "rl_factory",
+    "save_model",
+]
+
+META_NAME = "sslenv_meta.json"
+META_FORMAT = "ssl-soccer-rl/1"
+RL_PREFIX = "rl:"
+
+ModelMeta = dict[str, Any]
+
+
+def model_meta(context: TeamContext, **extra: Any) -> ModelMeta:
+    """The metadata of a model acting for a team of ``context`` (its field, size and layouts)."""
+    per_robot = int(context.layout.size)
+    return {
+        "format": META_FORMAT,
+        "field": context.field.name,
+        "n_robots": context.n_robots,
+        "obs_size_per_robot": per_robot,
+        "obs_size": per_robot * context.n_robots,
+        "action_mode": context.action_mode,
+        "action_size": (5 if context.action_mode == "velocity" else 6) * context.n_robots,
+        **extra,
+    }
+
+
+def save_model(model: Any, path: str | Path, meta: Mapping[str, Any]) -> Path:
+    """Save an SB3 model to ``path`` (``.zip`` added if missing) with ``meta`` inside the zip."""
+    path = Path(path)
+    if path.suffix != ".zip":
+        path = path.with_suffix(path.suffix + ".zip") if path.suffix else path.with_suffix(".zip")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    model.save(path)
+    with zipfile.ZipFile(path, "a") as z:
+        z.writestr(META_NAME, json.dumps(dict(meta), indent=2, default=str))
+    return path
+
+
+def read_meta(path: str | Path) -> ModelMeta:
+    """The metadata stored in a model file.
+
+    Raises:
+        FileNotFoundError: when there is no file at ``path``.
+        ValueError: when it is not a model written by :func:`save_model`.
+    """
+    path = Path(path)
+    if not path.is_file():
+        hint = f" (did you mean {path.with_suffix('.zip')}?)" if path.with_suffix(".zip").is_file() else ""
+        raise FileNotFoundError(
+            f"RL model {str(path)!r} not found{hint}; expected a .zip written by learners.train (runs/NAME/model.zip)"
+        )
+    try:
+        with zipfile.ZipFile(path) as z:
+            if META_NAME not in z.namelist():
+                raise ValueError(
+                    f"{path}: a zip without {META_NAME}; expected a model saved by learners.policy.save_model"
+                )
+            meta = json.loads(z.read(META_NAME))
+    except zipfile.BadZipFile:
+        raise ValueError(f"{path}: not a model file (not a zip); expected a .zip written by learners.train") from None
+    if meta.get("format") != META_FORMAT:
+        raise ValueError(f"{path}: model format {meta.get('format')!r}; expected {META_FORMAT!r}")
+    return meta
+
+
+def check_meta(meta: Mapping[str, Any], context: TeamContext, path: str | Path) -> None:
+    """Raise ``ValueError`` naming every difference between a model's metadata and the team it should play."""
+    want = model_meta(context)
+    wrong = [k for k in ("field", "n_robots", "obs_size_per_robot", "action_mode") if meta.get(k) != want[k]]
+    if wrong:
+        have = ", ".join(f"{k}={meta.get(k)!r}" for k in wrong)
+        need = ", ".join(f"{k}={want[k]!r}" for k in wrong)
+        raise ValueError(
+            f"RL model {str(path)!r} was trained for {have}, but this match needs {need} "
+            f"(field {context.field.name!r}, {context.n_robots} robots per team, "
+            f"{want['obs_size_per_robot']} observation values per robot); train a model for this setup"
+        )
+
+
+_CACHE: dict[tuple[str, float], tuple[Any, ModelMeta]] = {}
+
+
+def load_model(path: str | Path, context: TeamContext | None = None) -> tuple[Any, ModelMeta]:
+    """The SB3 model (CPU) and metadata in ``path``; checked against ``context`` when given. Cached per file
+    version in this process.
+
+    Raises:
+        FileNotFoundError: for a missing file.
+        ValueError: for a file that is not a model, or one trained for another field, team size or layout.
+    """
+    path = Path(path)
+    meta = read_meta(path)
+    if context is not None:
+        check_meta(meta, context, path)
+    key = (str(path.resolve()), path.stat().st_mtime)
+    if key not in _CACHE:
+        from stable_baselines3 import PPO
+
+        algo = {"PPO": PPO}.get(meta.get("algo", "PPO"))
+        if algo is None:
+            raise ValueError(f"{path}: unsupported algorithm {meta.get('algo')!r}; expected 'PPO'")
+        model = algo.load(path, device="cpu")
+        _CACHE[key] = (model, meta)
+    return _CACHE[key]
+
+
+class RLTeam:
+    """A trained model as a team policy (observation ``"vector"``).
+
+    Args:
+        context: The team's context (field, team size and layout must match the model's).
+        path: The model file.
+        deterministic: Act with the policy's mean action (default) or sample.
+    """
+
+    observation = "vector"
+
+    def __init__(self, context: TeamContext, path: str | Path, deterministic: bool = True) -> None:
+        self.context = context
+        self.path = Path(path)
+        self.model, self.meta = load_model(self.path, context)
+        self.deterministic = deterministic
+        self._act = 5 if context.action_mode == "velocity" else 6
+        self._size = int(context.layout.size)
+        self._zero_obs = np.zeros(self._size, dtype=np.float32)
+
+    def reset(self, seed: int | None = None) -> None:
+        """Nothing to forget (the policy is feed-forward); seeds a stochastic policy."""
+        if seed is not None and not self.deterministic:
+            import torch
+
+            torch.manual_seed(seed)
+
+    def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The team's observations concatenated in id order (zeros for absent robots) → one forward pass."""
+        if not observations:
+            return {}
+        flat = np.concatenate([np.asarray(observations.get(a, self._zero_obs), dtype=np.float32)
+                               for a in self.context.agents])  # fmt: skip
+        action, _ = self.model.policy.predict(flat, deterministic=self.deterministic)
+        action = np.clip(np.asarray(action, dtype=np.float32).reshape(-1), -1.0, 1.0)
+        index = {a: i for i, a in enumerate(self.context.agents)}
+        return {a: action[index[a] * self._act : (index[a] + 1) * self._act] for a in observations}
+
+
+class PoolTeam:
+    """Self-play opponent: at every reset, one snapshot of the pool directory (``*.zip``) plays.
+
+    The newest snapshot is taken with probability ``latest_prob``, otherwise one uniformly from the pool. An
+    empty pool plays as the idle team.
+
+    Args:
+        context: The team's context.
+        pool_dir: Directory of snapshot models.
+        seed: Seed of the choice.
+        latest_prob: Probability of the newest snapshot.
+    """
+
+    observation = "vector"
+
+    def __init__(self, context: TeamContext, pool_dir: str | Path, seed: int = 0, latest_prob: float = 0.5) -> None:
+        self.context = context
+        self.pool_dir = Path(pool_dir)
+        self.latest_prob = float(latest_prob)
+        self.rng = np.random.default_rng(seed)
+        self.current: RLTeam | None = None
+        self.current_path: Path | None = None
+
+    def snapshots(self) -> list[Path]:
+        """The pool's snapshots, oldest first (by name: ``snapshot_<steps>.zip``)."""
+        return sorted(self.pool_dir.glob("*.zip"), key=lambda p: (len(p.stem), p.stem))
+
+    def reset(self, seed: int | None = None) -> None:
+        """Pick this episode's snapshot."""
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+        pool = self.snapshots()
+        if not pool:
+            self.current = None
+            return
+        pick = pool[-1] if self.rng.random() < self.latest_prob else pool[int(self.rng.integers(len(pool)))]
+        if pick != self.current_path:
+            try:
+                self.current = RLTeam(self.context, pick)
+                self.current_path = pick
+            except (OSError, ValueError, zipfile.BadZipFile):  # a snapshot being written right now
+                pass
+
+    def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        """The chosen snapshot's actions (zeros with an empty pool)."""
+        if self.current is None:
+            return {a: np.zeros(5, dtype=np.float32) for a in observations}
+        return self.current.act(observations)
+
+
+class _RLFactory:
+    """Builds :class:`RLTeam` for one model file; has ``observation = "vector"`` for match runners."""
+
+    observation = "vector"
+
+    def __init__(self, path: str) -> None:
+        self.path = path
+
+    def __call__(self, context: TeamContext) -> RLTeam:
+        return RLTeam(context, self.path)
+
+    def __repr__(self) -> str:
+        return f"rl:{self.path}"
+
+
+def rl_factory(path: str | Path) -> _RLFactory:
+    """The team factory of ``rl:PATH`` (checks that the file exists and is a model now, the fit on use).
+
+    Raises:
+        FileNotFoundError, ValueError: as :func:`read_meta`.
+    """
+    text = str(path)
+    if text.startswith(RL_PREFIX):
+        text = text[len(RL_PREFIX) :]
+    if not text:
+        raise ValueError("team 'rl:' needs a model path: rl:path/to/model.zip")
+    read_meta(text)
+    return _RLFactory(text)
+
+
+def register_rl_teams(paths: Iterable[str | Path] = ()) -> None:
+    """Make ``rl:PATH`` a team name: every path through sslenv's prefix hook when it has one
+    (``sslenv.policies.base.register_team_prefix``), and each of ``paths`` by name in any case."""
+    from sslenv.policies import base
+
+    hook = getattr(base, "register_team_prefix", None)
+    if hook is not None:
+        hook("rl", rl_factory)
+    for p in paths:
+        text = str(p)
+        bare = text[len(RL_PREFIX) :] if text.startswith(RL_PREFIX) else text
+        base.register_team(RL_PREFIX + bare, _RLFactory(bare))

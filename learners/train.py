@@ -1,0 +1,588 @@
+"""``train(config) -> Path``: the entry point of the three learners (SPEC §16, issue 8).
+
+Every run writes into ``config.run_dir`` (``runs/<name>/`` by default):
+
+==========================  ======================================================================================
+``config.json``             the :class:`~learners.config.TrainConfig`
+``progress.csv``            the training log (kind a: SB3's CSV logger — rollout reward, episode length,
+                            ``curriculum/stage``, ``curriculum/goal_rate``, losses; b: one row per CEM generation;
+                            c: one row per game and selector)
+``tb/``                     kind a: TensorBoard event files, when ``tensorboard`` is installed
+``checkpoints/``            every ``checkpoint_every`` (a: steps → ``model_<steps>.zip``; b: generations →
+                            ``params_<g>.json``; c: games → ``selector_<games>.json``)
+``pool/``                   kind a with ``opponent="self"``: the self-play snapshots
+``model.zip`` / ``params.json`` / ``selector.json``   the result (returned), usable as a team: ``rl:``, ``tuned:``,
+                            ``bandit:`` + its path
+``results.json``            the final evaluation (a: goal rates per scenario and full games against the
+                            opponent; b: learned parameters against the defaults on held-out seeds; c: the bandit
+                            against the paper's weights over the same seeded games)
+==========================  ======================================================================================
+"""
+
+from __future__ import annotations
+
+import csv
+import functools
+import importlib.util
+import json
+import math
+import statistics
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+from learners.config import TrainConfig
+from learners.games import GameJob, register_default_teams
+from sslenv.policies.base import TeamContext, team_observation
+
+__all__ = ["check_opponent", "compare_selectors", "evaluate_scenarios", "train"]
+
+Setup = Callable[[], Any] | None
+
+
+def check_opponent(spec: str, allow_self: bool = False) -> Any:
+    """The opponent's team spec for envs and games: the name itself, or an ``rl:`` path's factory.
+
+    Raises:
+        ValueError: for an unknown team name (naming what is known).
+        FileNotFoundError: for an ``rl:`` model that does not exist.
+    """
+    from learners.policy import RL_PREFIX, rl_factory
+
+    if spec == "self":
+        if allow_self:
+            return spec
+        raise ValueError("opponent 'self' (self-play) is for kind 'a' only")
+    if spec.startswith(RL_PREFIX):
+        return rl_factory(spec)
+    register_default_teams()
+    try:
+        team_observation(spec)
+    except ValueError as error:
+        raise ValueError(
+            f"unknown opponent {spec!r}: {error}; also accepted: rl:path/to/model.zip"
+            + (", self (self-play)" if allow_self else "")
+        ) from None
+    return spec
+
+
+def train(config: TrainConfig, setup: Setup = None) -> Path:
+    """Train what ``config`` says and return the path of the result (module docstring).
+
+    Args:
+        config: The run.
+        setup: Called in every worker process (vectorised envs, Ray tasks) before it builds teams, e.g. to
+            register teams of upper layers by name; must be picklable by reference.
+
+    Raises:
+        ValueError: for an unknown opponent or a bad config.
+        FileNotFoundError: for a missing ``rl:`` model.
+    """
+    if setup is not None:
+        setup()
+    check_opponent(config.opponent, allow_self=config.kind == "a")
+    run_dir = config.run_dir
+    run_dir.mkdir(parents=True, exist_ok=True)
+    config.save(run_dir / "config.json")
+    if config.kind == "a":
+        return _train_rl(config, setup)
+    if config.kind == "b":
+        return _train_params(config, setup)
+    return _train_selection(config, setup)
+
+
+# ============================================================================================== kind a: RL
+
+
+def _learner_context(config: TrainConfig) -> TeamContext:
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    env = SSLSoccerEnv(field=config.field, realism=config.realism, n_robots=config.n_robots)
+    return TeamContext.from_env(env, config.team)
+
+
+def _opponent_map(config: TrainConfig, pool_dir: Path, rank: int) -> dict[str, Any]:
+    from learners.policy import PoolTeam
+
+    out: dict[str, Any] = {}
+    for stage in config.curriculum:
+        name = stage.opponent or config.opponent
+        spec: Any
+        if name == "self":
+            spec = functools.partial(PoolTeam, pool_dir=str(pool_dir), seed=config.seed + 7919 * rank)
+        else:
+            spec = check_opponent(name)
+        if stage.scenario in out and repr(out[stage.scenario]) != repr(spec):
+            raise ValueError(f"scenario {stage.scenario!r} appears in two stages with different opponents")
+        out[stage.scenario] = spec
+    return out
+
+
+def _make_env(config: TrainConfig, rank: int, pool_dir: str, setup: Setup) -> Any:
+    """One training env (module level: SubprocVecEnv pickles it)."""
+    from stable_baselines3.common.monitor import Monitor
+
+    from learners.scenarios import ScenarioEnv
+
+    if setup is not None:
+        setup()
+    register_default_teams()
+    env = ScenarioEnv(
+        _opponent_map(config, Path(pool_dir), rank),
+        scenarios=[s.scenario for s in config.curriculum],
+        max_seconds=[s.max_seconds for s in config.curriculum],
+        team=config.team,
+        field=config.field,
+        realism=config.realism,
+        n_robots=config.n_robots,
+        reward_shaping=config.reward_shaping,
+        seed=config.seed + 1009 * rank,
+    )
+    return Monitor(env, info_keywords=("goal", "scenario"))
+
+
+def make_vec_env(config: TrainConfig, pool_dir: Path, setup: Setup = None) -> Any:
+    """``config.n_envs`` training envs: a DummyVecEnv for one (or ``vec_env="dummy"``), else a SubprocVecEnv."""
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    fns = [functools.partial(_make_env, config, k, str(pool_dir), setup) for k in range(config.n_envs)]
+    kind = config.vec_env
+    if kind == "auto":
+        kind = "dummy" if config.n_envs == 1 else "subproc"
+    return DummyVecEnv(fns) if kind == "dummy" else SubprocVecEnv(fns)
+
+
+def _ppo_kwargs(config: TrainConfig) -> dict[str, Any]:
+    n_steps = max(64, 2048 // config.n_envs)
+    kwargs: dict[str, Any] = {
+        "n_steps": n_steps,
+        "batch_size": 256,
+        "n_epochs": 10,
+        "gamma": 0.99,
+        "gae_lambda": 0.95,
+        "learning_rate": 3e-4,
+        "ent_coef": 0.0,
+        "clip_range": 0.2,
+        "policy_kwargs": {"net_arch": [256, 256]},
+    }
+    kwargs.update(dict(config.ppo))
+    return kwargs
+
+
+def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[str, Any]) -> list[Any]:
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    from learners.policy import save_model
+
+    bounds = []
+    total = 0
+    for n in config.stage_steps():
+        total += n
+        bounds.append(total)
+
+    class Curriculum(BaseCallback):
+        """Moves the envs to the next stage at its step bound; logs goal rates of finished episodes."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.stage = 0
+            self.goals: list[int] = []
+            self.per_stage: dict[str, list[int]] = {}
+
+        def _on_training_start(self) -> None:
+            self.training_env.env_method("set_stage", 0)
+
+        def _on_step(self) -> bool:
+            while self.stage < len(bounds) - 1 and self.num_timesteps >= bounds[self.stage]:
+                self.stage += 1
+                self.training_env.env_method("set_stage", self.stage)
+            for info in self.locals.get("infos", ()):
+                if "episode" in info and "goal" in info:
+                    self.goals.append(int(info["goal"]))
+                    self.per_stage.setdefault(str(info.get("scenario")), []).append(int(info["goal"]))
+            return True
+
+        def _on_rollout_end(self) -> None:
+            self.logger.record("curriculum/stage", self.stage)
+            self.logger.record("curriculum/scenario", config.curriculum[self.stage].scenario)
+            if self.goals:
+                self.logger.record("curriculum/goal_rate", sum(g > 0 for g in self.goals) / len(self.goals))
+                self.logger.record("curriculum/concede_rate", sum(g < 0 for g in self.goals) / len(self.goals))
+                self.logger.record("curriculum/episodes", len(self.goals))
+            self.goals = []
+
+    class Snapshots(BaseCallback):
+        """Self-play pool: a snapshot at the start and every ``self_play_every`` steps (``pool_size`` kept)."""
+
+        def __init__(self) -> None:
+            super().__init__()
+            self.last = 0
+
+        def _save(self) -> None:
+            save_model(
+                self.model, pool_dir / f"snapshot_{self.num_timesteps}.zip", dict(meta, steps=self.num_timesteps)
+            )
+            pool = sorted(pool_dir.glob("snapshot_*.zip"), key=lambda p: int(p.stem.split("_")[1]))
+            for old in pool[: -config.pool_size]:
+                old.unlink(missing_ok=True)
+
+        def _on_training_start(self) -> None:
+            self._save()
+
+        def _on_step(self) -> bool:
+            if config.self_play_every and self.num_timesteps - self.last >= config.self_play_every:
+                self.last = self.num_timesteps
+                self._save()
+            return True
+
+    class Checkpoints(BaseCallback):
+        def __init__(self) -> None:
+            super().__init__()
+            self.last = 0
+
+        def _on_step(self) -> bool:
+            if self.num_timesteps - self.last >= config.checkpoint_every:
+                self.last = self.num_timesteps
+                path = run_dir / "checkpoints" / f"model_{self.num_timesteps}.zip"
+                save_model(self.model, path, dict(meta, steps=self.num_timesteps))
+            return True
+
+    class Progress(BaseCallback):
+        """A plain tqdm bar (SB3's own needs rich)."""
+
+        def _on_training_start(self) -> None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=config.steps, unit="step", desc=f"PPO {config.name}", mininterval=1.0)
+
+        def _on_step(self) -> bool:
+            self.bar.update(self.training_env.num_envs)
+            return True
+
+        def _on_training_end(self) -> None:
+            self.bar.close()
+
+    out: list[Any] = [Curriculum()]
+    if any((s.opponent or config.opponent) == "self" for s in config.curriculum):
+        out.append(Snapshots())
+    if config.checkpoint_every:
+        out.append(Checkpoints())
+    if config.progress:
+        out.append(Progress())
+    return out
+
+
+def _logger(run_dir: Path) -> Any:
+    from stable_baselines3.common.logger import configure
+
+    formats = ["csv", "log"]
+    if importlib.util.find_spec("tensorboard") is not None:
+        formats.append("tensorboard")
+    return configure(str(run_dir), formats)
+
+
+def _train_rl(config: TrainConfig, setup: Setup) -> Path:
+    from stable_baselines3 import PPO
+
+    from learners.policy import model_meta, save_model
+
+    run_dir = config.run_dir
+    pool_dir = run_dir / "pool"
+    pool_dir.mkdir(parents=True, exist_ok=True)
+    context = _learner_context(config)
+    meta = model_meta(
+        context,
+        algo="PPO",
+        realism=config.realism,
+        trained_as=config.team,
+        opponent=config.opponent,
+        curriculum=[s.scenario for s in config.curriculum],
+    )
+    vec = make_vec_env(config, pool_dir, setup)
+    try:
+        try:
+            model = PPO("MlpPolicy", vec, seed=config.seed, device="cpu", verbose=0, **_ppo_kwargs(config))
+        except TypeError as error:
+            raise ValueError(f"bad PPO option in config.ppo {dict(config.ppo)}: {error}") from None
+        model.set_logger(_logger(run_dir))
+        model.learn(total_timesteps=config.steps, callback=_callbacks(config, run_dir, pool_dir, meta))
+        path = save_model(model, run_dir / "model.zip", dict(meta, steps=int(model.num_timesteps)))
+    finally:
+        vec.close()
+    results: dict[str, Any] = {"steps": int(model.num_timesteps)}
+    if config.eval_games:
+        results["scenarios"] = evaluate_scenarios(path, config, episodes=config.eval_games, setup=setup)
+        opponent = "scripted" if config.opponent == "self" else config.opponent
+        results["games"] = _rl_games(path, config, opponent, setup)
+    (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
+    return path
+
+
+def evaluate_scenarios(
+    model_path: str | Path, config: TrainConfig, episodes: int = 10, setup: Setup = None
+) -> dict[str, dict[str, float]]:
+    """Goal and concede rates of a model (deterministic) over ``episodes`` episodes of each curriculum scenario
+    (seeds ``config.seed + 10**6 + k``), in this process."""
+    from learners.policy import load_model
+
+    model, _ = load_model(model_path)
+    pool_dir = Path(config.run_dir) / "pool"
+    env = _make_env(config, 0, str(pool_dir), setup)
+    out: dict[str, dict[str, float]] = {}
+    try:
+        for stage in dict.fromkeys(s.scenario for s in config.curriculum):
+            goals = []
+            lengths = []
+            for k in range(episodes):
+                obs, _ = env.reset(seed=config.seed + 10**6 + k, options={"scenario": stage})
+                done = False
+                n = 0
+                info: dict[str, Any] = {}
+                while not done:
+                    action, _ = model.predict(obs, deterministic=True)
+                    obs, _, term, trunc, info = env.step(action)
+                    done = term or trunc
+                    n += 1
+                goals.append(int(info.get("goal", 0)))
+                lengths.append(n)
+            out[stage] = {
+                "episodes": episodes,
+                "goal_rate": sum(g > 0 for g in goals) / episodes,
+                "concede_rate": sum(g < 0 for g in goals) / episodes,
+                "mean_steps": statistics.fmean(lengths),
+            }
+    finally:
+        env.close()
+    return out
+
+
+def _rl_games(path: Path, config: TrainConfig, opponent: str, setup: Setup) -> dict[str, Any]:
+    from learners.policy import rl_factory
+    from learners.ray_eval import run_games, summarize
+
+    jobs = [
+        GameJob(
+            rl_factory(path),
+            check_opponent(opponent),
+            config.game_seconds,
+            config.seed + 10**6 + k,
+            config.field,
+            config.realism,
+        )  # fmt: skip
+        for k in range(config.eval_games)
+    ]
+    results = run_games(jobs, address=config.ray_address, setup=setup, progress=config.progress)
+    return {"opponent": opponent, "seconds": config.game_seconds, **summarize(results),
+            "results": [{k: v for k, v in r.items() if k != "play_statistics"} for r in results]}  # fmt: skip
+
+
+# ============================================================================================== kind b: parameters
+
+
+def _train_params(config: TrainConfig, setup: Setup) -> Path:
+    from learners.ray_eval import run_games, summarize
+    from learners.tuning import cem, default_params, save_params, tuned_team
+
+    run_dir = config.run_dir
+    generations = max(1, config.steps // (config.population * config.games_per_candidate))
+    opponent = check_opponent(config.opponent)
+
+    def checkpoint(g: int, params: Mapping[str, float]) -> None:
+        save_params(params, run_dir / "checkpoints" / f"params_{g}.json", generation=g)
+
+    result = cem(
+        opponent,
+        generations,
+        population=config.population,
+        games_per_candidate=config.games_per_candidate,
+        elite_fraction=config.elite_fraction,
+        seconds=config.game_seconds,
+        seed=config.seed,
+        field=config.field,
+        realism=config.realism,
+        address=config.ray_address,
+        setup=setup,
+        log_csv=run_dir / "progress.csv",
+        checkpoint=checkpoint,
+        checkpoint_every=config.checkpoint_every,
+        progress=config.progress,
+    )
+    path = save_params(result["params"], run_dir / "params.json", opponent=config.opponent, generations=generations)
+    save_params(result["best"], run_dir / "best.json", score=result["best_score"])
+    results: dict[str, Any] = {"generations": generations, "history": result["history"], "params": result["params"]}
+    if config.eval_games:
+        seeds = [config.seed + 10**6 + k for k in range(config.eval_games)]
+        arms = {"default": default_params(), "learned": result["params"]}
+        jobs = [
+            GameJob(tuned_team(p), opponent, config.game_seconds, s, config.field, config.realism, tag=name)
+            for name, p in arms.items()
+            for s in seeds
+        ]
+        games = run_games(jobs, address=config.ray_address, setup=setup, progress=config.progress)
+        for name in arms:
+            mine = [g for g in games if g["tag"] == name]
+            results[name] = {**summarize(mine), "goal_differences": [g["goal_difference"] for g in mine]}
+        paired = [b - a for a, b in zip(results["default"]["goal_differences"], results["learned"]["goal_differences"])]
+        results["paired_difference"] = _mean_interval(paired)
+    (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
+    return path
+
+
+def _mean_interval(values: list[float]) -> dict[str, Any]:
+    mean = statistics.fmean(values) if values else 0.0
+    if len(values) < 2:
+        return {"mean": mean, "95": None, "n": len(values)}
+    half = 1.96 * statistics.stdev(values) / math.sqrt(len(values))
+    return {"mean": mean, "95": [mean - half, mean + half], "n": len(values)}
+
+
+# ============================================================================================== kind c: selection
+
+
+def _selector_series(
+    arm: str,
+    opponent: Any,
+    games: int,
+    seconds: float,
+    seed: int,
+    field: str,
+    realism: str,
+    checkpoint_dir: str | None = None,
+    checkpoint_every: int = 0,
+    setup: Setup = None,
+    opponent_name: str = "default",
+    progress: bool = False,
+) -> dict[str, Any]:
+    """One team playing ``games`` seeded games in a row against ``opponent``, its selector carried from game to
+    game: ``arm`` is ``"bandit"`` (LinUCB), ``"thompson"``, ``"weights"`` (the paper's rule) or ``"frozen"``
+    (fixed weights)."""
+    from learners.games import play_game
+    from learners.selection import BanditSelector
+    from playbook_agent.plays.selector import SelectorConfig
+    from playbook_agent.team import PlaybookTeam
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    if setup is not None:
+        setup()
+    register_default_teams()
+    context = TeamContext.from_env(SSLSoccerEnv(field=field, realism=realism, half_duration_s=seconds / 2), "blue")
+    if arm == "frozen":
+        team = PlaybookTeam(context, seed=seed, selector=SelectorConfig(success_factor=1.0, completed_factor=1.0))
+    else:
+        team = PlaybookTeam(context, seed=seed)
+    if arm in ("bandit", "thompson"):
+        team.selector = BanditSelector.for_team(team, method="linucb" if arm == "bandit" else "thompson", seed=seed)
+    elif arm not in ("weights", "frozen"):
+        raise ValueError(f"unknown selector arm {arm!r}; expected 'bandit', 'thompson', 'weights' or 'frozen'")
+    rows = []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=games, unit="game", desc=f"selector {arm}", mininterval=0.5)
+    for g in range(games):
+        r = play_game(team, opponent, seconds, seed + g, field, realism)
+        rows.append({"game": g, "seed": seed + g, "score_for": r["score_blue"], "score_against": r["score_yellow"],
+                     "goal_difference": r["goal_difference"]})  # fmt: skip
+        if checkpoint_dir and checkpoint_every and (g + 1) % checkpoint_every == 0:
+            Path(checkpoint_dir).mkdir(parents=True, exist_ok=True)
+            team.selector.save(Path(checkpoint_dir) / f"selector_{arm}_{g + 1}.json", opponent_name)
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return {
+        "arm": arm,
+        "games": rows,
+        "state": team.selector.to_dict(opponent_name),
+        "weights": dict(team.selector.weights),
+        "play_statistics": team.play_statistics(),
+    }
+
+
+def compare_selectors(
+    opponent: str,
+    games: int,
+    seconds: float = 60.0,
+    seed: int = 0,
+    field: str = "cmdragons2002",
+    realism: str = "cmdragons2002",
+    arms: tuple[str, ...] = ("bandit", "weights"),
+    address: str | None = None,
+    setup: Setup = None,
+    checkpoint_dir: str | None = None,
+    checkpoint_every: int = 0,
+    progress: bool = False,
+) -> dict[str, dict[str, Any]]:
+    """Each arm's series over the same seeded games (see :func:`_selector_series`), serially or one Ray task
+    per arm."""
+    spec = check_opponent(opponent)
+    calls = [
+        (
+            arm,
+            spec,
+            games,
+            seconds,
+            seed,
+            field,
+            realism,
+            checkpoint_dir,
+            checkpoint_every,
+            setup,
+            opponent,
+            progress and address is None,
+        )  # fmt: skip
+        for arm in arms
+    ]
+    if address is None:
+        series = [_selector_series(*c) for c in calls]
+    else:
+        import ray
+
+        from learners.ray_eval import init_ray
+
+        init_ray(address)
+        remote = ray.remote(num_cpus=1, max_retries=0)(_selector_series)
+        series = ray.get([remote.remote(*c) for c in calls])
+    return {s["arm"]: s for s in series}
+
+
+def _train_selection(config: TrainConfig, setup: Setup) -> Path:
+    run_dir = config.run_dir
+    series = compare_selectors(
+        config.opponent,
+        config.steps,
+        seconds=config.game_seconds,
+        seed=config.seed,
+        field=config.field,
+        realism=config.realism,
+        address=config.ray_address,
+        setup=setup,
+        checkpoint_dir=str(run_dir / "checkpoints") if config.checkpoint_every else None,
+        checkpoint_every=config.checkpoint_every,
+        progress=config.progress,
+    )
+    with open(run_dir / "progress.csv", "w", newline="") as handle:
+        w = csv.writer(handle)
+        w.writerow(["arm", "game", "seed", "score_for", "score_against", "goal_difference"])
+        for arm, s in series.items():
+            for row in s["games"]:
+                w.writerow([arm, row["game"], row["seed"], row["score_for"], row["score_against"],
+                            row["goal_difference"]])  # fmt: skip
+    path = run_dir / "selector.json"
+    path.write_text(json.dumps({config.opponent: series["bandit"]["state"]}, indent=2))
+    results: dict[str, Any] = {"opponent": config.opponent, "games": config.steps, "seconds": config.game_seconds}
+    for arm, s in series.items():
+        diffs = [float(r["goal_difference"]) for r in s["games"]]
+        results[arm] = {
+            "goal_difference": _mean_interval(diffs),
+            "goal_differences": diffs,
+            "final_weights": s["weights"],
+            "play_statistics": s["play_statistics"],
+        }
+    if "weights" in series:
+        paired = [float(a["goal_difference"] - b["goal_difference"])
+                  for a, b in zip(series["bandit"]["games"], series["weights"]["games"])]  # fmt: skip
+        results["bandit_minus_weights"] = _mean_interval(paired)
+    (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
+    return path
