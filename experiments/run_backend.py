@@ -152,6 +152,7 @@ def run(
                     vision=(vision_group or interface, receive["vision_port"]),
                     referee=(referee_group or interface, referee_port) if referee_port else False,
                     interface=interface,
+                    lockstep_wait_s=0.5,
                 )
                 ports = {
                     "control_port": server.control_port,
@@ -161,7 +162,9 @@ def run(
                 if server.grsim is not None:
                     ports["grsim_port"] = server.grsim.port
                 srv = server
-                lockstep.update(clock=lambda: srv.time, timestamps="sender", pacer=srv.step, **ports)
+                lockstep.update(
+                    clock=lambda: srv.time, timestamps="sender", pacer=srv.step, sync_referee=True, wait_s=0.5, **ports
+                )
             world = ExternalSimBackend(backend, host=host, **receive, **lockstep)
     try:
         runner = TeamRunner(world, teams)

@@ -49,7 +49,14 @@ MULTICAST = _multicast_works()
 class Loop:
     """An embedded simulator behind the league ports, and an ExternalSimBackend talking to it."""
 
-    def __init__(self, protocol: str = "simproto", multicast: bool = MULTICAST, lockstep: bool = True, **sim_kw):
+    def __init__(
+        self,
+        protocol: str = "simproto",
+        multicast: bool = MULTICAST,
+        lockstep: bool = True,
+        lockstep_wait_s: float = 0.5,
+        **sim_kw,
+    ):
         vport, rport = _free_port(), _free_port()
         vgroup = net.VISION_GROUP if multicast else None
         rgroup = net.REFEREE_GROUP if multicast else None
@@ -63,8 +70,17 @@ class Loop:
             grsim_port=grsim_port,
             vision=(vgroup or net.LOOPBACK, vport),
             referee=(rgroup or net.LOOPBACK, rport),
+            lockstep_wait_s=lockstep_wait_s if lockstep else 0.0,
         )
-        lock = {"clock": lambda: self.server.time, "timestamps": "sender", "pacer": self.server.step}
+        # one clock (the simulator's), the simulator stepped by the team's advance(), and each step's packets
+        # awaited (a late loopback delivery must not make a step miss them)
+        lock = {
+            "clock": lambda: self.server.time,
+            "timestamps": "sender",
+            "pacer": self.server.step,
+            "sync_referee": True,
+            "wait_s": 0.5,
+        }
         self.backend = ExternalSimBackend(
             protocol,
             control_port=self.server.control_port,
@@ -213,7 +229,7 @@ def test_grsim_protocol_commands_and_replacements() -> None:
 
 
 def test_simulation_protocol_teleport_and_responses() -> None:
-    loop = Loop()
+    loop = Loop(lockstep_wait_s=0.0)
     try:
         loop.server.reset(0)
         loop.backend.reset(robots={(Team.YELLOW, 2): (1.0, -0.5, 1.5)}, ball=(0.3, 0.2, 0.0, 0.0))
@@ -237,7 +253,7 @@ def test_simulation_protocol_teleport_and_responses() -> None:
 @given(st.lists(st.binary(max_size=600), min_size=1, max_size=20))
 @settings(max_examples=25, deadline=None)
 def test_fuzzed_command_datagrams_never_break_the_server(datagrams: list[bytes]) -> None:
-    loop = Loop(multicast=False)
+    loop = Loop(multicast=False, lockstep_wait_s=0.0)
     try:
         loop.server.reset(0)
         targets = [loop.server.control_port, loop.server.port("blue"), loop.server.port("yellow")]

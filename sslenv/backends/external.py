@@ -90,6 +90,10 @@ class NetworkBackend(Backend):
         half_duration_s: Length of a half (s).
         pacer: Called by :meth:`advance` (default: a :class:`RealTimePacer` on ``clock``).
         wait_s: :meth:`frames` waits up to this long for a first datagram when none is waiting (s).
+        sync_referee: Lockstep with a simulator that sends a referee packet after each step's vision packets
+            (the embedded :class:`~sslenv.backends.sim.SimulationProtocolServer` does, on the shared clock):
+            :meth:`frames` waits (up to ``wait_s``) until the referee packet of the current time has arrived, so
+            a late loopback delivery cannot make a step miss its frames.
         referee_default: The referee state before any referee packet (default: FORCE_START in the first half,
             for playing without a game controller).
     """
@@ -116,6 +120,7 @@ class NetworkBackend(Backend):
         half_duration_s: float = 300.0,
         pacer: Callable[[], Any] | None = None,
         wait_s: float = 0.0,
+        sync_referee: bool = False,
         referee_default: RefereeState | None = None,
     ) -> None:
         self.field = get_field(field)
@@ -127,6 +132,7 @@ class NetworkBackend(Backend):
         self.half_duration_s = half_duration_s
         self.clock = clock
         self.wait_s = wait_s
+        self.sync_referee = sync_referee
         self.robot_ids = {t: tuple(int(i) for i in ids) for t, ids in (robot_ids or {}).items()}
         common = {
             "interface": interface,
@@ -177,9 +183,13 @@ class NetworkBackend(Backend):
 
     def frames(self) -> BackendObservation:
         """Read every waiting datagram (after waiting up to ``wait_s`` for one when none is waiting)."""
-        if self.wait_s > 0:
+        if self.wait_s > 0 and not self.sync_referee:
             net.wait_any(self._sockets(), self.wait_s)
         received = self.vision.poll()
+        if self.referee is not None:
+            self.referee.poll()
+            if self.sync_referee:
+                received += self._sync(self.clock())
         frames = tuple(self.assembler.rename(f) for f in received)
         vision = tuple(self.assembler.assemble(frames))
         for vf in vision:
@@ -188,10 +198,8 @@ class NetworkBackend(Backend):
                 self._last_frame_time = vf.t_capture
         now = self.clock()
         state = self.referee_default
-        if self.referee is not None:
-            self.referee.poll()
-            if self.referee.packet is not None:
-                state = self.referee.state
+        if self.referee is not None and self.referee.packet is not None:
+            state = self.referee.state
         events: list[str] = []
         if self.referee is not None and self.referee.packet is not None:
             state, events = self.tracker.update(state, self._ball, now)
@@ -207,6 +215,19 @@ class NetworkBackend(Backend):
         self._state = state
         self._drain()
         return BackendObservation(now, frames, vision, state, left, tuple(events))
+
+    def _sync(self, now: float) -> list:
+        """Wait (up to ``wait_s``) for the referee packet sent at ``now``; the vision frames read meanwhile."""
+        assert self.referee is not None
+        frames = []
+        deadline = time.monotonic() + self.wait_s
+        while self.referee.packet is None or self.referee.packet.packet_time < now - 2e-6:  # us on the wire
+            left = deadline - time.monotonic()
+            if left <= 0 or not net.wait_any(self._sockets(), left):
+                break
+            frames += self.vision.poll()
+            self.referee.poll()
+        return frames
 
     def _drain(self) -> None:
         """Read replies to commands (subclasses)."""

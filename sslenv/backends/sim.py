@@ -379,6 +379,8 @@ class SimulationProtocolServer:
         allowed_sources: Accepted command senders (default: loopback only when ``host`` is loopback).
         command_timeout_s: Simulated seconds a command is held without a new one.
         dribbler_max_rpm: The rpm a dribble of 1 corresponds to.
+        lockstep_wait_s: In :meth:`step`, when commands came before but none is waiting, wait up to this long for
+            one (lockstep with a client in the same loop; 0 = never wait).
         publish_kwargs: More :class:`MatchPublisher` keywords (``time_offset``, ``split_cameras``, ...).
     """
 
@@ -397,6 +399,7 @@ class SimulationProtocolServer:
         allowed_sources: Sequence[str] | None = None,
         command_timeout_s: float = 0.5,
         dribbler_max_rpm: float | None = None,
+        lockstep_wait_s: float = 0.0,
         **publish_kwargs: Any,
     ) -> None:
         from sslenv.backends import net
@@ -419,6 +422,7 @@ class SimulationProtocolServer:
         )
         self.publisher = MatchPublisher(sim.match, vision, referee, interface, **publish_kwargs)  # type: ignore[arg-type]
         self.command_timeout_s = command_timeout_s
+        self.lockstep_wait_s = lockstep_wait_s
         self.dribbler_max_rpm = league.DRIBBLER_MAX_RPM if dribbler_max_rpm is None else dribbler_max_rpm
         self.errors: list[str] = []
         self.received = {Team.BLUE: 0, Team.YELLOW: 0}
@@ -513,8 +517,11 @@ class SimulationProtocolServer:
             self._note(self.sim.teleport(packet.teleport.robots, packet.teleport.ball))
 
     def receive(self) -> None:
-        """Take every command and teleport waiting on the ports (never blocks, never raises for a datagram)."""
+        """Take every command and teleport waiting on the ports (never raises for a datagram; blocks only with
+        ``lockstep_wait_s``)."""
         league = self._league
+        if self.lockstep_wait_s > 0 and any(self.received.values()) and not self.wait(0.0):
+            self.wait(self.lockstep_wait_s)  # a client that sends every step: its command is on the way
         for data, addr, _ in self.control.receive():
             errors = self._simulator_command(data)
             self._note(errors)
