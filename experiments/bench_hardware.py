@@ -166,7 +166,9 @@ def bench_hardware(seconds: float = 20.0, seed: int = 0, field: str = "cmdragons
         "path": _stats(path_t),
         "path_steps_with_frames": _stats(path_frames_t),
     }
-    d, p, r = stages["decode_per_datagram"], stages["path"], stages["rows_and_radio_frame"]
+    # the whole path is timed on the control steps that received vision (at 30 Hz vision and 60 Hz control,
+    # every other step decides on no new frame)
+    d, p, r = stages["decode_per_datagram"], stages["path_steps_with_frames"], stages["rows_and_radio_frame"]
     return {
         "benchmark": "hardware",
         "seconds": seconds,
