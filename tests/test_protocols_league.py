@@ -405,3 +405,10 @@ def test_geometry_round_trip_sizes(length_mm: int, width_mm: int, runoff_mm: int
     # what the league does not send comes from the matching preset (or division B's rules)
     rules = {"name": got.name, "walls": got.walls, "robots_per_team": got.robots_per_team}
     assert got == field.scaled(kick_max_speed=got.kick_max_speed, **rules)
+
+
+def test_geometry_template_applies_only_to_its_own_field() -> None:
+    data = league.encode_geometry(get_field("division_b"))
+    assert league.decode_vision(data, template=get_field("cmdragons2002")).geometry == get_field("division_b")
+    custom = get_field("division_b").scaled(name="lab", robots_per_team=3)
+    assert league.decode_vision(data, template=custom).geometry == custom

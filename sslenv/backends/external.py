@@ -373,7 +373,8 @@ class RealWorldBackend(NetworkBackend):
         radio: The radio link: an object with ``send(rows, robot_ids=...)`` (and optionally
             ``follow_referee(state)``, ``close()``), e.g. :class:`sslenv.backends.radio.RadioLink`; or None.
         serial: A serial port (``"/dev/ttyUSB0"``, ``"loop://"``) to open a ``RadioLink`` on when ``radio`` is
-            None (imported only then; needs pyserial).
+            None (imported only then; needs pyserial); its watchdog thread is started (all-stop when commands go
+            stale).
         team: The team the radio commands.
         **kwargs: :class:`NetworkBackend` arguments.
 
@@ -392,6 +393,7 @@ class RealWorldBackend(NetworkBackend):
             from sslenv.backends.radio import RadioLink
 
             radio = RadioLink(serial, team=self.team)
+            radio.start_watchdog()  # robots stop even when this process hangs between commands
         self.radio = radio
 
     def frames(self) -> BackendObservation:
@@ -412,6 +414,13 @@ class RealWorldBackend(NetworkBackend):
         if team is not self.team:
             raise ValueError(f"this backend commands the {self.team.value} robots, not {team.value}")
         self.radio.send(arr, robot_ids=ids)
+
+    def advance(self) -> None:
+        """Feed the radio's watchdog check (``tick()``, when the link has one), then wait for the next tick."""
+        tick = getattr(self.radio, "tick", None)
+        if tick is not None:
+            tick()
+        super().advance()
 
     def close(self) -> None:
         """Close the sockets and the radio link (which stops the robots)."""

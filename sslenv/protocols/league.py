@@ -498,12 +498,14 @@ def geometry_from_sizes(
     template: FieldGeometry | None = None,
 ) -> FieldGeometry:
     """A :class:`FieldGeometry` from league sizes (m). What the league does not send (name, walls, team
-    size, kick limit) comes from ``template``, else from the preset of the same length and width, else from
-    division B's rules (walls when there is no run-off).
+    size, kick limit) comes from ``template`` when it has the same length and width, else from the preset of
+    that length and width, else from division B's rules (walls when there is no run-off).
 
     Raises:
         ProtocolError: for sizes a field cannot have.
     """
+    if template is not None and not (abs(template.length - length) < 0.01 and abs(template.width - width) < 0.01):
+        template = None  # another field: its rules need not apply
     if template is None:
         for preset in FIELD_PRESETS.values():
             if abs(preset.length - length) < 0.01 and abs(preset.width - width) < 0.01:
