@@ -36,7 +36,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from google.protobuf.message import DecodeError, EncodeError
+
+try:
+    from google.protobuf.message import DecodeError, EncodeError
+except ImportError as e:  # pragma: no cover - the hardware extra is missing
+    raise ImportError("the league protocols need the protobuf runtime: pip install 'ssl-soccer[hardware]'") from e
 
 from sslenv.field import FIELD_PRESETS, FieldGeometry
 from sslenv.protocols.gen import (
