@@ -55,6 +55,7 @@ class Loop:
         multicast: bool = MULTICAST,
         lockstep: bool = True,
         lockstep_wait_s: float = 0.5,
+        publish: dict | None = None,
         **sim_kw,
     ):
         vport, rport = _free_port(), _free_port()
@@ -71,6 +72,7 @@ class Loop:
             vision=(vgroup or net.LOOPBACK, vport),
             referee=(rgroup or net.LOOPBACK, rport),
             lockstep_wait_s=lockstep_wait_s if lockstep else 0.0,
+            **(publish or {}),
         )
         # one clock (the simulator's), the simulator stepped by the team's advance(), and each step's packets
         # awaited (a late loopback delivery must not make a step miss them)
@@ -287,5 +289,24 @@ def test_real_time_server_and_client() -> None:
         assert not thread.is_alive()
         assert frames >= 10 and loop.server.received[Team.BLUE] >= 10
         assert loop.backend.vision.stats.dropped["parse"] == 0
+    finally:
+        loop.close()
+
+
+def test_several_cameras_are_merged_into_one_frame_per_instant() -> None:
+    """Division B's two cameras: one packet per camera strip (robots in the overlap seen twice), merged."""
+    loop = Loop(field="division_b", realism="ideal", publish={"split_cameras": True})
+    try:
+        loop.server.reset(0)
+        runner = TeamRunner(loop.backend, {"blue": "ballchaser"})
+        runner.reset(0, reset_backend=False)
+        n = loop.sim.n_blue + loop.sim.n_yellow
+        for _ in range(30):
+            obs = runner.step()
+            assert sorted({f.camera_id for f in obs.frames}) == [0, 1]
+            assert len(obs.vision) == 1 and obs.vision[0].robot_seen.sum() == n
+            truth = loop.sim.match.world.robots
+            np.testing.assert_allclose(obs.vision[0].robot_pose[:, :2], truth[:, :2], atol=1e-5)
+        _lossless(loop)
     finally:
         loop.close()
