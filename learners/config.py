@@ -140,6 +140,9 @@ class TrainConfig:
         vec_env: Kind ``a``: ``"auto"`` (DummyVecEnv for one env, SubprocVecEnv for more), ``"dummy"``,
             ``"subproc"``.
         progress: Show progress bars.
+        torch_threads: Kind ``a``: torch's intra-op threads in the learner's process (1 is fastest for these small
+            networks on a busy machine: measured 0.09 k steps/s with 2 threads against 0.78 k with 1 on the
+            project's 2-core machine).
     """
 
     kind: str = "a"
@@ -167,6 +170,7 @@ class TrainConfig:
     ppo: Mapping[str, Any] = dc_field(default_factory=dict)
     vec_env: str = "auto"
     progress: bool = True
+    torch_threads: int = 1
 
     def __post_init__(self) -> None:
         kind = _KIND_ALIASES.get(str(self.kind).lower(), str(self.kind).lower())
@@ -179,7 +183,7 @@ class TrainConfig:
             raise ValueError(f"opponent must be a team name, got {self.opponent!r}")
         if self.opponent == "self" and kind != "a":
             raise ValueError("opponent 'self' (self-play) is for kind 'a' only")
-        for name in ("steps", "n_envs", "population", "games_per_candidate", "pool_size"):
+        for name in ("steps", "n_envs", "population", "games_per_candidate", "pool_size", "torch_threads"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ValueError(f"{name} must be a positive int, got {v!r}")

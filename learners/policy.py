@@ -112,11 +112,13 @@ def check_meta(meta: Mapping[str, Any], context: TeamContext, path: str | Path) 
 
 
 _CACHE: dict[tuple[str, float], tuple[Any, ModelMeta]] = {}
+_THREADS = {"set": False}
 
 
 def load_model(path: str | Path, context: TeamContext | None = None) -> tuple[Any, ModelMeta]:
     """The SB3 model (CPU) and metadata in ``path``; checked against ``context`` when given. Cached per file
-    version in this process.
+    version in this process. The first load sets torch to one intra-op thread (single observations: on a busy
+    2-core machine two threads made inference several times slower).
 
     Raises:
         FileNotFoundError: for a missing file.
@@ -128,7 +130,12 @@ def load_model(path: str | Path, context: TeamContext | None = None) -> tuple[An
         check_meta(meta, context, path)
     key = (str(path.resolve()), path.stat().st_mtime)
     if key not in _CACHE:
+        import torch
         from stable_baselines3 import PPO
+
+        if not _THREADS["set"]:  # one-sample inference: one thread is much faster on a busy machine
+            torch.set_num_threads(1)
+            _THREADS["set"] = True
 
         algo = {"PPO": PPO}.get(meta.get("algo", "PPO"))
         if algo is None:
@@ -257,15 +264,63 @@ def rl_factory(path: str | Path) -> _RLFactory:
     return _RLFactory(text)
 
 
+class _TunedFactory:
+    """Builds the playbook with learned tactic parameters (``tuned:params.json``, kind b)."""
+
+    observation = "frames"
+
+    def __init__(self, path: str) -> None:
+        from learners.tuning import load_params
+
+        self.path = path
+        self.params = load_params(path)
+
+    def __call__(self, context: TeamContext) -> Any:
+        from learners.tuning import TunedPlaybookTeam
+
+        return TunedPlaybookTeam(context, params=self.params)
+
+    def __repr__(self) -> str:
+        return f"tuned:{self.path}"
+
+
+class _BanditFactory:
+    """Builds the playbook with a learned play selector (``bandit:selector.json``, kind c)."""
+
+    observation = "frames"
+
+    def __init__(self, path: str) -> None:
+        if not Path(path).is_file():
+            raise FileNotFoundError(f"selector state {path!r} not found; expected a selector.json from kind 'c'")
+        self.path = path
+
+    def __call__(self, context: TeamContext) -> Any:
+        from learners.selection import bandit_team
+
+        return bandit_team(context, state=self.path)
+
+    def __repr__(self) -> str:
+        return f"bandit:{self.path}"
+
+
+PREFIXES: dict[str, Any] = {"rl": rl_factory, "tuned": _TunedFactory, "bandit": _BanditFactory}
+"""Team-name prefixes of learned teams: ``rl:model.zip`` (kind a), ``tuned:params.json`` (b),
+``bandit:selector.json`` (c)."""
+
+
 def register_rl_teams(paths: Iterable[str | Path] = ()) -> None:
-    """Make ``rl:PATH`` a team name: every path through sslenv's prefix hook when it has one
-    (``sslenv.policies.base.register_team_prefix``), and each of ``paths`` by name in any case."""
+    """Make the learned teams names: ``rl:PATH``, ``tuned:PATH`` and ``bandit:PATH`` for every path through
+    sslenv's prefix hook when it has one (``sslenv.policies.base.register_team_prefix(prefix, resolver)``), and
+    each of ``paths`` (given with their prefix; a bare path is an ``rl:`` model) by name in any case."""
     from sslenv.policies import base
 
     hook = getattr(base, "register_team_prefix", None)
     if hook is not None:
-        hook("rl", rl_factory)
+        for prefix, resolver in PREFIXES.items():
+            hook(prefix, resolver)
     for p in paths:
         text = str(p)
-        bare = text[len(RL_PREFIX) :] if text.startswith(RL_PREFIX) else text
-        base.register_team(RL_PREFIX + bare, _RLFactory(bare))
+        prefix, sep, rest = text.partition(":")
+        if not sep or prefix not in PREFIXES:
+            prefix, rest = "rl", text
+        base.register_team(f"{prefix}:{rest}", PREFIXES[prefix](rest))

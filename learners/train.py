@@ -84,11 +84,17 @@ def train(config: TrainConfig, setup: Setup = None) -> Path:
     run_dir = config.run_dir
     run_dir.mkdir(parents=True, exist_ok=True)
     config.save(run_dir / "config.json")
-    if config.kind == "a":
-        return _train_rl(config, setup)
-    if config.kind == "b":
-        return _train_params(config, setup)
-    return _train_selection(config, setup)
+    try:
+        if config.kind == "a":
+            return _train_rl(config, setup)
+        if config.kind == "b":
+            return _train_params(config, setup)
+        return _train_selection(config, setup)
+    finally:
+        if config.ray_address is not None:
+            from learners.ray_eval import shutdown_ray
+
+            shutdown_ray()  # only if this run started it
 
 
 # ============================================================================================== kind a: RL
@@ -299,6 +305,9 @@ def _train_rl(config: TrainConfig, setup: Setup) -> Path:
         curriculum=[s.scenario for s in config.curriculum],
     )
     vec = make_vec_env(config, pool_dir, setup)
+    import torch
+
+    torch.set_num_threads(config.torch_threads)
     try:
         try:
             model = PPO("MlpPolicy", vec, seed=config.seed, device="cpu", verbose=0, **_ppo_kwargs(config))
