@@ -224,6 +224,12 @@ def _bench_opponent_model(**kwargs: Any) -> dict[str, Any]:
     return bench_opponent_model(**kwargs)
 
 
+def _bench_hardware(**kwargs: Any) -> dict[str, Any]:
+    from experiments.bench_hardware import bench_hardware
+
+    return bench_hardware(**kwargs)
+
+
 BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "env": bench_env,
     "tracker": _bench_tracker,
@@ -232,5 +238,6 @@ BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "tactics": _bench_tactics,
     "agent": _bench_agent,
     "opponent-model": _bench_opponent_model,
+    "hardware": _bench_hardware,
 }
 """Benchmark name → function returning the JSON record (keyword arguments: see each benchmark)."""

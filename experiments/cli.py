@@ -43,7 +43,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--json", action="store_true", help="print only the JSON record")
     b.add_argument("--repeats", type=int, help="env: repeats per scene (default 7)")
     b.add_argument("--steps", type=int, help="env: control steps per repeat (default 1500)")
-    b.add_argument("--seconds", type=float, help="tracker: simulated seconds per preset; agent: game length (60)")
+    b.add_argument("--seconds", type=float, help="tracker: seconds per preset; agent, hardware: game length")
     b.add_argument("--moves", type=int, help="motion: point-to-point moves in the suite (default 200)")
     b.add_argument("--scenes", type=int, help="errt: static scenes (default 300)")
     b.add_argument("--sequences", type=int, help="errt: replanning sequences (default 50)")
@@ -82,6 +82,30 @@ def build_parser() -> argparse.ArgumentParser:
     mo.add_argument("--seed", type=int, default=0)
     mo.add_argument("--out", default="opponent_model", help="directory for the images and the saved model")
     mo.add_argument("--json", action="store_true", help="print the model's summary as JSON")
+    ru = sub.add_parser("run", help="play a team on a backend: the embedded sim, a simulator or real robots")
+    ru.add_argument("--backend", default="sim", choices=["sim", "simproto", "grsim", "real"])
+    ru.add_argument("--team", default="playbook", help="our team (a registered name or path/to/file.py:ClassName)")
+    ru.add_argument("--colour", "--color", dest="colour", default="blue", choices=["blue", "yellow"])
+    ru.add_argument("--playbook", help="a .plb playbook for the playbook team (default: plays/default.plb)")
+    ru.add_argument("--opponent", help="the other colour's team when this process commands it (sim: idle)")
+    ru.add_argument("--serial", help="real: the radio base station's serial port (e.g. /dev/ttyACM0, loop://)")
+    ru.add_argument("--vision-port", type=int, help="SSL-Vision port (default 10006; grsim 10020)")
+    ru.add_argument("--referee-port", type=int, default=10003, help="game-controller port (default 10003)")
+    ru.add_argument("--no-referee", action="store_true", help="no game controller: play as FORCE_START")
+    ru.add_argument("--interface", default="127.0.0.1", help="interface to receive on (default loopback)")
+    ru.add_argument("--host", default="127.0.0.1", help="the simulator's address (simproto, grsim)")
+    ru.add_argument("--embedded", action="store_true", help="simproto: against the embedded simulator, lockstep")
+    ru.add_argument("--field", default="cmdragons2002", choices=sorted(FIELD_PRESETS))
+    ru.add_argument("--duration", type=float, default=60.0, help="game time to run (s)")
+    ru.add_argument("--seed", type=int, default=0)
+    ru.add_argument("--json", help="write the record as JSON here")
+    se = sub.add_parser("serve", help="run the embedded simulator in real time on the league's ports (loopback)")
+    se.add_argument("--field", default="cmdragons2002", choices=sorted(FIELD_PRESETS))
+    se.add_argument("--realism", default="cmdragons2002", choices=sorted(REALISM_PRESETS))
+    se.add_argument("--duration", type=float, help="simulated seconds (default: the whole match)")
+    se.add_argument("--seed", type=int, default=0)
+    se.add_argument("--grsim", action="store_true", help="also accept grSim command packets on port 20011")
+    se.add_argument("--speed", type=float, default=1.0, help="simulated seconds per wall second")
     sub.add_parser("teams", help="list the registered teams")
     return parser
 
@@ -134,6 +158,7 @@ _BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
     "tactics": ("trials", "seed"),
     "agent": ("seconds", "seed"),
     "opponent-model": ("games", "minutes", "workers", "opponents", "seed"),
+    "hardware": ("seconds", "seed"),
 }
 """Each benchmark's options (the CLI flags it accepts)."""
 
@@ -182,6 +207,45 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
         print(f"  {row['play'][:32]:32s} runs {int(row.get('runs', 0)):5d}  success rate {rate}")
     if args.json:
         print(f"summary: {save(summary, args.json)}")
+    return 0
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from experiments.run_backend import run
+
+    if args.backend == "real" and not args.serial:
+        raise ValueError("--backend real needs --serial (the radio base station's port, e.g. /dev/ttyACM0)")
+    record = run(
+        backend=args.backend,
+        team=args.team,
+        playbook=args.playbook,
+        serial=args.serial,
+        vision_port=args.vision_port,
+        colour=args.colour,
+        opponent=args.opponent,
+        referee_port=None if args.no_referee else args.referee_port,
+        interface=args.interface,
+        host=args.host,
+        field=args.field,
+        duration_s=args.duration,
+        seed=args.seed,
+        embedded=args.embedded,
+        progress=True,
+    )
+    print(json.dumps(record, indent=2, default=str))
+    if args.json:
+        Path(args.json).write_text(json.dumps(record, indent=2, default=str))
+    return 0
+
+
+def _cmd_serve(args: argparse.Namespace) -> int:
+    from experiments.run_backend import serve
+
+    record = serve(
+        field=args.field, realism=args.realism, duration_s=args.duration, seed=args.seed, grsim=args.grsim,
+        speed=args.speed,
+    )  # fmt: skip
+    print(json.dumps(record, indent=2, default=str))
     return 0
 
 
@@ -251,6 +315,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         "match": _cmd_match,
         "bench": _cmd_bench,
         "model": _cmd_model,
+        "run": _cmd_run,
+        "serve": _cmd_serve,
         "tournament": _cmd_tournament,
         "adapt": _cmd_adapt,
         "teams": _cmd_teams,

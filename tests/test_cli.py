@@ -127,3 +127,24 @@ def test_model_command_collects_saves_and_redraws(tmp_path, capsys):
     assert len(list((tmp_path / "again").glob("*.png"))) == 4
     assert main(["model", "--from", str(tmp_path / "nothing.npz")]) != 0
     assert "no such model file" in capsys.readouterr().err
+
+
+def test_run_command_needs_a_serial_port_for_real_robots_and_plays_the_embedded_sim(capsys):
+    from experiments.cli import main
+
+    assert main(["run", "--backend", "real"]) != 0
+    assert "--serial" in capsys.readouterr().err
+    assert main(["run", "--backend", "sim", "--duration", "2", "--no-referee"]) == 0
+    out = capsys.readouterr().out
+    record = json.loads(out[out.index("{") :])
+    assert record["backend"] == "sim" and record["sim_time_s"] == pytest.approx(2.0, abs=0.05)
+
+
+def test_bench_hardware_prints_checks(capsys):
+    from experiments.cli import main
+
+    assert main(["bench", "hardware", "--seconds", "2", "--json"]) == 0
+    record = json.loads(capsys.readouterr().out)
+    names = [c["name"] for c in record["checks"]]
+    assert record["checks"] and all({"name", "value", "unit", "target", "met"} <= set(c) for c in record["checks"])
+    assert any("radio" in n or "path" in n for n in names)
