@@ -1,0 +1,354 @@
+"""Learners (issue 8): smoke tests with tiny budgets — RL team (a), tactic parameters (b), play selection (c),
+vectorised envs, Ray tasks on a local cluster, the CLI glue, and errors for bad input."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from learners.config import CurriculumStage, TrainConfig, parse_curriculum
+from learners.scenarios import SCENARIOS, ScenarioEnv, sample_start
+from sslenv.field import get_field
+
+ROOT = Path(__file__).resolve().parents[1]
+TINY_PPO = {"n_steps": 64, "batch_size": 64, "n_epochs": 1, "policy_kwargs": {"net_arch": [32, 32]}}
+
+
+def _cfg(tmp: Path, **kw) -> TrainConfig:
+    base = {"log_dir": tmp, "progress": False, "eval_games": 1, "game_seconds": 2.0}
+    base.update(kw)
+    return TrainConfig(**base)
+
+
+@pytest.fixture(scope="module")
+def rl_model(tmp_path_factory) -> Path:
+    """A PPO team trained for 128 steps through a two-stage curriculum (with checkpoints)."""
+    from learners.train import train
+
+    tmp = tmp_path_factory.mktemp("rl")
+    cfg = _cfg(tmp, kind="a", opponent="scripted", steps=128, checkpoint_every=64, ppo=TINY_PPO,
+               curriculum=parse_curriculum("empty_goal:1,full:1"))  # fmt: skip
+    return train(cfg)
+
+
+# ------------------------------------------------------------------------------------------------ config, layering
+
+
+def test_importing_learners_loads_no_learning_framework():
+    code = (
+        "import sys, learners, learners.config, learners.policy, learners.scenarios, learners.ray_eval; "
+        "bad = [m for m in ('torch', 'stable_baselines3', 'ray', 'experiments') if m in sys.modules]; "
+        "print(bad); sys.exit(1 if bad else 0)"
+    )
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
+    assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_config_checks_and_round_trip(tmp_path):
+    with pytest.raises(ValueError, match="unknown kind"):
+        TrainConfig(kind="z")
+    with pytest.raises(ValueError, match="steps must be a positive int"):
+        TrainConfig(steps=0)
+    with pytest.raises(ValueError, match="unknown curriculum scenario 'moon'"):
+        parse_curriculum("moon:1")
+    with pytest.raises(ValueError, match="self-play"):
+        TrainConfig(kind="b", opponent="self")
+    with pytest.raises(ValueError, match="unknown reward_shaping"):
+        TrainConfig(reward_shaping={"style": 1.0})
+    cfg = TrainConfig(kind="rl", steps=1000, curriculum=parse_curriculum("empty_goal:1,goalie:1,full:2"),
+                      log_dir=tmp_path)  # fmt: skip
+    assert cfg.kind == "a" and cfg.stage_steps() == [250, 250, 500]
+    assert TrainConfig.from_dict(json.loads(cfg.save(tmp_path / "c.json").read_text())) == cfg
+    with pytest.raises(ValueError, match="unknown TrainConfig keys"):
+        TrainConfig.from_dict({"kind": "a", "colour": "red"})
+    assert CurriculumStage("full").fraction == 1.0
+
+
+# ------------------------------------------------------------------------------------------------ scenarios
+
+
+@pytest.mark.parametrize("scenario", sorted(SCENARIOS))
+def test_scenario_starts_are_inside_and_apart(scenario):
+    f = get_field("cmdragons2002")
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        s = sample_start(scenario, rng, f, 5, 5)
+        if scenario == "full":
+            assert s["kickoff"] in ("us", "them")
+            continue
+        points = [p[:2] for p in s["ours"] + s["theirs"]]
+        for x, y in [*points, s["ball"]]:
+            assert abs(x) < f.half_length and abs(y) < f.half_width
+        d = [math.dist(a, b) for i, a in enumerate(points) for b in points[i + 1 :]]
+        assert min(d) >= 0.18
+        assert min(math.dist(p, s["ball"]) for p in points) >= 0.1
+
+
+def test_scenario_env_masks_parked_opponents_and_plays_both_colours():
+    for team in ("blue", "yellow"):
+        env = ScenarioEnv("scripted", scenarios=("goalie",), team=team, seed=1)
+        obs, info = env.reset(seed=3)
+        assert obs.shape == env.observation_space.shape and info["scenario"] == "goalie"
+        inner = env._current
+        start = inner.env.match.world.robots.copy()
+        for _ in range(60):
+            obs, r, term, trunc, info = env.step(np.zeros(env.action_space.shape, dtype=np.float32))
+        moved = np.hypot(*(inner.env.match.world.robots[:, :2] - start[:, :2]).T)
+        opp = slice(5, 10) if team == "blue" else slice(0, 5)
+        assert np.all(moved[opp][1:] < 0.02), "parked opponents stay put"
+        # their goalie stands in the goal mouth at the learner's attacking end
+        gx = inner.env.match.world.robots[opp][0, 0]
+        assert (gx > 1.0) if team == "blue" else (gx < -1.0)
+        env.close()
+
+
+# ------------------------------------------------------------------------------------------------ kind a
+
+
+def test_rl_train_save_load_predict_and_play(rl_model):
+    from learners.games import play_game, register_default_teams
+    from learners.policy import read_meta, register_rl_teams
+    from sslenv.policies import make_team, team_observation
+
+    run = rl_model.parent
+    meta = read_meta(rl_model)
+    assert meta["field"] == "cmdragons2002" and meta["n_robots"] == 5 and meta["obs_size"] == 5 * 118
+    assert meta["steps"] >= 128
+    assert (run / "progress.csv").is_file() and "curriculum/stage" in (run / "progress.csv").read_text()
+    assert sorted(p.name for p in (run / "checkpoints").glob("*.zip"))
+    results = json.loads((run / "results.json").read_text())
+    assert set(results["scenarios"]) == {"empty_goal", "full"} and results["games"]["games"] == 1
+
+    register_default_teams()
+    register_rl_teams([rl_model])
+    name = f"rl:{rl_model}"
+    assert team_observation(name) == "vector"
+    r = play_game(name, "ballchaser", seconds=1.0, seed=2)
+    assert r["steps"] == 60
+    # the model also plays yellow, through make_team
+    from sslenv.policies import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    env = SSLSoccerEnv()
+    team = make_team(name, TeamContext.from_env(env, "yellow"))
+    obs, _ = env.reset(seed=0)
+    actions = team.act({a: o for a, o in obs.items() if a.startswith("yellow")})
+    assert sorted(actions) == [f"yellow_{i}" for i in range(5)]
+    assert all(a.shape == (5,) and np.all(np.abs(a) <= 1) for a in actions.values())
+
+
+def test_rl_prefix_through_sslenv_hook_when_present(rl_model):
+    from sslenv.policies import base
+
+    if not hasattr(base, "register_team_prefix"):
+        pytest.skip("sslenv has no register_team_prefix yet: rl: teams are registered path by path")
+    from learners.policy import register_rl_teams
+
+    register_rl_teams()
+    assert base.team_observation(f"rl:{rl_model}") == "vector"
+
+
+def test_rl_bad_inputs(rl_model, tmp_path):
+    from learners.policy import load_model, read_meta
+    from sslenv.policies import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    with pytest.raises(FileNotFoundError, match="not found"):
+        read_meta(tmp_path / "missing.zip")
+    (tmp_path / "junk.zip").write_text("not a zip")
+    with pytest.raises(ValueError, match="not a zip"):
+        read_meta(tmp_path / "junk.zip")
+    with zipfile.ZipFile(tmp_path / "plain.zip", "w") as z:
+        z.writestr("data", "{}")
+    with pytest.raises(ValueError, match="sslenv_meta.json"):
+        read_meta(tmp_path / "plain.zip")
+    other_field = TeamContext.from_env(SSLSoccerEnv(field="division_b"), "blue")
+    with pytest.raises(ValueError, match=r"field='cmdragons2002'.*field='division_b'"):
+        load_model(rl_model, other_field)
+    smaller = TeamContext.from_env(SSLSoccerEnv(n_robots=3), "blue")
+    with pytest.raises(ValueError, match=r"n_robots=5.*n_robots=3"):
+        load_model(rl_model, smaller)
+
+
+def test_unknown_opponent_and_missing_model(tmp_path):
+    from learners.train import train
+
+    with pytest.raises(ValueError, match=r"unknown opponent 'nosuch'.*scripted"):
+        train(_cfg(tmp_path, kind="a", opponent="nosuch", steps=64))
+    with pytest.raises(FileNotFoundError, match="nowhere.zip"):
+        train(_cfg(tmp_path, kind="a", opponent="rl:nowhere.zip", steps=64))
+
+
+def test_self_play_pool_and_frozen_rl_opponent(rl_model, tmp_path):
+    from learners.train import train
+
+    cfg = _cfg(tmp_path, kind="a", opponent="self", steps=128, self_play_every=64, pool_size=2, eval_games=0,
+               ppo=TINY_PPO, curriculum=parse_curriculum("full:1"))  # fmt: skip
+    path = train(cfg)
+    pool = sorted(p.name for p in (path.parent / "pool").glob("*.zip"))
+    assert len(pool) == 2 and "snapshot_0.zip" not in pool  # the oldest dropped
+    # a frozen RL snapshot as the opponent
+    cfg2 = _cfg(tmp_path, kind="a", opponent=f"rl:{rl_model}", steps=64, eval_games=0, run_name="vs-rl",
+                ppo=TINY_PPO, curriculum=parse_curriculum("small_sided:1"))  # fmt: skip
+    assert train(cfg2).is_file()
+
+
+def test_vectorised_envs_in_two_processes(tmp_path):
+    from learners.train import make_vec_env
+
+    cfg = _cfg(tmp_path, kind="a", opponent="scripted", steps=64, n_envs=2, curriculum=parse_curriculum("full:1"))
+    vec = make_vec_env(cfg, tmp_path / "pool")
+    try:
+        assert type(vec).__name__ == "SubprocVecEnv"
+        obs = vec.reset()
+        assert obs.shape == (2, 5 * 118)
+        vec.env_method("set_stage", 0)
+        for _ in range(5):
+            obs, rewards, dones, infos = vec.step(np.zeros((2, 25), dtype=np.float32))
+        assert rewards.shape == (2,) and not np.array_equal(obs[0], obs[1])
+    finally:
+        vec.close()
+
+
+# ------------------------------------------------------------------------------------------------ kind b
+
+
+def test_tuned_executor_applies_parameters():
+    from learners.tuning import TunedExecutor, TunedShoot, check_params
+    from playbook_agent.plays import parse_plays
+    from playbook_agent.plays.executor import ExecutorConfig
+
+    play = parse_plays("PLAY T\nAPPLICABLE offense\nROLE 1 shoot\nROLE 2 block 300 700 1\nROLE 3 mark 1\n", "<t>")[0]
+    params = check_params({"block_offset": 0.2, "shot_aim_offset": 0.5, "mark_distance": 0.4})
+    ex = TunedExecutor.create(play, get_field("cmdragons2002"), ExecutorConfig(), params)
+    shoot, block, mark = (ex._tactic_for(rs) for rs in ex.roles)
+    assert isinstance(shoot, TunedShoot) and shoot.offset == 0.5
+    assert block.dmin == pytest.approx(0.5) and block.dmax == pytest.approx(0.9)
+    assert mark.config.mark_distance == 0.4
+    with pytest.raises(ValueError, match="unknown tactic parameter"):
+        check_params({"aim": 1})
+    with pytest.raises(ValueError, match=r"block_offset.*\[-0.1, 0.3\]"):
+        check_params({"block_offset": 2.0})
+
+
+def test_train_params_smoke(tmp_path):
+    from learners.games import play_game, register_default_teams
+    from learners.policy import register_rl_teams
+    from learners.train import train
+    from learners.tuning import load_params
+
+    cfg = _cfg(tmp_path, kind="b", opponent="ballchaser", steps=2, population=2, games_per_candidate=1,
+               game_seconds=1.5, checkpoint_every=1)  # fmt: skip
+    path = train(cfg)
+    params = load_params(path)
+    assert set(params) >= {"shot_aim_offset", "block_offset"}
+    results = json.loads((path.parent / "results.json").read_text())
+    assert results["generations"] == 1 and {"default", "learned", "paired_difference"} <= set(results)
+    assert (path.parent / "checkpoints" / "params_1.json").is_file()
+    assert "score_best" in (path.parent / "progress.csv").read_text()
+    register_default_teams()
+    register_rl_teams([f"tuned:{path}"])
+    assert play_game(f"tuned:{path}", "idle", seconds=1.0, seed=0)["steps"] == 60
+    with pytest.raises(FileNotFoundError, match="params.json"):
+        load_params(tmp_path / "nope.json")
+
+
+# ------------------------------------------------------------------------------------------------ kind c
+
+
+class _FakeTeam:
+    ctx = None
+
+
+def test_bandit_selector_learns_and_keeps_the_interface(tmp_path):
+    from learners.selection import BanditSelector
+
+    sel = BanditSelector({"good": 1.0, "bad": 1.0}, team=_FakeTeam(), alpha=0.3, seed=0)
+    now = 0.0
+    for _ in range(30):
+        play = sel.select(["good", "bad"], now)
+        now += 3.0
+        sel.end(now, "success" if play == "good" else "failure")
+        now += 0.5
+    picks = [sel.select(["good", "bad"], now + k) for k in range(10)]
+    assert picks.count("good") >= 9
+    assert sel.weights["good"] > sel.weights["bad"] and sel.history and sel.counts["good"]["success"] > 0
+    assert sel.select([], now) is None
+    with pytest.raises(ValueError, match="unknown play"):
+        sel.select(["ugly"], now)
+    # goals are credited by SPEC §14's responsibility rule, as for the weights
+    sel.select(["bad"], 100.0)
+    assert sel.event("goal", True, 103.0) == "bad"
+    sel.save(tmp_path / "s.json", "x")
+    other = BanditSelector({"good": 1.0, "bad": 1.0}, team=_FakeTeam())
+    assert other.load(tmp_path / "s.json", "x") and np.allclose(other.A["good"], sel.A["good"])
+    (tmp_path / "w.json").write_text(json.dumps({"x": {"weights": {"good": 2.0}}}))
+    with pytest.raises(ValueError, match="not a bandit selector"):
+        other.load(tmp_path / "w.json", "x")
+
+
+def test_train_selection_smoke_and_team(tmp_path):
+    from learners.games import play_game, register_default_teams
+    from learners.policy import register_rl_teams
+    from learners.train import train
+
+    path = train(_cfg(tmp_path, kind="c", opponent="ballchaser", steps=1, game_seconds=2.0))
+    results = json.loads((path.parent / "results.json").read_text())
+    assert {"bandit", "weights", "bandit_minus_weights"} <= set(results)
+    assert "goal_difference" in (path.parent / "progress.csv").read_text()
+    register_default_teams()
+    register_rl_teams([f"bandit:{path}"])
+    out: dict = {}
+    r = play_game(f"bandit:{path}", "ballchaser", seconds=1.0, seed=1, teams_out=out)
+    assert r["steps"] == 60 and type(out["blue"].selector).__name__ == "BanditSelector"
+    assert r["play_statistics"]["blue"]
+
+
+# ------------------------------------------------------------------------------------------------ Ray, CLI
+
+
+def test_ray_games_on_a_local_cluster_match_serial():
+    pytest.importorskip("ray", reason="ray is not installed (pip install 'ray>=2.40')")
+    import ray
+
+    from learners.games import GameJob
+    from learners.ray_eval import ray_session, run_games, summarize
+    from learners.tuning import tuned_team
+
+    jobs = [GameJob("scripted", "ballchaser", 2.0, seed=s) for s in range(3)]
+    jobs.append(GameJob(tuned_team({"block_offset": 0.1}), "scripted", 1.0, seed=7, tag="tuned"))
+    serial = run_games(jobs)
+    with ray_session("local", num_cpus=2) as info:
+        assert info["startup_s"] > 0
+        remote = run_games(jobs, address="local")
+    assert not ray.is_initialized()
+    key = [(r["score_blue"], r["score_yellow"], r["steps"], r["tag"]) for r in serial]
+    assert key == [(r["score_blue"], r["score_yellow"], r["steps"], r["tag"]) for r in remote]
+    assert summarize(remote)["games"] == 4
+
+
+def test_train_cli(tmp_path, capsys):
+    from experiments.train_cli import add_train_parser, cmd_train, config_from_args
+
+    parser = argparse.ArgumentParser()
+    add_train_parser(parser.add_subparsers(dest="command"))
+    args = parser.parse_args(["train", "a", "--steps", "64", "--curriculum", "goalie:1", "--ppo",
+                              "n_steps=64,batch_size=64", "--shaping", "ball_progress=0.5", "--log-dir",
+                              str(tmp_path), "--ray-address", "local"])  # fmt: skip
+    cfg = config_from_args(args)
+    assert cfg.kind == "a" and cfg.ppo == {"n_steps": 64, "batch_size": 64}
+    assert cfg.reward_shaping == {"ball_progress": 0.5} and cfg.ray_address == "local"
+    assert cmd_train(parser.parse_args(["train", "b", "--opponent", "nosuch"])) == 2
+    assert "unknown opponent 'nosuch'" in capsys.readouterr().err
+    code = cmd_train(parser.parse_args(["train", "c", "--opponent", "pass-denier", "--steps", "1", "--game-seconds",
+                                        "1", "--log-dir", str(tmp_path), "--no-progress"]))  # fmt: skip
+    out = capsys.readouterr().out
+    assert code == 0 and "bandit:" in out and "weights" in out
