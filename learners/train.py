@@ -7,12 +7,12 @@ Every run writes into ``config.run_dir`` (``runs/<name>/`` by default):
 ``progress.csv``            the training log (kind a: SB3's CSV logger — rollout reward, episode length,
                             ``curriculum/stage``, ``curriculum/goal_rate``, losses; b: one row per CEM generation;
                             c: one row per game and selector)
-``tb/``                     kind a: TensorBoard event files, when ``tensorboard`` is installed
+``events.out.tfevents.*``   kind a: TensorBoard event files, when ``tensorboard`` is installed; ``log.txt``
 ``checkpoints/``            every ``checkpoint_every`` (a: steps → ``model_<steps>.zip``; b: generations →
                             ``params_<g>.json``; c: games → ``selector_<games>.json``)
 ``pool/``                   kind a with ``opponent="self"``: the self-play snapshots
-``model.zip`` / ``params.json`` / ``selector.json``   the result (returned), usable as a team: ``rl:``, ``tuned:``,
-                            ``bandit:`` + its path
+``model.zip``               the result (returned; a: ``model.zip``, b: ``params.json``, c: ``selector.json``),
+                            usable as a team: ``rl:``, ``tuned:``, ``bandit:`` + its path
 ``results.json``            the final evaluation (a: goal rates per scenario and full games against the
                             opponent; b: learned parameters against the defaults on held-out seeds; c: the bandit
                             against the paper's weights over the same seeded games)
