@@ -26,6 +26,7 @@ import functools
 import importlib.util
 import json
 import math
+import os
 import statistics
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -225,9 +226,10 @@ def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[st
             self.last = 0
 
         def _save(self) -> None:
-            save_model(
-                self.model, pool_dir / f"snapshot_{self.num_timesteps}.zip", dict(meta, steps=self.num_timesteps)
-            )
+            # written aside, then moved in: env workers never see a half-written snapshot
+            name = f"snapshot_{self.num_timesteps}.zip"
+            staged = save_model(self.model, pool_dir / ".incoming" / name, dict(meta, steps=self.num_timesteps))
+            os.replace(staged, pool_dir / name)
             pool = sorted(pool_dir.glob("snapshot_*.zip"), key=lambda p: int(p.stem.split("_")[1]))
             for old in pool[: -config.pool_size]:
                 old.unlink(missing_ok=True)
