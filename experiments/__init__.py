@@ -11,3 +11,6 @@ register_team("playbook", "playbook_agent.team:PlaybookTeam")
 register_team("playbook-model", "playbook_agent.team:ModelPlaybookTeam")
 
 import experiments.opponents  # noqa: E402,F401  (registers the fixed-strategy opponents of issue 7)
+from learners.policy import register_rl_teams  # noqa: E402  (rl:, tuned: and bandit: team names)
+
+register_rl_teams()

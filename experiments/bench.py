@@ -230,6 +230,12 @@ def _bench_hardware(**kwargs: Any) -> dict[str, Any]:
     return bench_hardware(**kwargs)
 
 
+def _bench_train(**kwargs: Any) -> dict[str, Any]:
+    from experiments.bench_train import bench_train
+
+    return bench_train(**kwargs)
+
+
 BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "env": bench_env,
     "tracker": _bench_tracker,
@@ -239,5 +245,6 @@ BENCHMARKS: dict[str, Callable[..., dict[str, Any]]] = {
     "agent": _bench_agent,
     "opponent-model": _bench_opponent_model,
     "hardware": _bench_hardware,
+    "train": _bench_train,
 }
 """Benchmark name → function returning the JSON record (keyword arguments: see each benchmark)."""

@@ -42,7 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("name", choices=sorted(_BENCH_OPTIONS), help="which benchmark")
     b.add_argument("--json", action="store_true", help="print only the JSON record")
     b.add_argument("--repeats", type=int, help="env: repeats per scene (default 7)")
-    b.add_argument("--steps", type=int, help="env: control steps per repeat (default 1500)")
+    b.add_argument("--steps", type=int, help="env: control steps per repeat (1500); train: PPO steps")
     b.add_argument("--seconds", type=float, help="tracker: seconds per preset; agent, hardware: game length")
     b.add_argument("--moves", type=int, help="motion: point-to-point moves in the suite (default 200)")
     b.add_argument("--scenes", type=int, help="errt: static scenes (default 300)")
@@ -51,7 +51,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--picture", help="errt: write a PNG of example scenes, trees and paths")
     b.add_argument("--trials", type=int, help="tactics: seeded trials per scenario (default 30)")
     b.add_argument("--seed", type=int, help="seed (default 0)")
-    b.add_argument("--games", type=int, help="opponent-model: games per opponent and arm (default 50)")
+    b.add_argument("--games", type=int, help="opponent-model: games per opponent and arm (50); train: tournament games")
     b.add_argument("--minutes", type=float, help="opponent-model: length of each game (default 2)")
     b.add_argument("--workers", type=int, help="opponent-model: worker processes (default 1)")
     b.add_argument("--opponents", help="opponent-model: comma-separated opponents (default: the four built for it)")
@@ -106,6 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
     se.add_argument("--seed", type=int, default=0)
     se.add_argument("--grsim", action="store_true", help="also accept grSim command packets on port 20011")
     se.add_argument("--speed", type=float, default=1.0, help="simulated seconds per wall second")
+    from experiments.train_cli import add_train_parser
+
+    add_train_parser(sub)
     sub.add_parser("teams", help="list the registered teams")
     return parser
 
@@ -159,6 +162,7 @@ _BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
     "agent": ("seconds", "seed"),
     "opponent-model": ("games", "minutes", "workers", "opponents", "seed"),
     "hardware": ("seconds", "seed"),
+    "train": ("steps", "games", "seconds", "seed"),
 }
 """Each benchmark's options (the CLI flags it accepts)."""
 
@@ -249,6 +253,12 @@ def _cmd_serve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_train(args: argparse.Namespace) -> int:
+    from experiments.train_cli import cmd_train
+
+    return cmd_train(args)
+
+
 def _cmd_model(args: argparse.Namespace) -> int:
     from experiments.opponent_figures import collect, plot_model
     from playbook_agent.opponent_model import OpponentModel, summarize
@@ -315,6 +325,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "match": _cmd_match,
         "bench": _cmd_bench,
         "model": _cmd_model,
+        "train": _cmd_train,
         "run": _cmd_run,
         "serve": _cmd_serve,
         "tournament": _cmd_tournament,

@@ -32,7 +32,15 @@ from sslenv.robots import RobotSpec
 from sslenv.soccer.observation import ObservationLayout
 from sslenv.types import Team
 
-__all__ = ["TeamContext", "TeamPolicy", "register_team", "make_team", "registered_teams", "team_observation"]
+__all__ = [
+    "TeamContext",
+    "TeamPolicy",
+    "register_team",
+    "register_team_prefix",
+    "make_team",
+    "registered_teams",
+    "team_observation",
+]
 
 
 @dataclass(frozen=True)
@@ -109,6 +117,17 @@ def register_team(name: str, factory: str | Callable[[TeamContext], TeamPolicy])
     _REGISTRY[name] = factory
 
 
+_PREFIXES: dict[str, Callable[[str], Callable[[TeamContext], TeamPolicy]]] = {}
+
+
+def register_team_prefix(prefix: str, resolver: Callable[[str], Callable[[TeamContext], TeamPolicy]]) -> None:
+    """Team names ``prefix:REST`` are built by ``resolver(REST)`` (e.g. ``rl:path/to/model.zip``); the factory
+    it returns may carry an ``observation`` attribute like a team class."""
+    if not prefix or ":" in prefix:
+        raise ValueError(f"a team prefix is a non-empty word without ':', got {prefix!r}")
+    _PREFIXES[prefix] = resolver
+
+
 def registered_teams() -> list[str]:
     """Names of the registered teams."""
     return sorted(_REGISTRY)
@@ -142,6 +161,9 @@ def _resolve(factory: str | Callable[[TeamContext], TeamPolicy]) -> Callable[[Te
 def _factory(spec: str) -> Callable[[TeamContext], TeamPolicy]:
     if spec in _REGISTRY:
         return _resolve(_REGISTRY[spec])
+    prefix, sep, rest = spec.partition(":")
+    if sep and prefix in _PREFIXES:
+        return _PREFIXES[prefix](rest)
     if spec.endswith(".py") or ".py:" in spec:
         if ":" not in spec or spec.endswith(".py"):
             raise ValueError(f"team {spec!r}: give the class too, as path/to/file.py:ClassName")
