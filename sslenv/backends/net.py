@@ -341,7 +341,65 @@ def _retime(frame: DetectionFrame, t_receipt: float) -> DetectionFrame:
     return replace(frame, t_capture=t_receipt - processing, t_sent=t_receipt)
 
 
-class VisionReceiver:
+class _PacketReceiver:
+    """The socket side shared by :class:`VisionReceiver` and :class:`RefereeReceiver` (``port=None``: no socket,
+    packets come through ``feed``)."""
+
+    socket: UdpReceiver | None
+    stats: ReceiverStats
+
+    def _open(
+        self,
+        port: int | None,
+        group: str | None,
+        interface: str,
+        allowed_sources: Iterable[str] | None,
+        max_datagram_bytes: int,
+        clock: Clock,
+    ) -> None:
+        self.max_datagram_bytes = max_datagram_bytes
+        self.socket = (
+            UdpReceiver(
+                port,
+                group,
+                interface,
+                allowed_sources=allowed_sources,
+                max_datagram_bytes=max_datagram_bytes,
+                clock=clock,
+            )  # fmt: skip
+            if port is not None
+            else None
+        )
+        self.stats = self.socket.stats if self.socket is not None else ReceiverStats()
+
+    @property
+    def port(self) -> int | None:
+        """The bound port, if there is a socket."""
+        return self.socket.port if self.socket is not None else None
+
+    def wait(self, timeout: float) -> bool:
+        """Wait up to ``timeout`` s for a datagram."""
+        return self.socket.wait(timeout) if self.socket is not None else False
+
+    def fileno(self) -> int:
+        """The socket's descriptor."""
+        if self.socket is None:
+            raise ValueError("this receiver has no socket")
+        return self.socket.fileno()
+
+    def close(self) -> None:
+        """Close the socket."""
+        if self.socket is not None:
+            self.socket.close()
+
+    def __enter__(self):  # noqa: ANN204  (the subclass)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class VisionReceiver(_PacketReceiver):
     """SSL-Vision packets in: detection frames (per camera) and the field geometry.
 
     Each camera's frames are taken in frame-number order: a frame not newer than the last one of its camera
@@ -378,20 +436,7 @@ class VisionReceiver:
         self.timestamps = timestamps
         self.limits = limits or league.VisionLimits()
         self.field_template = field_template
-        self.max_datagram_bytes = max_datagram_bytes
-        self.socket = (
-            UdpReceiver(
-                port,
-                group,
-                interface,
-                allowed_sources=allowed_sources,
-                max_datagram_bytes=max_datagram_bytes,
-                clock=clock,
-            )
-            if port is not None
-            else None
-        )
-        self.stats = self.socket.stats if self.socket is not None else ReceiverStats()
+        self._open(port, group, interface, allowed_sources, max_datagram_bytes, clock)
         self.reset()
 
     def reset(self) -> None:
@@ -402,11 +447,6 @@ class VisionReceiver:
         self.ball_radius: float | None = None
         self.max_robot_radius: float | None = None
         self.geometry_time: float | None = None
-
-    @property
-    def port(self) -> int | None:
-        """The bound port, if there is a socket."""
-        return self.socket.port if self.socket is not None else None
 
     def feed(
         self, data: bytes, source: tuple[str, int] = (LOOPBACK, 0), t_receipt: float | None = None
@@ -492,29 +532,8 @@ class VisionReceiver:
             newest.frame_number, newest.t_capture, newest.t_sent, newest.camera_id, tuple(balls), blue, yellow
         )
 
-    def wait(self, timeout: float) -> bool:
-        """Wait up to ``timeout`` s for a datagram."""
-        return self.socket.wait(timeout) if self.socket is not None else False
 
-    def fileno(self) -> int:
-        """The socket's descriptor."""
-        if self.socket is None:
-            raise ValueError("this receiver has no socket")
-        return self.socket.fileno()
-
-    def close(self) -> None:
-        """Close the socket."""
-        if self.socket is not None:
-            self.socket.close()
-
-    def __enter__(self) -> VisionReceiver:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-
-class RefereeReceiver:
+class RefereeReceiver(_PacketReceiver):
     """Game-controller referee packets in: the latest :class:`~sslenv.types.RefereeState`.
 
     A packet older than the last one taken (by its ``packet_timestamp``, within 10 s: further back is a
@@ -553,20 +572,7 @@ class RefereeReceiver:
         self.timestamps = timestamps
         self.limits = limits or league.RefereeLimits()
         self.source_identifier = source_identifier
-        self.max_datagram_bytes = max_datagram_bytes
-        self.socket = (
-            UdpReceiver(
-                port,
-                group,
-                interface,
-                allowed_sources=allowed_sources,
-                max_datagram_bytes=max_datagram_bytes,
-                clock=clock,
-            )
-            if port is not None
-            else None
-        )
-        self.stats = self.socket.stats if self.socket is not None else ReceiverStats()
+        self._open(port, group, interface, allowed_sources, max_datagram_bytes, clock)
         self.reset()
 
     def reset(self) -> None:
@@ -579,11 +585,6 @@ class RefereeReceiver:
     def state(self) -> RefereeState:
         """The latest referee state (the default HALT state before any packet)."""
         return self.packet.state if self.packet is not None else RefereeState()
-
-    @property
-    def port(self) -> int | None:
-        """The bound port, if there is a socket."""
-        return self.socket.port if self.socket is not None else None
 
     def feed(
         self, data: bytes, source: tuple[str, int] = (LOOPBACK, 0), t_receipt: float | None = None
@@ -628,27 +629,6 @@ class RefereeReceiver:
             if packet is not None:
                 out.append(packet)
         return out
-
-    def wait(self, timeout: float) -> bool:
-        """Wait up to ``timeout`` s for a datagram."""
-        return self.socket.wait(timeout) if self.socket is not None else False
-
-    def fileno(self) -> int:
-        """The socket's descriptor."""
-        if self.socket is None:
-            raise ValueError("this receiver has no socket")
-        return self.socket.fileno()
-
-    def close(self) -> None:
-        """Close the socket."""
-        if self.socket is not None:
-            self.socket.close()
-
-    def __enter__(self) -> RefereeReceiver:
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
 
 
 class VisionPublisher:
