@@ -392,7 +392,7 @@ class _PacketReceiver:
         if self.socket is not None:
             self.socket.close()
 
-    def __enter__(self):  # noqa: ANN204  (the subclass)
+    def __enter__(self):  # returns the receiver itself (a VisionReceiver or RefereeReceiver)
         return self
 
     def __exit__(self, *exc: object) -> None:
