@@ -134,6 +134,8 @@ class DefenseConfig:
         goalie_min_x: The goalie stays at least this far in front of the goal line (m).
         clear_speed: The goalie clears balls slower than this inside our defense area (m/s).
         clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
+        goalie_settled_speed: The goalie leaves to teammates only the parts of the goal they block while moving
+            slower than this (m/s); faster ones are on their way and cover nothing yet.
     """
 
     stand_off: float = 0.14
@@ -156,6 +158,7 @@ class DefenseConfig:
     goalie_min_x: float = 0.12
     clear_speed: float = 0.4
     clear_y_fraction: float = 0.6
+    goalie_settled_speed: float = 0.3
 
 
 DEFAULT_CONFIG = DefenseConfig()
@@ -808,7 +811,10 @@ class Goalie(_ShotAware):
             return self._inside(ctx, shot, ctx.world.ball)
         b = ctx.world.ball
         theirs = tuple(r.id for r in ctx.world.theirs)
-        aim = our_goal_threat(ctx.world, field=f, exclude_ours=(me.id,), exclude_theirs=theirs, previous=self._aim)
+        # teammates still on their way (a kickoff formation, a play change) cover nothing yet: the goalie counts
+        # only those standing, or it leaves the centre to a blocker that is not there when the shot comes
+        unsettled = tuple(r.id for r in ctx.world.ours if r.id == me.id or r.speed > self.config.goalie_settled_speed)
+        aim = our_goal_threat(ctx.world, field=f, exclude_ours=unsettled, exclude_theirs=theirs, previous=self._aim)
         self._aim = aim
         target = aim.target if aim.width > 0 else (-f.half_length, 0.0)
         return goalie_arc_spot((b.x, b.y), target, f, self.config)
