@@ -233,7 +233,14 @@ class PlaybookTeam:
     # ---------------------------------------------------------------------------------------------- plays
 
     def _applicable(self, ctx: TacticContext, game: GameState) -> list[str]:
-        return [name for name, p in self.plays.items() if p.is_applicable(ctx, game, self.predicates)]
+        names = [name for name, p in self.plays.items() if p.is_applicable(ctx, game, self.predicates)]
+        if game.command is not None and game.command.kind in _SET_PIECE_COMMANDS:
+            # a set piece: the plays written for it, when there are any (an open-play offense that happens to
+            # apply to a ball on the centre spot is no kickoff defense)
+            special = [n for n in names if _names_set_piece(self.plays[n])]
+            if special:
+                return special
+        return names
 
     def _end_play(self, now: float, outcome: str | None, reason: str) -> None:
         ex = self.executor
@@ -427,6 +434,17 @@ class PlaybookTeam:
                 st = {"runs": 0, "seconds": 0.0}
             out.append({"play": name, **st, "weight": round(self.selector.weights[name], 4)})
         return out
+
+
+_SET_PIECE_COMMANDS = ("PREPARE_KICKOFF", "PREPARE_PENALTY", "DIRECT_FREE")
+_SET_PIECE_PREDICATES = frozenset(
+    ("our_kickoff", "their_kickoff", "our_freekick", "their_freekick", "our_penalty", "their_penalty")
+)
+
+
+def _names_set_piece(play: Any) -> bool:
+    """The play's APPLICABLE asks for a set piece (a set-piece predicate, not negated, in one of its lines)."""
+    return any(not p.negated and p.name in _SET_PIECE_PREDICATES for conj in play.applicable for p in conj)
 
 
 class ModelPlaybookTeam(PlaybookTeam):

@@ -290,3 +290,19 @@ def test_the_team_decides_once_per_vision_frame_and_steers_every_step(decide):
     assert moving > steps * 0.8  # Go2Point still steers on the steps in between
     with pytest.raises(ValueError, match="decide"):
         PlaybookTeam(TeamContext.from_env(env, "blue"), decide="sometimes")
+
+
+def test_at_a_set_piece_only_the_plays_written_for_it_apply():
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
+    # a loose ball in their half (the kickoff not taken yet): open-play offense applies too
+    obs, _ = env.reset(seed=4, options={"command": "PREPARE_KICKOFF_BLUE", "ball": (0.4, 0.3)})
+    team = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=4)
+    for _ in range(10):
+        obs, *_ = env.step(team.act({a: o for a, o in obs.items() if a.startswith("blue")}))
+    everything = [n for n, p in team.plays.items() if p.is_applicable(team.ctx, team.game, team.predicates)]
+    assert "Our Kickoff Side Pass" in everything and len(everything) > 1
+    assert team._applicable(team.ctx, team.game) == ["Our Kickoff Side Pass"]
