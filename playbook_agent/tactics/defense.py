@@ -133,9 +133,7 @@ class DefenseConfig:
         goalie_max_y: Largest ``|y|`` of the goalie's arc position (m).
         goalie_min_x: The goalie stays at least this far in front of the goal line (m).
         clear_speed: The goalie clears balls slower than this inside our defense area (m/s).
-        clear_y_fraction: Unused since the clear aims away from the goal (kept for configs that set it).
-        clear_origin_back: The goalie clears along the line from this far behind our goal centre through the
-            ball (m).
+        clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
         goalie_settled_speed: The goalie leaves to teammates only the parts of the goal they block while moving
             slower than this (m/s); faster ones are on their way and cover nothing yet.
     """
@@ -160,7 +158,6 @@ class DefenseConfig:
     goalie_min_x: float = 0.12
     clear_speed: float = 0.4
     clear_y_fraction: float = 0.6
-    clear_origin_back: float = 0.3
     goalie_settled_speed: float = 0.3
 
 
@@ -862,16 +859,8 @@ class Goalie(_ShotAware):
             self._skill_robot = me.id
         b = ctx.world.ball
         f = ctx.field
-        # away from the goal: along the line from a point behind the goal centre through the ball, so the
-        # line-up spot behind the ball is on the goal's side, where the goalie already is (lining up for a kick
-        # toward midfield from beside a ball near the goal line pushes the ball into the goal)
-        ox = -f.half_length - self.config.clear_origin_back
-        dx, dy = b.x - ox, b.y
-        n = math.hypot(dx, dy) or 1.0
-        aim = (
-            _clamp(b.x + dx / n, -f.half_length, f.half_length),
-            _clamp(b.y + dy / n, -f.half_width + 0.1, f.half_width - 0.1),
-        )
+        side = 1.0 if b.y >= 0 else -1.0
+        aim = (0.0, side * self.config.clear_y_fraction * f.half_width)
         request = self._skill(ctx.world, me, aim, ctx.kick_max_speed, ctx.ball_decel, defense_areas="none")
         if self._skill.status is SkillStatus.SUCCEEDED:
             self._skill.reset()
