@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["bench_agent"]
+__all__ = ["bench_agent", "speed_variants"]
 
 
 def _game(blue: str, yellow: str, seconds: float, seed: int, time_blue: bool) -> dict[str, Any]:
@@ -46,8 +46,9 @@ def _game(blue: str, yellow: str, seconds: float, seed: int, time_blue: bool) ->
     return {"sim_s": env.match.time, "wall_s": wall, "frame_times": frame_times}
 
 
-def bench_agent(seconds: float = 60.0, seed: int = 0) -> dict[str, Any]:
-    """Time the playbook team; returns the record with its ``checks``."""
+def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) -> dict[str, Any]:
+    """Time the playbook team; returns the record with its ``checks`` (and, with ``variants``, the real-time
+    factors of :func:`speed_variants`)."""
     from experiments.bench import check
 
     timed = _game("playbook", "scripted", seconds, seed, time_blue=True)
@@ -56,7 +57,9 @@ def bench_agent(seconds: float = 60.0, seed: int = 0) -> dict[str, Any]:
     p99_ms = float(np.percentile(ft, 99)) * 1e3
     mirror = _game("playbook", "playbook", seconds, seed, time_blue=False)
     speed = mirror["sim_s"] / mirror["wall_s"]
+    extra = {"speed_variants": speed_variants()} if variants else {}
     return {
+        **extra,
         "benchmark": "agent",
         "seconds": seconds,
         "seed": seed,
@@ -71,3 +74,40 @@ def bench_agent(seconds: float = 60.0, seed: int = 0) -> dict[str, Any]:
             check("playbook vs playbook 5v5 match, one core: simulated / wall time", speed, "x", ">= 10.0"),
         ],
     }
+
+
+def speed_variants(seconds: float = 20.0, repeats: int = 3) -> dict[str, Any]:
+    """Playbook-vs-playbook real-time factors side by side in one run, medians over ``repeats`` seeded games:
+    deciding every control step without path reuse, deciding once per camera frame, and once per frame with
+    Nav2Point's path reuse and unreachable-goal budget (the default)."""
+    import experiments  # noqa: F401
+    from playbook_agent.team import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    def game(decide: str, reuse: bool, seed: int) -> float:
+        env = ssl_soccer_v0.parallel_env(observe={"blue": "frames", "yellow": "frames"}, half_duration_s=seconds / 2)
+        obs, _ = env.reset(seed=seed)
+        teams = {
+            c: PlaybookTeam(TeamContext.from_env(env, c), seed=seed + k, decide=decide)
+            for k, c in enumerate(("blue", "yellow"))
+        }
+        for team in teams.values():
+            for controller in team.controllers:
+                for nav in controller._navs.values():
+                    nav.reuse_path = 4 if reuse else 0
+                    nav.unreachable_budget = 100 if reuse else None
+        start = time.perf_counter()
+        while env.agents:
+            actions: dict[str, np.ndarray] = {}
+            for colour, team in teams.items():
+                actions.update(team.act({a: o for a, o in obs.items() if a.startswith(colour)}))
+            obs, *_ = env.step(actions)
+        return env.match.time / (time.perf_counter() - start)
+
+    variants = {"every_step": ("every_step", False), "vision": ("vision", False), "vision_reuse": ("vision", True)}
+    runs: dict[str, list[float]] = {k: [] for k in variants}
+    for rep in range(repeats):
+        for name, (decide, reuse) in variants.items():
+            runs[name].append(game(decide, reuse, rep))
+    return {name: {"median": float(statistics.median(v)), "runs": v} for name, v in runs.items()}
