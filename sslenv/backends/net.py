@@ -356,7 +356,12 @@ class _PacketReceiver:
         allowed_sources: Iterable[str] | None,
         max_datagram_bytes: int,
         clock: Clock,
+        timestamps: str,
     ) -> None:
+        if timestamps not in ("receipt", "sender"):
+            raise ValueError(f"timestamps must be 'receipt' or 'sender', got {timestamps!r}")
+        self.clock = clock
+        self.timestamps = timestamps
         self.max_datagram_bytes = max_datagram_bytes
         self.socket = (
             UdpReceiver(
@@ -430,13 +435,9 @@ class VisionReceiver(_PacketReceiver):
         limits: league.VisionLimits | None = None,
         field_template: FieldGeometry | None = None,
     ) -> None:
-        if timestamps not in ("receipt", "sender"):
-            raise ValueError(f"timestamps must be 'receipt' or 'sender', got {timestamps!r}")
-        self.clock = clock
-        self.timestamps = timestamps
         self.limits = limits or league.VisionLimits()
         self.field_template = field_template
-        self._open(port, group, interface, allowed_sources, max_datagram_bytes, clock)
+        self._open(port, group, interface, allowed_sources, max_datagram_bytes, clock, timestamps)
         self.reset()
 
     def reset(self) -> None:
@@ -566,13 +567,9 @@ class RefereeReceiver(_PacketReceiver):
         limits: league.RefereeLimits | None = None,
         source_identifier: str | None = None,
     ) -> None:
-        if timestamps not in ("receipt", "sender"):
-            raise ValueError(f"timestamps must be 'receipt' or 'sender', got {timestamps!r}")
-        self.clock = clock
-        self.timestamps = timestamps
         self.limits = limits or league.RefereeLimits()
         self.source_identifier = source_identifier
-        self._open(port, group, interface, allowed_sources, max_datagram_bytes, clock)
+        self._open(port, group, interface, allowed_sources, max_datagram_bytes, clock, timestamps)
         self.reset()
 
     def reset(self) -> None:
