@@ -67,6 +67,9 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--seed", type=int, default=0, help="seed of the first game")
     t.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     t.add_argument("--json", nargs="?", const="-", help="print the summary as JSON (or write it to a file)")
+    co = sub.add_parser("compare", help="two tournament JSONs game by game over their shared seeds (an A/B)")
+    co.add_argument("before", help="tournament summary JSON (ssl-soccer tournament --json FILE)")
+    co.add_argument("after", help="the same tournament after a change")
     ad = sub.add_parser("adapt", help="play-selection adaptation: adaptive vs frozen weights (issue 6)")
     ad.add_argument("--games", type=int, default=50, help="games per side of the comparison (default 50)")
     ad.add_argument("--seconds", type=float, default=120.0, help="length of each game (default 120)")
@@ -290,6 +293,26 @@ def _cmd_model(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from experiments.tournament import paired_comparison
+
+    summaries = []
+    for path in (args.before, args.after):
+        try:
+            summaries.append(json.loads(Path(path).read_text()))
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path}: not a JSON tournament summary ({e})") from None
+    r = paired_comparison(*summaries)
+    for name in ("before", "after"):
+        x = r[name]
+        record = f"{x['won']}/{x['drawn']}/{x['lost']}"
+        print(f"{name:6s} won/drawn/lost {record}, goals {x['goals_for']} : {x['goals_against']}")
+    lo, hi = r["difference_95"]
+    print(f"goal difference per game, after - before: {r['difference_mean']:+.2f} (95%: {lo:+.2f} to {hi:+.2f}) "
+          f"over {r['seeds']} shared seeds")  # fmt: skip
+    return 0
+
+
 def _cmd_adapt(args: argparse.Namespace) -> int:
     from experiments.adaptation import plot_weights, run_adaptation
 
@@ -326,6 +349,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "match": _cmd_match,
         "bench": _cmd_bench,
         "model": _cmd_model,
+        "compare": _cmd_compare,
         "train": _cmd_train,
         "run": _cmd_run,
         "serve": _cmd_serve,

@@ -16,7 +16,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-__all__ = ["run_tournament", "wilson_interval"]
+__all__ = ["paired_comparison", "run_tournament", "wilson_interval"]
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -132,3 +132,47 @@ def save(summary: dict[str, Any], path: str | Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(summary, indent=2))
     return path
+
+
+def paired_comparison(before: dict[str, Any], after: dict[str, Any]) -> dict[str, Any]:
+    """Compare two tournament summaries game by game over the seeds they share (the cheapest honest A/B of a
+    change: the same seeded games, before and after).
+
+    Returns both records over the shared seeds (won / drawn / lost, goals) and the per-game change of blue's
+    goal difference (after − before) with its mean and a 95 % interval (normal approximation).
+
+    Raises:
+        ValueError: when the summaries share fewer than two seeds, or lack their per-game ``results``.
+    """
+    import math
+    import statistics
+
+    try:
+        a = {int(r["seed"]): r for r in before["results"]}
+        b = {int(r["seed"]): r for r in after["results"]}
+    except (KeyError, TypeError) as e:
+        raise ValueError(f"a tournament summary needs its 'results' list of games with 'seed' ({e})") from None
+    seeds = sorted(set(a) & set(b))
+    if len(seeds) < 2:
+        raise ValueError(f"the two tournaments share {len(seeds)} seed(s); a paired comparison needs at least 2")
+
+    def record(games: dict[int, dict[str, Any]]) -> dict[str, int]:
+        d = [games[s]["score_blue"] - games[s]["score_yellow"] for s in seeds]
+        return {
+            "won": sum(x > 0 for x in d),
+            "drawn": sum(x == 0 for x in d),
+            "lost": sum(x < 0 for x in d),
+            "goals_for": sum(games[s]["score_blue"] for s in seeds),
+            "goals_against": sum(games[s]["score_yellow"] for s in seeds),
+        }
+
+    diff = [(b[s]["score_blue"] - b[s]["score_yellow"]) - (a[s]["score_blue"] - a[s]["score_yellow"]) for s in seeds]
+    mean = statistics.fmean(diff)
+    half = 1.96 * statistics.stdev(diff) / math.sqrt(len(diff))
+    return {
+        "seeds": len(seeds),
+        "before": record(a),
+        "after": record(b),
+        "difference_mean": mean,
+        "difference_95": [mean - half, mean + half],
+    }

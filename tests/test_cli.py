@@ -148,3 +148,29 @@ def test_bench_hardware_prints_checks(capsys):
     names = [c["name"] for c in record["checks"]]
     assert record["checks"] and all({"name", "value", "unit", "target", "met"} <= set(c) for c in record["checks"])
     assert any("radio" in n or "path" in n for n in names)
+
+
+def test_compare_pairs_two_tournaments_by_seed(tmp_path, capsys):
+    from experiments.cli import main
+    from experiments.tournament import paired_comparison
+
+    def summary(scores):
+        return {"results": [{"seed": s, "score_blue": b, "score_yellow": y} for s, (b, y) in scores.items()]}
+
+    before = summary({0: (0, 2), 1: (1, 1), 2: (0, 1), 7: (3, 0)})
+    after = summary({0: (1, 2), 1: (2, 1), 2: (0, 0), 9: (0, 5)})  # seeds 7 and 9 are not shared
+    r = paired_comparison(before, after)
+    assert r["seeds"] == 3 and r["difference_mean"] == pytest.approx(1.0)
+    assert r["before"] == {"won": 0, "drawn": 1, "lost": 2, "goals_for": 1, "goals_against": 4}
+    assert r["after"]["won"] == 1 and r["after"]["drawn"] == 1
+    assert r["difference_95"][0] == pytest.approx(1.0) and r["difference_95"][1] == pytest.approx(1.0)
+    with pytest.raises(ValueError, match="share 1 seed"):
+        paired_comparison(before, summary({7: (0, 0)}))
+    with pytest.raises(ValueError, match="results"):
+        paired_comparison({}, after)
+    (tmp_path / "a.json").write_text(json.dumps(before))
+    (tmp_path / "b.json").write_text(json.dumps(after))
+    assert main(["compare", str(tmp_path / "a.json"), str(tmp_path / "b.json")]) == 0
+    assert "+1.00" in capsys.readouterr().out
+    (tmp_path / "c.json").write_text("not json")
+    assert main(["compare", str(tmp_path / "a.json"), str(tmp_path / "c.json")]) != 0
