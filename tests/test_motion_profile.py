@@ -352,3 +352,10 @@ def test_pose_bound_is_the_later_of_translation_and_rotation():
     assert pose_time_bound((0, 0, 0), (0, 0, 0), (0.1, 0, math.pi), 3.5, 2.0, 18.0, 6.0) == pytest.approx(turn)
     with pytest.raises(ValueError):
         translation_time_bound((0, 0), (math.nan, 0), (1, 0), 3.5, 2.0)
+
+
+def test_a_tiny_turn_is_stretched_to_a_long_translation_exactly():
+    # found by hypothesis: a 4e-16 rad turn over ~2 s wants an acceleration of ~4e-16 rad/s², which a linear
+    # bisection between 1e-37 and 1 rad/s² cannot resolve (it finished 1.2 ms early)
+    rot = plan_rotation(0.0, 0.0, 3.602049813839167e-16, 1.96875, 1.0, 1.0)
+    assert rot.duration == pytest.approx(1.96875, abs=1e-4)

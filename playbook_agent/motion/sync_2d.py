@@ -381,7 +381,9 @@ def _plan_rotation(
     else:  # pragma: no cover - the time grows without bound as the acceleration shrinks
         lo = 0.0
     for _ in range(60):
-        mid = 0.5 * (lo + hi)
+        # geometric bisection: the acceleration wanted spans orders of magnitude (a tiny turn over a long
+        # translation needs ~1e-16 rad/s²), and halving [lo, hi] linearly would not resolve it
+        mid = math.sqrt(lo * hi) if lo > 0.0 else 0.5 * (lo + hi)
         t_mid = _rotation_time(delta, omega0, mid, omega_max)
         if t_mid > duration:
             lo = mid
