@@ -305,8 +305,22 @@ class PlaybookTeam:
         command = referee.command
         self.game = GameState.from_referee(referee, tc.team, self.game)
         keep_away = keeps_away(command, tc.team)
+        self._credit_events(referee, now)
+        if command is RefereeCommand.HALT:
+            self._sent = np.zeros((tc.n_robots, 3))
+            self.requests = {}
+            return {a: np.zeros(5, dtype=np.float32) for a in observations}
+        if (
+            self.decide == "vision"
+            and not view.frames
+            and self.requests
+            and command is self._last_play_command
+            and self.executor is not None
+            and not keep_away  # the ball may roll during STOP: keep its distance every step
+        ):
+            return self._drive(observations, world, self.requests, repeat=True)
         goalie_id, their_goalie = goalie_ids(referee, tc.team)
-        if self.opponent_model is not None:
+        if self.opponent_model is not None and view.frames:  # new sightings only, not predictions between them
             self._observe_opponent(world, their_goalie)
         opp_speed, opp_accel = self._opponent_dynamics()
         ctx = TacticContext(
@@ -325,22 +339,6 @@ class PlaybookTeam:
             opponent_accel=opp_accel,
         )
         self.ctx = ctx
-        self._credit_events(referee, now)
-        actions: dict[str, np.ndarray] = {}
-        sent = np.zeros((tc.n_robots, 3))
-        if command is RefereeCommand.HALT:
-            self._sent = sent
-            self.requests = {}
-            return {a: np.zeros(5, dtype=np.float32) for a in observations}
-        if (
-            self.decide == "vision"
-            and not view.frames
-            and self.requests
-            and command is self._last_play_command
-            and self.executor is not None
-            and not keep_away  # the ball may roll during STOP: keep its distance every step
-        ):
-            return self._repeat(observations, world, sent)
         # a new set piece ends the running play (its situation is gone)
         if self.executor is not None and command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY", "DIRECT_FREE", "STOP"):
             if self._last_play_command is not command:
@@ -368,29 +366,22 @@ class PlaybookTeam:
         if keep_away or command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY"):
             requests = {r: self._obey(ctx, r, q, keep_away) for r, q in requests.items()}
         self.requests = requests
-        for agent in observations:
-            i = self._index[agent]
-            robot = world.our_robot(i)
-            request = requests.get(i)
-            if robot is None or request is None:
-                actions[agent] = np.zeros(5, dtype=np.float32)
-                continue
-            out = self.controllers[i](world, i, request)
-            sent[i] = out.command
-            actions[agent] = out.action.astype(np.float32)
-        self._sent = sent
-        return actions
+        return self._drive(observations, world, requests, repeat=False)
 
-    def _repeat(self, observations: dict[str, Any], world: WorldModel, sent: np.ndarray) -> dict[str, np.ndarray]:
-        """A step without new vision: the last decision's requests, Go2Point from the predicted state."""
+    def _drive(
+        self, observations: dict[str, Any], world: WorldModel, requests: dict[int, MotionRequest], repeat: bool
+    ) -> dict[str, np.ndarray]:
+        """Each robot's action for its request (zeros without one); ``repeat``: a step without new vision, where
+        each controller steers toward the waypoint of its last decision (:meth:`RobotController.repeat`)."""
         actions: dict[str, np.ndarray] = {}
+        sent = np.zeros((self.context.n_robots, 3))
         for agent in observations:
             i = self._index[agent]
-            request = self.requests.get(i)
+            request = requests.get(i)
             if request is None or world.our_robot(i) is None:
                 actions[agent] = np.zeros(5, dtype=np.float32)
                 continue
-            out = self.controllers[i].repeat(world, i)
+            out = self.controllers[i].repeat(world, i) if repeat else None
             if out is None:
                 out = self.controllers[i](world, i, request)
             sent[i] = out.command
