@@ -35,6 +35,7 @@ from dataclasses import replace
 import numpy as np
 
 from sslenv.policies import TeamContext, register_team
+from sslenv.policies.baselines import TeamBase
 from sslenv.policies.control import drive_and_kick_point, go_to, predict, wrap_angle
 from sslenv.robots import RobotSpec
 from sslenv.soccer.observation import DecodedObservation, ObjectView, TeamCommand
@@ -49,7 +50,6 @@ __all__ = [
     "OPPONENTS",
 ]
 
-_KEEP_AWAY = (TeamCommand.STOP, TeamCommand.THEIR_KICKOFF, TeamCommand.THEIR_FREE_KICK, TeamCommand.THEIR_PENALTY)
 _STOP_SPEED = 1.2  # m/s: below the rules' 1.5 m/s STOP cap
 _KEEP_DISTANCE = 0.65  # m from the ball at the other team's restarts (rules: 0.5 m)
 
@@ -70,7 +70,7 @@ def _per_robot(value: float | Sequence[float] | None, n: int, default: Sequence[
     return out
 
 
-class OpponentTeam:
+class OpponentTeam(TeamBase):
     """Base of the fixed-strategy opponents: decoding, the referee rules and the speed/acceleration limiter.
 
     Args:
@@ -88,9 +88,7 @@ class OpponentTeam:
         speed_limit: float | Sequence[float] | None = None,
         accel_limit: float | Sequence[float] | None = None,
     ) -> None:
-        if context.action_mode != "velocity":
-            raise ValueError(f"{type(self).__name__} acts in 'velocity' action mode, not {context.action_mode!r}")
-        self.context = context
+        super().__init__(context)
         n = context.n_robots
         self.speed_limits = _per_robot(speed_limit, n, [0.8 * s.max_speed for s in context.specs], "speed_limit")
         self.accel_limits = _per_robot(accel_limit, n, [0.7 * s.max_accel for s in context.specs], "accel_limit")
@@ -99,57 +97,47 @@ class OpponentTeam:
         self._control_specs: list[RobotSpec] = [
             replace(s, max_accel=0.9 * a / 0.7) for s, a in zip(context.specs, self.accel_limits)
         ]
-        self._index = {a: i for i, a in enumerate(context.agents)}
         self._last_v = np.zeros((n, 2))
         self._theta = np.full(n, np.nan)  # filtered heading (rad), for the field → robot frame turn
         self._omega = np.zeros(n)  # last commanded angular velocity (rad/s)
-        self.rng = np.random.default_rng(0)
-        self._setpiece: TeamCommand | None = None
-        f = context.field
-        self._bounds = (f.boundary_half_length, f.boundary_half_width)
 
     # ------------------------------------------------------------------------------------------- protocol
 
     def reset(self, seed: int | None = None) -> None:
         """A new episode (re-seeded if a seed is given)."""
-        if seed is not None:
-            self.rng = np.random.default_rng(seed)
+        super().reset(seed)
         self._last_v[:] = 0.0
         self._theta[:] = np.nan
         self._omega[:] = 0.0
-        self._setpiece = None
 
     def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
         """Actions for the live agents: zero at HALT, the keep-away rule at restarts, else :meth:`plan`."""
-        view = None
-        for agent, obs in observations.items():
-            view = self.context.layout.decode(obs, self._index[agent])
-            break
+        view = self._view(observations)
         if view is None:
             return {}
         live = [self._index[a] for a in observations]
         out: dict[str, np.ndarray] = {}
         if view.game.command is TeamCommand.HALT:
             self._last_v[:] = 0.0
-            return {a: _pack(np.zeros(3)) for a in observations}
-        keep_away = self._keep_away(view)
+            return {a: self._action(np.zeros(3)) for a in observations}
+        keep_away = self._their_restart(view)
         plans = self.plan(view, live, keep_away)
         for agent in observations:
             i = self._index[agent]
             ego = view.own[i]
             if not ego.seen:
                 self._last_v[i] = 0.0
-                out[agent] = _pack(np.zeros(3))
+                out[agent] = self._action(np.zeros(3))
                 continue
             target, heading, kind = plans.get(i, ((ego.x, ego.y), None, "go"))
             if keep_away and kind != "ignore_rules":
-                out[agent] = _pack(self._away(i, ego, view, target))
+                out[agent] = self._action(self._away(i, ego, view, target))
             elif kind == "kick":
                 motion, kick = drive_and_kick_point(ego, view.ball, self._control_specs[i], target, bounds=self._bounds)
-                out[agent] = _pack(self._limit(i, ego, motion), kick)
+                out[agent] = self._action(self._limit(i, ego, motion), kick)
             elif kind == "push":
                 motion, _ = drive_and_kick_point(ego, view.ball, self._control_specs[i], target, bounds=self._bounds)
-                out[agent] = _pack(self._limit(i, ego, motion), False, dribble=True)
+                out[agent] = self._action(self._limit(i, ego, motion), False, dribble=True)
             else:
                 motion = go_to(
                     ego,
@@ -159,7 +147,7 @@ class OpponentTeam:
                     speed_limit=self.speed_limits[i],
                     lookahead=self.context.control_dt,
                 )
-                out[agent] = _pack(self._limit(i, ego, motion))
+                out[agent] = self._action(self._limit(i, ego, motion))
         return out
 
     def plan(
@@ -172,16 +160,6 @@ class OpponentTeam:
         raise NotImplementedError
 
     # ------------------------------------------------------------------------------------------- helpers
-
-    def _keep_away(self, view: DecodedObservation) -> bool:
-        command = view.game.command
-        if command in (TeamCommand.OUR_KICKOFF, TeamCommand.THEIR_KICKOFF, TeamCommand.OUR_FREE_KICK):
-            self._setpiece = command
-        if command in _KEEP_AWAY:
-            return True
-        if command is TeamCommand.NORMAL_START and not view.game.ball_in_play:
-            return self._setpiece is TeamCommand.THEIR_KICKOFF
-        return False
 
     def _away(self, i: int, ego: ObjectView, view: DecodedObservation, target: tuple[float, float]) -> np.ndarray:
         """Motion to ``target`` moved out to 0.65 m from the ball, below the STOP speed."""
@@ -283,12 +261,6 @@ class OpponentTeam:
         if self._in_own_area(bx, by):
             return (-f.half_length + f.defense_depth + 0.3, by), 0.0, "go"
         return (f.half_length, 0.0), None, "kick"
-
-
-def _pack(motion: np.ndarray, kick: bool = False, dribble: bool = False) -> np.ndarray:
-    return np.array(
-        [motion[0], motion[1], motion[2], 1.0 if kick else -1.0, 1.0 if dribble else -1.0], dtype=np.float32
-    )
 
 
 class CircleDefendersTeam(OpponentTeam):

@@ -17,13 +17,14 @@ from sslenv.policies.base import TeamContext
 from sslenv.policies.control import drive_and_kick_point, go_to, predict
 from sslenv.soccer.observation import DecodedObservation, TeamCommand
 
-__all__ = ["IdleTeam", "RandomTeam", "BallChaserTeam", "ScriptedTeam"]
+__all__ = ["TeamBase", "IdleTeam", "RandomTeam", "BallChaserTeam", "ScriptedTeam"]
 
 _STOPPED = (TeamCommand.STOP, TeamCommand.THEIR_KICKOFF, TeamCommand.THEIR_FREE_KICK, TeamCommand.THEIR_PENALTY)
 
 
-class _TeamBase:
-    """Shared plumbing: decoding once per step and packing actions."""
+class TeamBase:
+    """Shared plumbing of the scripted teams: decoding once per step, packing actions and the keep-away rule
+    at the other team's restarts (:meth:`_their_restart`)."""
 
     def __init__(self, context: TeamContext) -> None:
         if context.action_mode != "velocity":
@@ -69,7 +70,7 @@ class _TeamBase:
         return False
 
 
-class IdleTeam(_TeamBase):
+class IdleTeam(TeamBase):
     """Every robot stands still."""
 
     def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -81,7 +82,7 @@ class IdleTeam(_TeamBase):
         self.rng = np.random.default_rng(0)
 
 
-class RandomTeam(_TeamBase):
+class RandomTeam(TeamBase):
     """Uniform random actions in [−1, 1]."""
 
     def __init__(self, context: TeamContext) -> None:
@@ -94,7 +95,7 @@ class RandomTeam(_TeamBase):
         return {a: self.rng.uniform(-1.0, 1.0, self._dim).astype(np.float32) for a in observations}
 
 
-class BallChaserTeam(_TeamBase):
+class BallChaserTeam(TeamBase):
     """Everyone to the ball; kick at the goal centre when lined up."""
 
     def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
@@ -142,7 +143,7 @@ def _away_from_ball(ego, view: DecodedObservation, spec, target: tuple[float, fl
     return go_to(ego, spec, target, math.atan2(by - ego.y, bx - ego.x), speed_limit=1.2)
 
 
-class ScriptedTeam(_TeamBase):
+class ScriptedTeam(TeamBase):
     """Goalie (robot 0), circle defenders, an attacker and supports.
 
     The attacker is the field robot nearest the ball (re-chosen every step with a small bias toward the
