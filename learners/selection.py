@@ -20,7 +20,6 @@ Injected into a team (no change to ``playbook_agent``)::
 from __future__ import annotations
 
 import functools
-import json
 import math
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -28,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from playbook_agent.plays.selector import OUTCOMES, PlaySelector, SelectorConfig, WeightChange
+from playbook_agent.plays.selector import OUTCOMES, PlaySelector, SelectorConfig, WeightChange, read_saved_entry
 from sslenv.policies.base import TeamContext
 
 __all__ = ["BanditSelector", "FEATURES", "REWARDS", "bandit_team", "world_features"]
@@ -230,16 +229,7 @@ class BanditSelector(PlaySelector):
         Raises:
             ValueError: for a file that is not a selector file, or one with other features.
         """
-        path = Path(path)
-        if not path.exists():
-            return False
-        try:
-            data = json.loads(path.read_text())
-        except json.JSONDecodeError as error:
-            raise ValueError(f"{path}: not a selector file ({error})") from None
-        entry = data.get(opponent)
-        if entry is None and opponent == "default" and isinstance(data, dict) and len(data) == 1:
-            entry = next(iter(data.values()))  # a file of one opponent's state
+        entry = read_saved_entry(path, opponent, "selector file", single_as_default=True)
         if entry is None:
             return False
         if entry.get("features") != list(FEATURES) or "A" not in entry:

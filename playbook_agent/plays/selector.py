@@ -223,17 +223,35 @@ class PlaySelector:
     def load(self, path: str | Path, opponent: str = "default") -> bool:
         """Take the saved weights for ``opponent`` (plays unknown to this selector are ignored, plays missing
         from the file keep their initial weight). Returns False when the file has none for it."""
-        path = Path(path)
-        if not path.exists():
-            return False
-        try:
-            data = json.loads(path.read_text())
-        except json.JSONDecodeError as error:
-            raise ValueError(f"{path}: not a weights file ({error})") from None
-        entry = data.get(opponent)
+        entry = read_saved_entry(path, opponent, "weights file")
         if entry is None:
             return False
         for name, w in entry.get("weights", {}).items():
             if name in self.weights and isinstance(w, (int, float)) and math.isfinite(w) and w > 0:
                 self.weights[name] = float(w)
         return True
+
+
+def read_saved_entry(
+    path: str | Path, opponent: str, what: str = "selector file", single_as_default: bool = False
+) -> dict[str, Any] | None:
+    """The entry for ``opponent`` in a JSON file of per-opponent selector state (None when the file or the
+    entry is missing; with ``single_as_default`` a file holding exactly one entry also serves as
+    ``"default"``).
+
+    Raises:
+        ValueError: for a file that is not JSON (``what`` names the kind of file expected).
+    """
+    path = Path(path)
+    if not path.exists():
+        return None
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as error:
+        raise ValueError(f"{path}: not a {what} ({error})") from None
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: not a {what} (expected a JSON object of opponents)")
+    entry = data.get(opponent)
+    if entry is None and single_as_default and opponent == "default" and len(data) == 1:
+        entry = next(iter(data.values()))
+    return entry
