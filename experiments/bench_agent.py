@@ -88,15 +88,11 @@ def speed_variants(seconds: float = 20.0, repeats: int = 3) -> dict[str, Any]:
     def game(decide: str, reuse: bool, seed: int) -> float:
         env = ssl_soccer_v0.parallel_env(observe={"blue": "frames", "yellow": "frames"}, half_duration_s=seconds / 2)
         obs, _ = env.reset(seed=seed)
+        navigation = None if reuse else {"reuse_path": 0, "unreachable_budget": None}
         teams = {
-            c: PlaybookTeam(TeamContext.from_env(env, c), seed=seed + k, decide=decide)
+            c: PlaybookTeam(TeamContext.from_env(env, c), seed=seed + k, decide=decide, navigation=navigation)
             for k, c in enumerate(("blue", "yellow"))
         }
-        for team in teams.values():
-            for controller in team.controllers:
-                for nav in controller._navs.values():
-                    nav.reuse_path = 4 if reuse else 0
-                    nav.unreachable_budget = 100 if reuse else None
         start = time.perf_counter()
         while env.agents:
             actions: dict[str, np.ndarray] = {}

@@ -74,6 +74,8 @@ class PlaybookTeam:
         model_dir: A directory the model is loaded from (if a file for ``opponent`` is there) and saved to by
             :meth:`save_model`.
         model_period_s: How often the summary is recomputed (s).
+        navigation: Keyword arguments for every robot's :class:`~playbook_agent.navigation.Nav2Point` (e.g.
+            ``{"reuse_path": 0, "unreachable_budget": None}`` for the paper's replanning every frame).
         decide: ``"vision"`` (default): the team decides — play, roles, tactics, ERRT — on control steps that
             bring new vision frames (or a new referee command), as the 2002 system ran once per camera frame;
             the steps in between only re-run Go2Point and the velocity check from the predicted state toward
@@ -96,6 +98,7 @@ class PlaybookTeam:
         opponent_model: Any = False,
         model_dir: str | Path | None = None,
         model_period_s: float = 1.0,
+        navigation: dict[str, Any] | None = None,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -128,7 +131,14 @@ class PlaybookTeam:
             tracker_config = default_tracker_config(context.control_dt, context.ball_decel)
         self.world_builder = WorldModelBuilder(context.team, context.field, n, n, tracker_config, context.specs)
         self.controllers = [
-            RobotController(spec, context.control_dt, context.field, context.kick_max_speed, seed=seed * 16 + i)
+            RobotController(
+                spec,
+                context.control_dt,
+                context.field,
+                context.kick_max_speed,
+                seed=seed * 16 + i,
+                navigation=navigation,
+            )  # fmt: skip
             for i, spec in enumerate(context.specs)
         ]
         self.seed = seed

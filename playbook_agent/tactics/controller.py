@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -48,14 +49,25 @@ class RobotController:
         field: Field geometry.
         kick_max_speed: Kick speed of a kick action of 1 (m/s).
         seed: Seed of the planner.
+        navigation: Keyword arguments for every :class:`~playbook_agent.navigation.Nav2Point` it builds (e.g.
+            ``{"reuse_path": 0}``); ``motion`` is set per speed/acceleration cap.
     """
 
-    def __init__(self, spec: RobotSpec, dt: float, field: FieldGeometry, kick_max_speed: float, seed: int = 0):
+    def __init__(
+        self,
+        spec: RobotSpec,
+        dt: float,
+        field: FieldGeometry,
+        kick_max_speed: float,
+        seed: int = 0,
+        navigation: dict[str, Any] | None = None,
+    ):
         self.spec = spec
         self.dt = dt
         self.field = field
         self.kick_max_speed = float(kick_max_speed)
-        self.nav = Nav2Point(spec, dt, field, seed=seed)
+        self._nav_options = dict(navigation or {})
+        self.nav = Nav2Point(spec, dt, field, seed=seed, **self._nav_options)
         self._go: dict[tuple[float | None, float | None], Go2Point] = {(None, None): self.nav.go2point}
         self._navs: dict[tuple[float | None, float | None], Nav2Point] = {(None, None): self.nav}
         self._seed = seed
@@ -87,7 +99,7 @@ class RobotController:
                     max_angular_accel=min(spec.max_angular_accel, max_accel / arm),
                 )
             config = Go2PointConfig(max_speed=max_speed) if max_speed is not None else None
-            nav = Nav2Point(spec, self.dt, self.field, motion=config, seed=self._seed)
+            nav = Nav2Point(spec, self.dt, self.field, motion=config, seed=self._seed, **self._nav_options)
             self._navs[key] = nav
             self._go[key] = nav.go2point
         return self._navs[key], self._go[key]
