@@ -16,7 +16,6 @@ weight history for :func:`plot_weights`.
 from __future__ import annotations
 
 import math
-import statistics
 from pathlib import Path
 from typing import Any
 
@@ -80,12 +79,6 @@ def _games(team_factory, games: int, seconds: float, seed: int, field: str, real
     return {"goal_differences": diffs, "weights_after_each_game": history, "selector": team.selector}
 
 
-def _interval(values: list[float]) -> tuple[float, float, float]:
-    mean = statistics.fmean(values)
-    half = 1.96 * statistics.stdev(values) / math.sqrt(len(values)) if len(values) > 1 else math.inf
-    return mean, mean - half, mean + half
-
-
 def run_adaptation(
     games: int = 50,
     seconds: float = 120.0,
@@ -94,6 +87,7 @@ def run_adaptation(
     realism: str = "cmdragons2002",
 ) -> dict[str, Any]:
     """Adaptive against frozen weights over the same seeded games (see the module docstring)."""
+    from experiments.tournament import mean_interval
     from playbook_agent.plays.selector import SelectorConfig
     from playbook_agent.team import PlaybookTeam
 
@@ -104,7 +98,7 @@ def run_adaptation(
     )
     out: dict[str, Any] = {"games": games, "seconds": seconds, "seed": seed, "field": field, "realism": realism}
     for name, run in (("adaptive", adaptive), ("frozen", frozen)):
-        mean, lo, hi = _interval([float(d) for d in run["goal_differences"]])
+        mean, lo, hi = mean_interval(run["goal_differences"])
         out[name] = {
             "goal_difference_mean": mean,
             "goal_difference_95": [lo, hi],

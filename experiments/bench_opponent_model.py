@@ -19,7 +19,6 @@ against at least two.
 
 from __future__ import annotations
 
-import math
 import statistics
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
@@ -64,21 +63,13 @@ def play_series(
     }
 
 
-def _mean_interval(values: list[float]) -> tuple[float, float, float]:
-    mean = statistics.fmean(values)
-    if len(values) < 2:
-        return mean, -math.inf, math.inf
-    half = 1.96 * statistics.stdev(values) / math.sqrt(len(values))
-    return mean, mean - half, mean + half
-
-
 def _record(scores: list[tuple[int, int]]) -> dict[str, Any]:
-    from experiments.tournament import wilson_interval
+    from experiments.tournament import mean_interval, wilson_interval
 
     wins = sum(a > b for a, b in scores)
     draws = sum(a == b for a, b in scores)
     diffs = [a - b for a, b in scores]
-    mean, lo, hi = _mean_interval([float(d) for d in diffs])
+    mean, lo, hi = mean_interval([float(d) for d in diffs])
     return {
         "wins": wins,
         "draws": draws,
@@ -94,7 +85,9 @@ def _record(scores: list[tuple[int, int]]) -> dict[str, Any]:
 
 def _paired(with_model: list[tuple[int, int]], without: list[tuple[int, int]]) -> dict[str, Any]:
     d = [float((a - b) - (c - e)) for (a, b), (c, e) in zip(with_model, without)]
-    mean, lo, hi = _mean_interval(d)
+    from experiments.tournament import mean_interval
+
+    mean, lo, hi = mean_interval(d)
     p = 1.0
     if len(d) > 1 and statistics.stdev(d) > 0:
         from scipy.stats import ttest_rel

@@ -16,7 +16,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-__all__ = ["paired_comparison", "run_tournament", "wilson_interval"]
+__all__ = ["mean_interval", "paired_comparison", "run_tournament", "wilson_interval"]
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
@@ -134,6 +134,21 @@ def save(summary: dict[str, Any], path: str | Path) -> Path:
     return path
 
 
+def mean_interval(values: Sequence[float]) -> tuple[float, float, float]:
+    """Mean and its 95 % interval (normal approximation): ``(mean, low, high)``; ±inf below two values."""
+    import math
+    import statistics
+
+    values = [float(v) for v in values]
+    if not values:
+        raise ValueError("mean_interval needs at least one value")
+    mean = statistics.fmean(values)
+    if len(values) < 2:
+        return mean, -math.inf, math.inf
+    half = 1.96 * statistics.stdev(values) / math.sqrt(len(values))
+    return mean, mean - half, mean + half
+
+
 def paired_comparison(before: dict[str, Any], after: dict[str, Any]) -> dict[str, Any]:
     """Compare two tournament summaries game by game over the seeds they share (the cheapest honest A/B of a
     change: the same seeded games, before and after).
@@ -144,9 +159,6 @@ def paired_comparison(before: dict[str, Any], after: dict[str, Any]) -> dict[str
     Raises:
         ValueError: when the summaries share fewer than two seeds, or lack their per-game ``results``.
     """
-    import math
-    import statistics
-
     try:
         a = {int(r["seed"]): r for r in before["results"]}
         b = {int(r["seed"]): r for r in after["results"]}
@@ -167,12 +179,11 @@ def paired_comparison(before: dict[str, Any], after: dict[str, Any]) -> dict[str
         }
 
     diff = [(b[s]["score_blue"] - b[s]["score_yellow"]) - (a[s]["score_blue"] - a[s]["score_yellow"]) for s in seeds]
-    mean = statistics.fmean(diff)
-    half = 1.96 * statistics.stdev(diff) / math.sqrt(len(diff))
+    mean, lo, hi = mean_interval(diff)
     return {
         "seeds": len(seeds),
         "before": record(a),
         "after": record(b),
         "difference_mean": mean,
-        "difference_95": [mean - half, mean + half],
+        "difference_95": [lo, hi],
     }
