@@ -53,7 +53,6 @@ class DisruptStatic(_DefenseTactic):
     name = "disrupt_static"
     params = (Param("d", "number", 0.25, doc="distance from the static spot toward the ball (m)"),)
     doc = "stand d m from the opponents' static spot nearest their goal, toward the ball (opponent model)"
-    field_robot = True
 
     def target(self, ctx: TacticContext) -> Point | None:
         """The static spot (team frame), from the model or, without one, the frame."""
@@ -90,7 +89,6 @@ class BlockLane(_DefenseTactic):
     name = "block_lane"
     params = ()
     doc = "stand on the busiest cell of the opponents' movement lanes in our half (opponent model)"
-    field_robot = True
 
     def _spot(self, ctx: TacticContext, me: RobotState) -> Point | None:
         summary = model_ready(ctx)
@@ -109,7 +107,6 @@ class GuardAttackSide(_DefenseTactic):
     name = "guard_attack_side"
     params = (Param("r", "number", 0.25, doc="how far from the guard spot toward the ball it may step (m)"),)
     doc = "hold a spot 0.9 m out from our goal line on the side their attacks come from (opponent model)"
-    field_robot = True
 
     def side(self, ctx: TacticContext) -> float:
         """+1 (our left, y > 0), −1 (right) or 0 (centre)."""
