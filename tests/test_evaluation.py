@@ -553,3 +553,58 @@ def test_aim_is_a_frozen_value():
     assert isinstance(aim, Aim)
     with pytest.raises(AttributeError):
         aim.width = 1.0  # type: ignore[misc]
+
+
+@pytest.mark.parametrize(
+    "ball",
+    [
+        (-0.65, -0.63, -1.53, -3.03),  # off the touch-line wall, then the goal-line wall beside the goal
+        (0.3, 0.5, 2.0, 2.5),  # into a corner: two bounces
+        (0.0, 0.7, 0.0, 3.0),  # straight at the touch-line wall
+    ],
+)
+def test_walled_ball_prediction_follows_the_simulated_bounces(ball):
+    from playbook_agent.evaluation.ball import ball_position_walled
+    from sslenv.ssl_soccer_v0 import SSLSoccerEnv
+
+    env = SSLSoccerEnv(field="cmdragons2002", realism="ideal", n_robots=1)
+    env.reset(
+        seed=0,
+        options={
+            "robots": {"blue_0": (0.0, 0.0, 0.0), "yellow_0": (0.5, -0.2, 0.0)},
+            "ball": ball,
+            "command": "STOP",
+        },
+    )
+    world = env.match.world
+    p, v = tuple(world.ball[:2]), tuple(world.ball[2:4])
+    # robots out of the ball's way: park them in the corners the paths do not reach
+    world.place_robot(0, -1.2, 1.0, 0.0)
+    world.place_robot(1, 1.2, -1.0, 0.0)
+    dt = env.physics_config.dt
+    zero = {a: np.zeros(5, dtype=np.float32) for a in env.agents}
+    for step in range(1, 91):
+        env.step(zero)
+        if step % 15 == 0:
+            t = step * dt
+            walled = ball_position_walled(p, v, t, env.physics_config.ball_rolling_decel, env.field)
+            straight = ball_position_at(p, v, t, env.physics_config.ball_rolling_decel)
+            sim = tuple(world.ball[:2])
+            assert math.hypot(walled[0] - sim[0], walled[1] - sim[1]) < 0.06, (t, walled, sim)
+            assert abs(walled[0]) <= env.field.half_length and abs(walled[1]) <= env.field.half_width
+    # the straight-line model leaves the field on these paths (the point of the walled one)
+    assert abs(straight[0]) > env.field.half_length or abs(straight[1]) > env.field.half_width
+    env.close()
+
+
+def test_walled_ball_prediction_without_walls_is_the_straight_one():
+    from playbook_agent.evaluation.ball import ball_position_walled
+    from sslenv.field import FIELD_PRESETS
+
+    field = FIELD_PRESETS["division_b"]
+    assert ball_position_walled((0, 0), (3, 1), 2.0, 0.3, field) == ball_position_at((0, 0), (3, 1), 2.0, 0.3)
+    assert ball_position_walled((0, 0), (3, 1), 2.0, 0.3, None) == ball_position_at((0, 0), (3, 1), 2.0, 0.3)
+    # a ball into the goal mouth stops on the goal line
+    walled = FIELD_PRESETS["cmdragons2002"]
+    x, y = ball_position_walled((0.0, 0.0), (-3.0, 0.05), 2.0, 0.3, walled)
+    assert x == pytest.approx(-walled.boundary_half_length + 0.0215) and abs(y) < walled.goal_width / 2

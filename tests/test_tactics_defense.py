@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -198,18 +199,30 @@ def test_screen_spot_between_opponent_and_lane():
     assert (req.target.x, req.target.y) == pytest.approx((0.5, 0.33))
 
 
-def test_goalie_arc_and_shot_and_clear():
-    # at rest: on the arc, on the line from the ball to the mouth centre, inside the area
-    for ball in ((0.0, 0.0), (-0.5, 0.8), (-1.2, -1.0)):
+def test_goalie_line_arc_and_shot_and_clear():
+    # at rest: 0.12 m in front of the goal line, on the line from the ball to the mouth centre, in the area
+    for ball in ((0.0, 0.0), (-0.5, 0.8), (-1.2, -1.0), (-0.3, 0.2)):
         ctx = context(world([robot(0, -1.3, 0.0)], ball=ball))
         g = make_tactic("goalie")
         req = g.tick(ctx, 0)
         x, y = req.target.x, req.target.y
         assert in_own_area(x, y, 0.0) and x >= -HL + 0.12 - 1e-9 and abs(y) <= 0.25 + 1e-9
         assert req.defense_areas == "none" and req.avoid_ball is False
-        if abs(ball[1]) < 0.5:
-            assert (x, y) == pytest.approx(goalie_arc_spot(ball, GOAL, FIELD))
+        assert x == pytest.approx(-HL + 0.12)
+        if abs(ball[1]) < 0.5:  # unclamped: on the line that splits the open mouth's angle from the ball
+            posts = [math.atan2(s * FIELD.goal_width / 2 - ball[1], -HL - ball[0]) for s in (1, -1)]
+            mid = math.atan2(sum(math.sin(a) for a in posts), sum(math.cos(a) for a in posts))
+            assert math.atan2(y - ball[1], x - ball[0]) == pytest.approx(mid, abs=math.radians(1.0))
+    # the arc style: further out at the centre, on the arc
+    arc = make_tactic("goalie")
+    arc.config = replace(arc.config, goalie_style="arc")
+    req = arc.tick(context(world([robot(0, -1.3, 0.0)], ball=(-0.3, 0.2))), 0)
+    centre = (-HL - arc.config.goalie_arc_back, 0.0)
+    r = math.hypot(req.target.x - centre[0], req.target.y - centre[1])
+    assert r == pytest.approx(arc.config.goalie_arc_radius) and req.target.x > -HL + 0.17
     assert goalie_arc_spot((0.0, 0.0), GOAL, FIELD) == pytest.approx((-HL + 0.19, 0.0), abs=1e-3)
+    with pytest.raises(ValueError, match="goalie_style"):
+        replace(arc.config, goalie_style="post")
     # a shot at the far post: to the ball's path
     ball, v = (-0.4, 0.0), (-3.0, -0.8)
     cross = shot_crossing(world(ball=ball, ball_v=v).ball, FIELD, 0.3)

@@ -54,6 +54,7 @@ __all__ = [
     "Intercept",
     "PassEvaluation",
     "ball_position_at",
+    "ball_position_walled",
     "ball_velocity_at",
     "ball_stop_point",
     "ball_stop_time",
@@ -114,6 +115,67 @@ def ball_position_at(p: Point, v: Point, t: float, decel: float = BALL_DECEL) ->
     t = min(t, s0 / decel)
     k = (s0 * t - 0.5 * decel * t * t) / s0
     return (px + vx * k, py + vy * k)
+
+
+def ball_position_walled(
+    p: Point,
+    v: Point,
+    t: float,
+    decel: float = BALL_DECEL,
+    field: FieldGeometry | None = None,
+    restitution: float = 0.6,
+    max_bounces: int = 4,
+) -> tuple[float, float]:
+    """Where the rolling ball is after ``t`` s on a field with walls: as :func:`ball_position_at`, but the ball
+    bounces off the walls of a walled ``field`` (the touch lines, and the goal lines outside the goal mouths),
+    keeping its velocity along the wall and reversing the part across it scaled by ``restitution``. A ball
+    entering a goal mouth stops on the goal line. Without ``field`` (or on a field without walls) this is
+    :func:`ball_position_at`, whose prediction leaves the field: a robot led there chases a ball that is not
+    coming.
+
+    Args:
+        p: Ball position now (m, team frame).
+        v: Ball velocity now (m/s).
+        t: Time ahead (s, >= 0).
+        decel: Rolling deceleration (m/s², > 0).
+        field: The field (its ``walls`` flag, boundary and goal width are used).
+        restitution: Ball–wall coefficient of restitution (the simulator's ``ball_wall_restitution``).
+        max_bounces: Bounces followed (after them the ball is held at the last wall point).
+    """
+    if field is None or not field.walls:
+        return ball_position_at(p, v, t, decel)
+    px, py, vx, vy = _state(p, v)
+    decel = _decel(decel)
+    t = _checks.non_negative("t", t, "s")
+    hx = field.boundary_half_length - BALL_RADIUS
+    hy = field.boundary_half_width - BALL_RADIUS
+    mouth = field.goal_width / 2 - BALL_RADIUS
+    px = min(max(px, -hx), hx) if abs(py) > mouth else px
+    py = min(max(py, -hy), hy)
+    for _ in range(max_bounces + 1):
+        s0 = math.hypot(vx, vy)
+        if s0 == 0.0 or t <= 0.0:
+            return (px, py)
+        ux, uy = vx / s0, vy / s0
+        t_run = min(t, s0 / decel)
+        d_run = s0 * t_run - 0.5 * decel * t_run * t_run
+        d_wall = exit_distance(px, py, ux, uy, hx, hy)
+        if d_run <= d_wall:
+            return (px + ux * d_run, py + uy * d_run)
+        t_wall = _travel_time(s0, d_wall, decel)
+        qx, qy = px + ux * d_wall, py + uy * d_wall
+        s1 = max(0.0, s0 - decel * t_wall)
+        wx, wy = ux * s1, uy * s1
+        x_wall = abs(abs(qx) - hx) < 1e-9 and abs(ux) > 0.0
+        if x_wall and abs(qy) < mouth:
+            return (qx, qy)  # into the goal
+        if x_wall:
+            wx = -restitution * wx
+        if abs(abs(qy) - hy) < 1e-9 and abs(uy) > 0.0:
+            wy = -restitution * wy
+        px, py, vx, vy = qx, qy, wx, wy
+        t -= t_wall
+    return (px, py)
 
 
 def ball_velocity_at(p: Point, v: Point, t: float, decel: float = BALL_DECEL) -> tuple[float, float]:

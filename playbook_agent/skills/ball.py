@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from playbook_agent.evaluation import ball_position_at
+from playbook_agent.evaluation.ball import ball_position_walled
 from playbook_agent.motion import MotionTarget
 from playbook_agent.skills.base import MotionRequest, SkillStatus
 from playbook_agent.world import RobotState, WorldModel
@@ -127,6 +127,23 @@ class KickSkill:
                         return cx, cy, back
         return ux, uy, contact
 
+    def _lead_time(self, me: RobotState, ball, ball_decel: float) -> float:
+        """The first time (s, sampled every 0.05 s up to 1.5 s) at which the robot, at 0.8 of its top speed,
+        can be at the rolling ball's predicted position (walls followed); 1.5 s when it cannot."""
+        speed = max(self.spec.max_speed * 0.8, 0.1)
+        accel = max(self.spec.max_accel, 0.1)
+        reach = self.spec.radius + BALL_RADIUS
+        p, v = (ball.x, ball.y), (ball.vx, ball.vy)
+        for k in range(1, 31):
+            t = 0.05 * k
+            x, y = ball_position_walled(p, v, t, ball_decel, self.field)
+            d = max(0.0, math.hypot(x - me.x, y - me.y) - reach)
+            ramp = 0.5 * speed * speed / accel
+            need = math.sqrt(2.0 * d / accel) if d <= ramp else d / speed + 0.5 * speed / accel
+            if need <= t:
+                return t
+        return 1.5
+
     def __call__(
         self,
         world: WorldModel,
@@ -151,12 +168,11 @@ class KickSkill:
         cfg = self.config
         tol = cfg.aim_tolerance if aim_tolerance is None else aim_tolerance
         ball = world.ball
-        # lead a rolling ball by the time we need to get to it
+        # lead a rolling ball to where we can first meet it (off the walls on a walled field)
         bx, by = ball.x, ball.y
-        lead = min(math.hypot(bx - me.x, by - me.y) / max(self.spec.max_speed * 0.6, 0.1), 1.5)
         if ball.speed > 0.05:
-            t_lead = lead if not self.pushing else 0.1
-            bx, by = ball_position_at((ball.x, ball.y), (ball.vx, ball.vy), t_lead, ball_decel)
+            t_lead = self._lead_time(me, ball, ball_decel) if not self.pushing else 0.1
+            bx, by = ball_position_walled((ball.x, ball.y), (ball.vx, ball.vy), t_lead, ball_decel, self.field)
         dx, dy = aim[0] - bx, aim[1] - by
         n = math.hypot(dx, dy)
         if n < 1e-6:

@@ -32,10 +32,17 @@ radians. ``B`` is the ball (the world model's, predicted through the latency), `
 * ``screen k`` — 0.27 m from opponent role ``k`` toward ``Q``, the point of the ball → their-goal-centre
   segment nearest the opponent (toward the ball when the opponent stands on it): between the opponent and
   our shooting lane.
-* ``goalie`` — on a short arc in front of our goal (a circle of radius 0.55 m around ``(−half_length −
-  0.36, 0)``: 0.19 m in front of the goal line at the centre, 0.13 m at ``|y|`` = 0.25 m, ``|y|`` clamped to
-  0.25 m), where the line from the ball to the aim point (the centre of the widest open interval of our mouth
-  that our other robots leave, else the mouth centre) crosses it. A shot (as for block) sends it to the
+* ``goalie`` — 0.12 m in front of our goal line (``goalie_style="line"``, the default), where the line from
+  the ball to the aim point crosses it, ``|y|`` clamped to 0.25 m; the aim point is the centre of the widest
+  open interval of our mouth that our other (settled) robots leave, else the mouth centre
+  (``goalie_aim="threat"``; ``"centre"`` always aims at the mouth centre). ``goalie_style="arc"`` puts it on
+  a short arc instead (a circle of radius 0.55 m around ``(−half_length − 0.36, 0)``: 0.19 m in front of the
+  goal line at the centre, 0.13 m at ``|y|`` = 0.25 m). Measured against the ``scripted`` team, 12 games of
+  2 min (seeds 0–11): line goalie 8 : 21 goals, arc goalie 6 : 27; most goals against the arc goalie came
+  from close range, where a goalie further out deflects the ball in or leaves the post. Against a shooter
+  that aims at the widest opening (``experiments.scenarios_defense.save_rate``, 40 shots from 1.0–1.9 m)
+  the aim is what matters: line/threat saves 52 % alone and 97 % with ``block 300 700 1``, arc/threat 55 % and
+  92 %, either style aimed at the centre 30–33 % and 40 %. A shot (as for block) sends it to the
   point of the ball's predicted path nearest to it, no nearer the goal line than 0.12 m (the goal walls);
   a ball slower than 0.4 m/s inside our defense area is cleared: a :class:`~playbook_agent.skills.KickSkill`
   kick at full speed toward ``(0, ±0.6 half_width)`` on the ball's side. Everything stays inside our
@@ -98,6 +105,8 @@ __all__ = [
     "defend_line_spot",
     "defend_point_spot",
     "goalie_arc_spot",
+    "goalie_line_spot",
+    "goalie_spot",
     "legal_field_point",
     "mark_spot",
     "screen_spot",
@@ -136,6 +145,11 @@ class DefenseConfig:
         clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
         goalie_settled_speed: The goalie leaves to teammates only the parts of the goal they block while moving
             slower than this (m/s); faster ones are on their way and cover nothing yet.
+        goalie_style: ``"line"``: the goalie stands ``goalie_min_x`` in front of the goal line where the line
+            from the ball to the aim point crosses it; ``"arc"``: on the arc of ``goalie_arc_back`` /
+            ``goalie_arc_radius`` (further out, nearer the ball, at the centre).
+        goalie_aim: ``"centre"``: the goalie's line runs from the ball to our goal centre; ``"threat"``: to the
+            centre of the widest part of our goal the settled teammates leave open.
     """
 
     stand_off: float = 0.14
@@ -159,6 +173,14 @@ class DefenseConfig:
     clear_speed: float = 0.4
     clear_y_fraction: float = 0.6
     goalie_settled_speed: float = 0.3
+    goalie_style: str = "line"
+    goalie_aim: str = "threat"
+
+    def __post_init__(self) -> None:
+        if self.goalie_style not in ("line", "arc"):
+            raise ValueError(f"goalie_style must be 'line' or 'arc', got {self.goalie_style!r}")
+        if self.goalie_aim not in ("centre", "threat"):
+            raise ValueError(f"goalie_aim must be 'centre' or 'threat', got {self.goalie_aim!r}")
 
 
 DEFAULT_CONFIG = DefenseConfig()
@@ -394,6 +416,26 @@ def goalie_arc_spot(ball: Point, aim: Point, field: FieldGeometry, config: Defen
     y = _clamp(y, -config.goalie_max_y, config.goalie_max_y)
     x = _clamp(x, gx + config.goalie_min_x, gx + field.defense_depth)
     return x, y
+
+
+def goalie_line_spot(ball: Point, aim: Point, field: FieldGeometry, config: DefenseConfig = DEFAULT_CONFIG) -> Point:
+    """The goalie's spot ``goalie_min_x`` in front of our goal line, on the line ``ball → aim``, ``|y|`` at most
+    ``goalie_max_y``."""
+    gx = -field.half_length + config.goalie_min_x
+    bx, by = ball
+    ax, ay = aim
+    if bx - ax > 0.05:
+        y = ay + (by - ay) * (gx - ax) / (bx - ax)
+    else:  # the ball level with the goal line or behind it: stand at its side of the goal
+        y = by
+    return gx, _clamp(y, -config.goalie_max_y, config.goalie_max_y)
+
+
+def goalie_spot(ball: Point, aim: Point, field: FieldGeometry, config: DefenseConfig = DEFAULT_CONFIG) -> Point:
+    """The goalie's spot for ``config.goalie_style`` (:func:`goalie_line_spot` or :func:`goalie_arc_spot`)."""
+    if config.goalie_style == "line":
+        return goalie_line_spot(ball, aim, field, config)
+    return goalie_arc_spot(ball, aim, field, config)
 
 
 # ---------------------------------------------------------------------------------------------- tactics
@@ -805,11 +847,14 @@ class Goalie(_ShotAware):
     def _spot(self, ctx: TacticContext, me: RobotState) -> Point | None:
         f = ctx.field
         if not self._ball_known(ctx):
-            return goalie_arc_spot((0.0, 0.0), (-f.half_length, 0.0), f, self.config)
+            return goalie_spot((0.0, 0.0), (-f.half_length, 0.0), f, self.config)
         shot = self._shot_spot(ctx, me)
         if shot is not None:
             return self._inside(ctx, shot, ctx.world.ball)
         b = ctx.world.ball
+        c = self.config
+        if c.goalie_aim == "centre":
+            return goalie_spot((b.x, b.y), (-f.half_length, 0.0), f, c)
         theirs = tuple(r.id for r in ctx.world.theirs)
         # teammates still on their way (a kickoff formation, a play change) cover nothing yet: the goalie counts
         # only those standing, or it leaves the centre to a blocker that is not there when the shot comes
@@ -817,7 +862,7 @@ class Goalie(_ShotAware):
         aim = our_goal_threat(ctx.world, field=f, exclude_ours=unsettled, exclude_theirs=theirs, previous=self._aim)
         self._aim = aim
         target = aim.target if aim.width > 0 else (-f.half_length, 0.0)
-        return goalie_arc_spot((b.x, b.y), target, f, self.config)
+        return goalie_spot((b.x, b.y), target, f, c)
 
     def _inside(self, ctx: TacticContext, p: Point, ball: Any) -> Point:
         """A shot spot kept in front of the goal walls and inside our defense area (moved along the path)."""
