@@ -92,6 +92,20 @@ def add_train_parser(subparsers: Any) -> argparse.ArgumentParser:
     t.add_argument("--team", choices=["blue", "yellow"], help="kind a: the learner's colour (default blue)")
     t.add_argument("--shaping", help="kind a: reward shaping weights, e.g. ball_progress=0.2,ball_approach=0.05")
     t.add_argument("--ppo", help="kind a: PPO options, e.g. n_steps=1024,batch_size=256,learning_rate=0.0003")
+    t.add_argument("--control", choices=["team", "attacker"],
+                   help="kind a: the policy drives every robot (team, default) or one attacker from its own "
+                        "observation (the robot nearest the ball; teammates parked in the scenarios)")  # fmt: skip
+    t.add_argument(
+        "--action-repeat",
+        type=int,
+        help="kind a: control periods (1/60 s) each action is held for (default 1; 4: 15 Hz decisions)",
+    )
+    t.add_argument(
+        "--features",
+        choices=["raw", "egocentric"],
+        help="kind a: observation features (default raw; egocentric: + ball and goal in the robot's frame)",
+    )
+    t.add_argument("--reference", help="kind a: a team (e.g. ballchaser) evaluated on the same scenario episodes")
     t.add_argument("--self-play-every", type=int, help="kind a: steps between pool snapshots (default 20000)")
     t.add_argument("--pool-size", type=int, help="kind a: snapshots kept in the self-play pool (default 8)")
     t.add_argument("--game-seconds", type=float, help="b, c and evaluation: game length (s, default 60)")
@@ -137,6 +151,10 @@ def config_from_args(args: argparse.Namespace) -> Any:
         "population": args.population,
         "games_per_candidate": args.games_per_candidate,
         "eval_games": args.eval_games,
+        "control": args.control,
+        "action_repeat": args.action_repeat,
+        "features": args.features,
+        "reference": args.reference,
     }
     base.update({k: v for k, v in fields.items() if v is not None})
     if args.no_progress:
@@ -154,9 +172,15 @@ def config_from_args(args: argparse.Namespace) -> Any:
 def _summary(kind: str, results: dict[str, Any]) -> list[str]:
     lines = []
     if kind == "a":
-        for name, r in results.get("scenarios", {}).items():
-            lines.append(f"  {name:12s} goal rate {r['goal_rate']:.2f}, conceded {r['concede_rate']:.2f} "
-                         f"over {r['episodes']} episodes")  # fmt: skip
+        rows = [("model", results.get("scenarios", {}))]
+        if "reference" in results:
+            rows.append((results["reference"]["team"], results["reference"]["scenarios"]))
+        for who, scenarios in rows:
+            for name, r in scenarios.items():
+                ci = r.get("goal_rate_95")
+                ci_text = f" (95%: {ci[0]:.2f}-{ci[1]:.2f})" if ci else ""
+                lines.append(f"  {who:10s} {name:12s} goal rate {r['goal_rate']:.2f}{ci_text}, "
+                             f"conceded {r['concede_rate']:.2f} over {r['episodes']} episodes")  # fmt: skip
         g = results.get("games")
         if g:
             lines.append(f"  games vs {g['opponent']}: {g['wins']} won, {g['draws']} drawn, {g['losses']} lost, "

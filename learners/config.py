@@ -140,6 +140,19 @@ class TrainConfig:
         vec_env: Kind ``a``: ``"auto"`` (DummyVecEnv for one env, SubprocVecEnv for more), ``"dummy"``,
             ``"subproc"``.
         progress: Show progress bars.
+        control: Kind ``a``: what the policy drives — ``"team"`` (every robot at once, from all the team's
+            observation vectors) or ``"attacker"`` (one robot, from its own vector: a single learning robot in
+            the scenarios, teammates parked; as a team the robot nearest the ball, the others still). Saved in the
+            model's metadata; :class:`~learners.policy.RLTeam` plays the same way.
+        action_repeat: Kind ``a``: control periods (1/60 s) every policy action is held for (4: decisions at
+            15 Hz). ``steps``, ``checkpoint_every`` and ``self_play_every`` stay in control periods (PPO sees
+            ``steps / action_repeat`` decisions). Saved in the model's metadata and honoured by ``RLTeam``.
+        features: Kind ``a``: ``"raw"`` (the env's observation vectors) or ``"egocentric"`` (every robot's vector
+            followed by the ball and their goal in its own frame, :mod:`learners.features`). Saved in the model's
+            metadata and computed the same way by ``RLTeam``.
+        reference: Kind ``a``: a registered team (e.g. ``ballchaser``) also evaluated on the final evaluation's
+            scenario episodes (same seeds; at 60 Hz; with ``control="attacker"`` only its attacker acts), or
+            None.
         torch_threads: Kind ``a``: torch's intra-op threads in the learner's process (1 is fastest for these small
             networks on a busy machine: measured 0.09 k steps/s with 2 threads against 0.78 k with 1 on the
             project's 2-core machine).
@@ -170,6 +183,10 @@ class TrainConfig:
     ppo: Mapping[str, Any] = dc_field(default_factory=dict)
     vec_env: str = "auto"
     progress: bool = True
+    control: str = "team"
+    action_repeat: int = 1
+    features: str = "raw"
+    reference: str | None = None
     torch_threads: int = 1
 
     def __post_init__(self) -> None:
@@ -183,7 +200,8 @@ class TrainConfig:
             raise ValueError(f"opponent must be a team name, got {self.opponent!r}")
         if self.opponent == "self" and kind != "a":
             raise ValueError("opponent 'self' (self-play) is for kind 'a' only")
-        for name in ("steps", "n_envs", "population", "games_per_candidate", "pool_size", "torch_threads"):
+        for name in ("steps", "n_envs", "population", "games_per_candidate", "pool_size", "torch_threads",
+                     "action_repeat"):  # fmt: skip
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ValueError(f"{name} must be a positive int, got {v!r}")
@@ -197,6 +215,16 @@ class TrainConfig:
             raise ValueError(f"elite_fraction must be in (0, 1], got {self.elite_fraction!r}")
         if self.vec_env not in ("auto", "dummy", "subproc"):
             raise ValueError(f"vec_env must be 'auto', 'dummy' or 'subproc', got {self.vec_env!r}")
+        from learners.scenarios import CONTROLS
+
+        if self.control not in CONTROLS:
+            raise ValueError(f"control must be one of {CONTROLS}, got {self.control!r}")
+        from learners.features import FEATURES
+
+        if self.features not in FEATURES:
+            raise ValueError(f"features must be one of {FEATURES}, got {self.features!r}")
+        if self.reference is not None and (not isinstance(self.reference, str) or not self.reference):
+            raise ValueError(f"reference must be a team name or None, got {self.reference!r}")
         if self.team not in ("blue", "yellow"):
             raise ValueError(f"team must be 'blue' or 'yellow', got {self.team!r}")
         if kind == "a" and not self.curriculum:

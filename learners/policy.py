@@ -146,7 +146,12 @@ def load_model(path: str | Path, context: TeamContext | None = None) -> tuple[An
 
 
 class RLTeam:
-    """A trained model as a team policy (observation ``"vector"``).
+    """A trained model as a team policy (observation ``"vector"``), playing as it was trained (its metadata's
+    ``control`` and ``action_repeat``): ``control="team"`` — one forward pass on the team's observations for
+    every robot's action; ``"attacker"`` — the robot nearest the ball (re-chosen at every decision, the current
+    one kept unless another is 0.15 m nearer: :func:`learners.scenarios.pick_attacker`) acts from its own
+    vector, the others stand still. With ``action_repeat=k`` the policy decides at every k-th call (from the
+    first after :meth:`reset`) and repeats its actions in between.
 
     Args:
         context: The team's context (field, team size and layout must match the model's).
@@ -164,24 +169,70 @@ class RLTeam:
         self._act = 5 if context.action_mode == "velocity" else 6
         self._size = int(context.layout.size)
         self._zero_obs = np.zeros(self._size, dtype=np.float32)
+        self._zero_act = np.zeros(self._act, dtype=np.float32)
+        self.control = str(self.meta.get("control", "team"))
+        self.action_repeat = int(self.meta.get("action_repeat", 1))
+        self.features = str(self.meta.get("features", "raw"))
+        known = self.control in ("team", "attacker") and self.features in ("raw", "egocentric")
+        if not known or self.action_repeat < 1:
+            raise ValueError(f"RL model {str(self.path)!r}: control={self.control!r}, action_repeat="
+                             f"{self.action_repeat!r}, features={self.features!r}; expected 'team' or 'attacker', "
+                             "a positive int and 'raw' or 'egocentric'")  # fmt: skip
+        self._index = {a: i for i, a in enumerate(context.agents)}
+        self._scale = (float(context.layout.x_scale), float(context.layout.y_scale))
+        self.attacker = -1
+        self._calls = 0
+        self._held: dict[str, np.ndarray] = {}
 
     def reset(self, seed: int | None = None) -> None:
-        """Nothing to forget (the policy is feed-forward); seeds a stochastic policy."""
+        """Forget the held action and the attacker; seeds a stochastic policy."""
+        self._calls = 0
+        self._held = {}
+        self.attacker = -1
         if seed is not None and not self.deterministic:
             import torch
 
             torch.manual_seed(seed)
 
     def act(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-        """The team's observations concatenated in id order (zeros for absent robots) → one forward pass."""
+        """Every ``action_repeat``-th call a decision (module docstring), else the held actions."""
         if not observations:
             return {}
+        decide = self._calls % self.action_repeat == 0 or not self._held
+        self._calls += 1
+        if decide:
+            self._held = self._decide(observations)
+        return {a: self._held.get(a, self._zero_act) for a in observations}
+
+    def _features(self, flat: np.ndarray, n: int) -> np.ndarray:
+        if self.features == "raw":
+            return flat
+        from learners.features import augment
+
+        return augment(flat, n, self._scale[0], self._scale[1], self.context.field.half_length)
+
+    def _decide(self, observations: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+        if self.control == "attacker":
+            from learners.scenarios import pick_attacker
+
+            sx, sy = self._scale
+            present = {self._index[a]: np.asarray(o, dtype=np.float32) for a, o in observations.items()}
+            positions = [(float(present[i][0]) * sx, float(present[i][1]) * sy) if i in present else (1e9, 1e9)
+                         for i in range(len(self.context.agents))]  # fmt: skip
+            any_obs = next(iter(present.values()))
+            ball = (float(any_obs[10]) * sx, float(any_obs[11]) * sy)  # after the ego block (10 values)
+            self.attacker = pick_attacker(positions, ball, self.attacker, sorted(present))
+            action, _ = self.model.policy.predict(self._features(present[self.attacker], 1),
+                                                  deterministic=self.deterministic)  # fmt: skip
+            action = np.clip(np.asarray(action, dtype=np.float32).reshape(-1), -1.0, 1.0)
+            me = self.context.agents[self.attacker]
+            return {a: (action if a == me else self._zero_act) for a in observations}
         flat = np.concatenate([np.asarray(observations.get(a, self._zero_obs), dtype=np.float32)
                                for a in self.context.agents])  # fmt: skip
+        flat = self._features(flat, len(self.context.agents))
         action, _ = self.model.policy.predict(flat, deterministic=self.deterministic)
         action = np.clip(np.asarray(action, dtype=np.float32).reshape(-1), -1.0, 1.0)
-        index = {a: i for i, a in enumerate(self.context.agents)}
-        return {a: action[index[a] * self._act : (index[a] + 1) * self._act] for a in observations}
+        return {a: action[self._index[a] * self._act : (self._index[a] + 1) * self._act] for a in observations}
 
 
 class PoolTeam:

@@ -18,6 +18,14 @@ configured shaping terms) or are truncated at the stage's length. Parked robots 
 dropped). Team size stays the same in every stage, so one policy (one observation layout) goes through the
 whole curriculum.
 
+``control="attacker"``: the policy drives one robot of the team from that robot's own observation vector (ego
+first, so one policy fits every robot): in ``empty_goal``, ``goalie`` and ``small_sided`` a single robot of ours
+(a random id each episode) starts on the field and the rest are parked at our goal line's corners with zero
+actions; in ``full`` every robot is on the field and the policy drives the one nearest the ball
+(:func:`pick_attacker`, the rule :class:`~learners.policy.RLTeam` plays with), the others stand still.
+``action_repeat=k``: every action is held for ``k`` control periods (the policy decides at 60/k Hz); the
+rewards of those periods are summed and an episode may end inside them.
+
 ``info`` at every step has ``scenario``; at the end of an episode also ``goal`` (+1 scored, −1 conceded, 0 none).
 """
 
@@ -35,10 +43,15 @@ from sslenv.field import FieldGeometry
 from sslenv.policies.base import TeamContext, TeamPolicy, make_team, team_observation
 from sslenv.types import Team
 
-__all__ = ["SCENARIOS", "MaskedTeam", "Scenario", "ScenarioEnv", "sample_start"]
+__all__ = ["CONTROLS", "SCENARIOS", "MaskedTeam", "Scenario", "ScenarioEnv", "pick_attacker", "sample_start"]
 
 _R = 0.09  # robot radius used for spacing (m)
 _BALL_CLEAR = 0.2  # robots start at least this far from the ball (m)
+_ATTACKER_BIAS = 0.15  # the current attacker keeps the ball unless another robot is this much nearer (m)
+
+CONTROLS = ("team", "attacker")
+"""What the learner's policy drives: ``team`` — every robot, from all their observations at once; ``attacker`` —
+one robot (the one nearest the ball), from its own observation (module docstring)."""
 
 
 @dataclass(frozen=True)
@@ -131,15 +144,49 @@ def _parking(field: FieldGeometry, n: int) -> list[tuple[float, float]]:
     return spots
 
 
+def _our_parking(field: FieldGeometry, n: int) -> list[tuple[float, float]]:
+    """Spots for our parked robots: along our goal line's corners, away from the goal mouth (team frame, m)."""
+    hl, hw = field.half_length, field.half_width
+    x = -hl + 1.5 * _R
+    spots = []
+    for k in range(n):
+        side = 1.0 if k % 2 == 0 else -1.0
+        spots.append((x, side * (hw - 1.5 * _R - (k // 2) * 3.0 * _R)))
+    return spots
+
+
+def pick_attacker(
+    positions: Sequence[tuple[float, float]],
+    ball: tuple[float, float],
+    current: int = -1,
+    eligible: Sequence[int] | None = None,
+) -> int:
+    """The robot index nearest ``ball`` among ``eligible`` (default all), the ``current`` one kept unless another
+    is more than 0.15 m nearer (m; −1 when nobody is eligible)."""
+    ids = list(range(len(positions))) if eligible is None else list(eligible)
+    if not ids:
+        return -1
+
+    def cost(i: int) -> float:
+        x, y = positions[i]
+        return math.hypot(x - ball[0], y - ball[1]) - (_ATTACKER_BIAS if i == current else 0.0)
+
+    return min(ids, key=cost)
+
+
 def sample_start(
     scenario: str,
     rng: np.random.Generator,
     field: FieldGeometry,
     n_ours: int,
     n_theirs: int,
+    learner: int | None = None,
 ) -> dict[str, Any]:
     """A scenario start in the learner's team frame: ``{"ours": [(x, y, θ)...], "theirs": [...], "ball": (x, y),
     "command": "FORCE_START"}``, or ``{"kickoff": "us" | "them"}`` for ``full`` (m, rad).
+
+    ``learner``: only our robot with this index is placed in play; the others are parked at our goal line's
+    corners (``control="attacker"``).
 
     Raises:
         ValueError: for an unknown scenario.
@@ -178,9 +225,22 @@ def sample_start(
             x, y = _sample(rng, (0.1 * hl, 0.8 * hl, -0.8 * hw, 0.8 * hw), placed_with_ball, max(sep, _BALL_CLEAR))
             active_poses[i] = (x, y, math.pi)
     ours = []
-    for _ in range(n_ours):
+    if learner is not None:
+        spots = iter(_our_parking(field, n_ours - 1))
+        for i in range(n_ours):
+            if i != learner:
+                x, y = next(spots)
+                placed_with_ball.append((x, y))
+                ours.append((x, y, 0.0))
+    for i in range(n_ours):
+        if learner is not None and i != learner:
+            continue
         x, y = _sample(rng, ours_box, placed_with_ball, max(sep, _BALL_CLEAR))
-        ours.append((x, y, float(rng.uniform(-math.pi, math.pi))))
+        pose = (x, y, float(rng.uniform(-math.pi, math.pi)))
+        if learner is None:
+            ours.append(pose)
+        else:
+            ours.insert(i, pose)
     # the parked robots come first in `theirs`: put every opponent in id order
     by_id: list[tuple[float, float, float]] = []
     parked = iter(theirs)
@@ -213,6 +273,11 @@ class ScenarioEnv(gymnasium.Env):
         n_robots: Robots per team (default the field's).
         reward_shaping: Weights of the env's shaping terms.
         seed: Seed of the scenario sampler (``reset(seed=...)`` re-seeds it).
+        control: ``"team"`` (the policy drives every robot) or ``"attacker"`` (one robot, from its own
+            observation; module docstring).
+        action_repeat: Control periods every action is held for (1: the policy acts at 60 Hz).
+        features: ``"raw"`` (the env's vectors) or ``"egocentric"`` (each robot's vector followed by
+            :data:`learners.features.EGO_FEATURES`).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
@@ -229,9 +294,24 @@ class ScenarioEnv(gymnasium.Env):
         reward_shaping: Mapping[str, float] | None = None,
         seed: int | None = None,
         render_mode: str | None = None,
+        control: str = "team",
+        action_repeat: int = 1,
+        features: str = "raw",
     ) -> None:
+        from learners.features import EGO_FEATURES, FEATURES
         from sslenv.wrappers.single_team import SingleTeamEnv
 
+        if features not in FEATURES:
+            raise ValueError(f"features must be one of {FEATURES}, got {features!r}")
+        self.features = features
+        if control not in CONTROLS:
+            raise ValueError(f"control must be one of {CONTROLS}, got {control!r}")
+        if isinstance(action_repeat, bool) or not isinstance(action_repeat, int) or action_repeat < 1:
+            raise ValueError(
+                f"action_repeat must be a positive int (control periods per action), got {action_repeat!r}"
+            )
+        self.control = control
+        self.action_repeat = action_repeat
         self.scenarios = tuple(scenarios)
         if not self.scenarios:
             raise ValueError("ScenarioEnv needs at least one scenario")
@@ -260,12 +340,28 @@ class ScenarioEnv(gymnasium.Env):
         self._envs: dict[str, tuple[SingleTeamEnv, MaskedTeam]] = {}
         self.stage = 0
         first = self._env_for(self.scenarios[0])[0]
-        self.observation_space = first.observation_space
-        self.action_space = first.action_space
         self.field = first.env.field
         self.dt = first.env.physics_config.dt
         self.n_ours = len(first.agents)
         self.n_theirs = len(first.opponent_agents)
+        self._obs_size = first.observation_space.shape[0] // self.n_ours
+        self._act_size = first.action_space.shape[0] // self.n_ours
+        low, high = first.observation_space.low, first.observation_space.high
+        n_views = self.n_ours
+        if control == "attacker":
+            low, high, n_views = low[: self._obs_size], high[: self._obs_size], 1
+            self.action_space = gymnasium.spaces.Box(-1.0, 1.0, shape=(self._act_size,), dtype=np.float32)
+        else:
+            self.action_space = first.action_space
+        if features == "egocentric":
+            extra = np.full(len(EGO_FEATURES) * n_views, 5.0, dtype=np.float32)
+            low, high = np.concatenate([low, -extra]), np.concatenate([high, extra])
+        self.observation_space = gymnasium.spaces.Box(low, high, dtype=np.float32)
+        layout = first.env.layouts[self.team]
+        self._scale = (float(layout.x_scale), float(layout.y_scale))
+        self._flat = np.zeros(first.observation_space.shape, dtype=np.float32)
+        self._eligible: tuple[int, ...] = tuple(range(self.n_ours))
+        self.attacker = 0
         self._rng = np.random.default_rng(seed)
         self._current: Any = None
         self._steps = 0
@@ -327,7 +423,10 @@ class ScenarioEnv(gymnasium.Env):
         self.episode_scenario = scenario
         env, masked = self._env_for(scenario)
         masked.active = SCENARIOS[scenario].active(self.n_theirs)
-        start = sample_start(scenario, self._rng, self.field, self.n_ours, self.n_theirs)
+        learner = None
+        if self.control == "attacker" and scenario != "full":
+            learner = int(self._rng.integers(self.n_ours))
+        start = sample_start(scenario, self._rng, self.field, self.n_ours, self.n_theirs, learner=learner)
         reset_options: dict[str, Any] = {}
         if scenario == "full":
             reset_options["kickoff"] = self.team.value if start["kickoff"] == "us" else self.team.opponent.value
@@ -343,22 +442,83 @@ class ScenarioEnv(gymnasium.Env):
         self._current = env
         self._steps = 0
         self._limit = max(1, int(round(seconds / self.dt)))
+        self._eligible = tuple(range(self.n_ours)) if learner is None else (learner,)
+        self.attacker = -1
         info = dict(info, scenario=scenario)
-        return obs, info
+        return self._observe(obs), info
+
+    # ---------------------------------------------------------------------------------------------- control
+
+    def _observe(self, flat: np.ndarray) -> np.ndarray:
+        """The policy's observation of the team's flat one (attacker: re-picks the attacker, its vector)."""
+        from learners.features import augment
+
+        self._flat = flat
+        n = self.n_ours
+        if self.control == "attacker":
+            self.attacker = pick_attacker(
+                self.positions(flat), self._ball(flat), self.attacker, self._eligible
+            )  # fmt: skip
+            k = self.attacker * self._obs_size
+            flat, n = flat[k : k + self._obs_size], 1
+        if self.features == "egocentric":
+            return augment(flat, n, self._scale[0], self._scale[1], self.field.half_length)
+        return flat
+
+    def positions(self, flat: np.ndarray | None = None) -> list[tuple[float, float]]:
+        """Our robots' observed positions (team frame, m), from the team's flat observation."""
+        flat = self._flat if flat is None else flat
+        sx, sy = self._scale
+        return [(float(flat[i * self._obs_size]) * sx, float(flat[i * self._obs_size + 1]) * sy)
+                for i in range(self.n_ours)]  # fmt: skip
+
+    def _ball(self, flat: np.ndarray) -> tuple[float, float]:
+        sx, sy = self._scale
+        return float(flat[10]) * sx, float(flat[11]) * sy  # the ego block (10 values), then ball x, y
+
+    def team_observations(self) -> dict[str, np.ndarray]:
+        """Our agents' current observation vectors by agent name (for a scripted team acting in this env)."""
+        agents = self._current.agents
+        return {a: self._flat[i * self._obs_size : (i + 1) * self._obs_size] for i, a in enumerate(agents)}
+
+    def team_action(self, actions: Mapping[str, np.ndarray]) -> np.ndarray:
+        """This env's action from a team's per-agent actions (attacker: the current attacker's only)."""
+        agents = self._current.agents
+        zero = np.zeros(self._act_size, dtype=np.float32)
+        if self.control == "attacker":
+            return np.asarray(actions.get(agents[self.attacker], zero), dtype=np.float32)
+        return np.concatenate([np.asarray(actions.get(a, zero), dtype=np.float32) for a in agents])
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict]:
-        """One control period (see :meth:`SingleTeamEnv.step`)."""
+        """One decision: ``action`` held for ``action_repeat`` control periods (see :meth:`SingleTeamEnv.step`);
+        the reward is their sum."""
         if self._current is None:
             raise RuntimeError("call reset() before step()")
-        obs, reward, terminated, truncated, info = self._current.step(action)
-        self._steps += 1
-        if not terminated and self._steps >= self._limit:
-            truncated = True
+        a = np.asarray(action, dtype=np.float32)
+        if a.shape != self.action_space.shape:
+            raise ValueError(f"action has shape {a.shape}; expected {self.action_space.shape} in [-1, 1]")
+        if self.control == "attacker":
+            full = np.zeros(self._act_size * self.n_ours, dtype=np.float32)
+            k = self.attacker * self._act_size
+            full[k : k + self._act_size] = a
+            a = full
+        total = 0.0
+        terminated = truncated = False
+        info: dict[str, Any] = {}
+        flat = self._flat
+        for _ in range(self.action_repeat):
+            flat, reward, terminated, truncated, info = self._current.step(a)
+            total += reward
+            self._steps += 1
+            if not terminated and self._steps >= self._limit:
+                truncated = True
+            if terminated or truncated:
+                break
         info = dict(info, scenario=self.episode_scenario)
         if terminated or truncated:
             ours, theirs = info.get("score", (0, 0))
             info["goal"] = int(np.sign(ours - theirs))
-        return obs, reward, terminated, truncated, info
+        return self._observe(flat), float(total), terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
         """Render the current episode."""

@@ -28,6 +28,7 @@ import json
 import math
 import os
 import statistics
+import time
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -36,7 +37,7 @@ from learners.config import TrainConfig
 from learners.games import GameJob, register_default_teams
 from sslenv.policies.base import TeamContext, team_observation
 
-__all__ = ["check_opponent", "compare_selectors", "evaluate_scenarios", "train"]
+__all__ = ["check_opponent", "compare_selectors", "evaluate_scenarios", "train", "wilson_interval"]
 
 Setup = Callable[[], Any] | None
 
@@ -144,6 +145,9 @@ def _make_env(config: TrainConfig, rank: int, pool_dir: str, setup: Setup) -> An
         n_robots=config.n_robots,
         reward_shaping=config.reward_shaping,
         seed=config.seed + 1009 * rank,
+        control=config.control,
+        action_repeat=config.action_repeat,
+        features=config.features,
     )
     return Monitor(env, info_keywords=("goal", "scenario"))
 
@@ -186,6 +190,11 @@ def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[st
     for n in config.stage_steps():
         total += n
         bounds.append(total)
+    repeat = config.action_repeat
+
+    def env_steps(callback: BaseCallback) -> int:
+        """Control periods so far (PPO counts decisions: ``action_repeat`` periods each)."""
+        return int(callback.num_timesteps) * repeat
 
     class Curriculum(BaseCallback):
         """Moves the envs to the next stage at its step bound; logs goal rates of finished episodes."""
@@ -200,7 +209,7 @@ def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[st
             self.training_env.env_method("set_stage", 0)
 
         def _on_step(self) -> bool:
-            while self.stage < len(bounds) - 1 and self.num_timesteps >= bounds[self.stage]:
+            while self.stage < len(bounds) - 1 and env_steps(self) >= bounds[self.stage]:
                 self.stage += 1
                 self.training_env.env_method("set_stage", self.stage)
             for info in self.locals.get("infos", ()):
@@ -227,8 +236,8 @@ def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[st
 
         def _save(self) -> None:
             # written aside, then moved in: env workers never see a half-written snapshot
-            name = f"snapshot_{self.num_timesteps}.zip"
-            staged = save_model(self.model, pool_dir / ".incoming" / name, dict(meta, steps=self.num_timesteps))
+            name = f"snapshot_{env_steps(self)}.zip"
+            staged = save_model(self.model, pool_dir / ".incoming" / name, dict(meta, steps=env_steps(self)))
             os.replace(staged, pool_dir / name)
             pool = sorted(pool_dir.glob("snapshot_*.zip"), key=lambda p: int(p.stem.split("_")[1]))
             for old in pool[: -config.pool_size]:
@@ -238,8 +247,8 @@ def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[st
             self._save()
 
         def _on_step(self) -> bool:
-            if config.self_play_every and self.num_timesteps - self.last >= config.self_play_every:
-                self.last = self.num_timesteps
+            if config.self_play_every and env_steps(self) - self.last >= config.self_play_every:
+                self.last = env_steps(self)
                 self._save()
             return True
 
@@ -249,10 +258,10 @@ def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[st
             self.last = 0
 
         def _on_step(self) -> bool:
-            if self.num_timesteps - self.last >= config.checkpoint_every:
-                self.last = self.num_timesteps
-                path = run_dir / "checkpoints" / f"model_{self.num_timesteps}.zip"
-                save_model(self.model, path, dict(meta, steps=self.num_timesteps))
+            if env_steps(self) - self.last >= config.checkpoint_every:
+                self.last = env_steps(self)
+                path = run_dir / "checkpoints" / f"model_{env_steps(self)}.zip"
+                save_model(self.model, path, dict(meta, steps=env_steps(self)))
             return True
 
     class Progress(BaseCallback):
@@ -264,7 +273,7 @@ def _callbacks(config: TrainConfig, run_dir: Path, pool_dir: Path, meta: dict[st
             self.bar = tqdm(total=config.steps, unit="step", desc=f"PPO {config.name}", mininterval=1.0)
 
         def _on_step(self) -> bool:
-            self.bar.update(self.training_env.num_envs)
+            self.bar.update(self.training_env.num_envs * repeat)
             return True
 
         def _on_training_end(self) -> None:
@@ -294,6 +303,7 @@ def _train_rl(config: TrainConfig, setup: Setup) -> Path:
 
     from learners.policy import model_meta, save_model
 
+    started = time.perf_counter()
     run_dir = config.run_dir
     pool_dir = run_dir / "pool"
     pool_dir.mkdir(parents=True, exist_ok=True)
@@ -305,6 +315,9 @@ def _train_rl(config: TrainConfig, setup: Setup) -> Path:
         trained_as=config.team,
         opponent=config.opponent,
         curriculum=[s.scenario for s in config.curriculum],
+        control=config.control,
+        action_repeat=config.action_repeat,
+        features=config.features,
     )
     vec = make_vec_env(config, pool_dir, setup)
     import torch
@@ -316,50 +329,100 @@ def _train_rl(config: TrainConfig, setup: Setup) -> Path:
         except TypeError as error:
             raise ValueError(f"bad PPO option in config.ppo {dict(config.ppo)}: {error}") from None
         model.set_logger(_logger(run_dir))
-        model.learn(total_timesteps=config.steps, callback=_callbacks(config, run_dir, pool_dir, meta))
-        path = save_model(model, run_dir / "model.zip", dict(meta, steps=int(model.num_timesteps)))
+        decisions = -(-config.steps // config.action_repeat)
+        model.learn(total_timesteps=decisions, callback=_callbacks(config, run_dir, pool_dir, meta))
+        steps = int(model.num_timesteps) * config.action_repeat
+        path = save_model(model, run_dir / "model.zip", dict(meta, steps=steps, decisions=int(model.num_timesteps)))
     finally:
         vec.close()
-    results: dict[str, Any] = {"steps": int(model.num_timesteps)}
+    results: dict[str, Any] = {"steps": steps, "decisions": int(model.num_timesteps),
+                               "train_wall_s": round(time.perf_counter() - started, 1)}  # fmt: skip
     if config.eval_games:
         results["scenarios"] = evaluate_scenarios(path, config, episodes=config.eval_games, setup=setup)
+        if config.reference:
+            results["reference"] = {
+                "team": config.reference,
+                "scenarios": evaluate_scenarios(config.reference, config, episodes=config.eval_games, setup=setup),
+            }
         opponent = "scripted" if config.opponent == "self" else config.opponent
         results["games"] = _rl_games(path, config, opponent, setup)
     (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
     return path
 
 
+def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """The Wilson score interval of a proportion (default 95 %; as ``experiments.tournament.wilson_interval``).
+
+    >>> tuple(round(v, 3) for v in wilson_interval(48, 50))
+    (0.865, 0.989)
+    """
+    if n <= 0:
+        return (0.0, 1.0)
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
 def evaluate_scenarios(
     model_path: str | Path, config: TrainConfig, episodes: int = 10, setup: Setup = None
-) -> dict[str, dict[str, float]]:
-    """Goal and concede rates of a model (deterministic) over ``episodes`` episodes of each curriculum scenario
-    (seeds ``config.seed + 10**6 + k``), in this process."""
+) -> dict[str, dict[str, Any]]:
+    """Goal and concede rates (with Wilson 95 % intervals) over ``episodes`` episodes of each curriculum
+    scenario (seeds ``config.seed + 10**6 + k``), in this process.
+
+    ``model_path``: a model file (deterministic policy, with its metadata's ``control`` and ``action_repeat``),
+    or a registered team name (e.g. ``ballchaser``): that team acts at 60 Hz on the same episodes, with
+    ``config.control="attacker"`` only for the attacker (the one robot in play; the others stay parked).
+    """
     from learners.policy import load_model
 
-    model, _ = load_model(model_path)
+    model = None
+    team: Any = None
+    if Path(str(model_path)).suffix == ".zip" or Path(str(model_path)).is_file():
+        model, meta = load_model(model_path)
+        config = config.replace(control=meta.get("control", "team"), action_repeat=int(meta.get("action_repeat", 1)),
+                                features=meta.get("features", "raw"))  # fmt: skip
+    else:
+        config = config.replace(action_repeat=1)
     pool_dir = Path(config.run_dir) / "pool"
     env = _make_env(config, 0, str(pool_dir), setup)
-    out: dict[str, dict[str, float]] = {}
+    inner = env.unwrapped
+    if model is None:
+        from sslenv.policies import make_team
+
+        spec = check_opponent(str(model_path))
+        context = TeamContext.from_env(inner._env_for(inner.scenarios[0])[0].env, config.team)
+        team = make_team(spec, context) if isinstance(spec, str) else spec(context)
+    out: dict[str, dict[str, Any]] = {}
     try:
         for stage in dict.fromkeys(s.scenario for s in config.curriculum):
             goals = []
             lengths = []
             for k in range(episodes):
-                obs, _ = env.reset(seed=config.seed + 10**6 + k, options={"scenario": stage})
+                seed = config.seed + 10**6 + k
+                obs, _ = env.reset(seed=seed, options={"scenario": stage})
+                if team is not None:
+                    team.reset(seed)
                 done = False
-                n = 0
                 info: dict[str, Any] = {}
                 while not done:
-                    action, _ = model.predict(obs, deterministic=True)
+                    if team is None:
+                        action, _ = model.predict(obs, deterministic=True)
+                    else:
+                        action = inner.team_action(team.act(inner.team_observations()))
                     obs, _, term, trunc, info = env.step(action)
                     done = term or trunc
-                    n += 1
                 goals.append(int(info.get("goal", 0)))
-                lengths.append(n)
+                lengths.append(inner._steps)
+            scored = sum(g > 0 for g in goals)
+            conceded = sum(g < 0 for g in goals)
             out[stage] = {
                 "episodes": episodes,
-                "goal_rate": sum(g > 0 for g in goals) / episodes,
-                "concede_rate": sum(g < 0 for g in goals) / episodes,
+                "goals": scored,
+                "goal_rate": scored / episodes,
+                "goal_rate_95": [round(v, 4) for v in wilson_interval(scored, episodes)],
+                "concede_rate": conceded / episodes,
                 "mean_steps": statistics.fmean(lengths),
             }
     finally:

@@ -218,6 +218,111 @@ def test_vectorised_envs_in_two_processes(tmp_path):
         vec.close()
 
 
+# ------------------------------------------------------------------------------------------------ kind a: one attacker
+
+
+def test_attacker_options_are_checked():
+    with pytest.raises(ValueError, match="control must be one of"):
+        TrainConfig(control="goalie")
+    with pytest.raises(ValueError, match="action_repeat must be a positive int"):
+        TrainConfig(action_repeat=0)
+    with pytest.raises(ValueError, match="features must be one of"):
+        TrainConfig(features="pixels")
+    with pytest.raises(ValueError, match="reference must be a team name"):
+        TrainConfig(reference="")
+    with pytest.raises(ValueError, match="action_repeat must be a positive int"):
+        ScenarioEnv("idle", scenarios=("empty_goal",), action_repeat=1.5)
+    cfg = TrainConfig(control="attacker", action_repeat=4, features="egocentric", reference="ballchaser")
+    assert TrainConfig.from_dict(cfg.to_dict()) == cfg
+
+
+def test_attacker_env_drives_one_robot_and_repeats_actions():
+    from learners.features import EGO_FEATURES
+
+    env = ScenarioEnv("idle", scenarios=("empty_goal",), control="attacker", action_repeat=3,
+                      features="egocentric", reward_shaping={"ball_approach": 1.0}, seed=0)  # fmt: skip
+    assert env.observation_space.shape == (118 + len(EGO_FEATURES),) and env.action_space.shape == (5,)
+    obs, _ = env.reset(seed=5)
+    inner = env._current
+    learner = env.attacker
+    world = inner.env.match.world
+    start = world.robots[:5, :2].copy()
+    forward = np.array([1.0, 0.0, 0.0, -1.0, -1.0], dtype=np.float32)
+    obs, reward, term, trunc, info = env.step(forward)
+    assert env._steps == 3 and obs.shape == env.observation_space.shape
+    assert env.attacker == learner, "the one robot in play stays the attacker"
+    n = 1
+    for _ in range(9):
+        obs, *_ = env.step(forward)
+        n += 1
+    moved = np.hypot(*(world.robots[:5, :2] - start).T)
+    assert moved[learner] > 0.1 and np.all(np.delete(moved, learner) < 0.02), "only the attacker moves"
+    # the egocentric features say where the ball is in the robot's frame
+    ex, ey, th = world.robots[learner, :3]
+    bx, by = world.ball[:2]
+    fx = math.cos(th) * (bx - ex) + math.sin(th) * (by - ey)
+    assert obs[118] == pytest.approx(fx, abs=0.15) and obs[120] == pytest.approx(math.hypot(bx - ex, by - ey), abs=0.15)
+    # an 8 s episode is 480 control periods: 160 decisions of 3
+    while True:
+        _, _, term, trunc, info = env.step(np.zeros(5, dtype=np.float32))
+        n += 1
+        if term or trunc:
+            break
+    assert trunc and n == 160 and env._steps == 480 and info["goal"] == 0
+    env.close()
+
+
+def test_attacker_model_plays_as_it_was_trained(tmp_path):
+    from learners.policy import RLTeam, read_meta
+    from learners.train import evaluate_scenarios, train, wilson_interval
+    from sslenv.policies import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    assert tuple(round(v, 3) for v in wilson_interval(48, 50)) == (0.865, 0.989)
+    cfg = _cfg(tmp_path, kind="a", opponent="idle", steps=384, ppo=TINY_PPO, control="attacker", action_repeat=3,
+               features="egocentric", reference="ballchaser", eval_games=2, checkpoint_every=192,
+               curriculum=parse_curriculum("empty_goal:1"))  # fmt: skip
+    path = train(cfg)
+    meta = read_meta(path)
+    assert (meta["control"], meta["action_repeat"], meta["features"]) == ("attacker", 3, "egocentric")
+    assert meta["steps"] == 384 and meta["decisions"] == 128
+    assert sorted(p.name for p in (path.parent / "checkpoints").glob("*.zip")) == ["model_192.zip", "model_384.zip"]
+    results = json.loads((path.parent / "results.json").read_text())
+    ours, ref = results["scenarios"]["empty_goal"], results["reference"]["scenarios"]["empty_goal"]
+    assert ours["episodes"] == ref["episodes"] == 2 and len(ours["goal_rate_95"]) == 2
+    assert results["reference"]["team"] == "ballchaser" and ref["goal_rate"] > 0  # the ballchaser scores
+    assert evaluate_scenarios("ballchaser", cfg, episodes=2) == results["reference"]["scenarios"]
+
+    env = SSLSoccerEnv()
+    team = RLTeam(TeamContext.from_env(env, "blue"), path)
+    calls = []
+    predict = team.model.policy.predict
+
+    def counting(obs, deterministic=True):
+        calls.append(np.asarray(obs).shape)
+        return predict(obs, deterministic=deterministic)
+
+    team.model.policy.predict = counting
+    try:
+        obs, _ = env.reset(seed=0)
+        team.reset(0)
+        held = []
+        for _ in range(7):
+            ours = {a: o for a, o in obs.items() if a.startswith("blue")}
+            actions = team.act(ours)
+            held.append((f"blue_{team.attacker}", actions))
+            obs, *_ = env.step({**actions})
+    finally:
+        team.model.policy.predict = predict
+    assert calls == [(118 + 14,)] * 3, "decisions at calls 1, 4 and 7 only, from one robot's vector + features"
+    me, first = held[0]
+    assert all(held[k][0] == me and np.array_equal(first[me], held[k][1][me]) for k in (1, 2))
+    assert all(not np.any(a) for who, h in held for name, a in h.items() if name != who), "the others stand still"
+    w = env.match.world
+    d = np.hypot(*(w.robots[:5, :2] - w.ball[:2]).T)
+    assert d[team.attacker] <= d.min() + 0.3  # the robot nearest the ball attacks
+
+
 # ------------------------------------------------------------------------------------------------ kind b
 
 
@@ -345,6 +450,11 @@ def test_train_cli(tmp_path, capsys):
                               str(tmp_path), "--ray-address", "local"])  # fmt: skip
     cfg = config_from_args(args)
     assert cfg.kind == "a" and cfg.ppo == {"n_steps": 64, "batch_size": 64}
+    assert (cfg.control, cfg.action_repeat, cfg.features, cfg.reference) == ("team", 1, "raw", None)
+    more = config_from_args(parser.parse_args(["train", "a", "--control", "attacker", "--action-repeat", "4",
+                                               "--features", "egocentric", "--reference", "ballchaser"]))  # fmt: skip
+    assert (more.control, more.action_repeat, more.features, more.reference) == ("attacker", 4, "egocentric",
+                                                                                 "ballchaser")  # fmt: skip
     assert cfg.reward_shaping == {"ball_progress": 0.5} and cfg.ray_address == "local"
     assert cmd_train(parser.parse_args(["train", "b", "--opponent", "nosuch"])) == 2
     assert "unknown opponent 'nosuch'" in capsys.readouterr().err
