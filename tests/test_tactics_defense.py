@@ -18,6 +18,7 @@ from playbook_agent.tactics.defense import (
     defend_line_spot,
     defend_point_spot,
     goalie_arc_spot,
+    kick_line_crossing,
     legal_field_point,
     mark_spot,
     screen_spot,
@@ -240,6 +241,29 @@ def test_goalie_line_arc_and_shot_and_clear():
     g = make_tactic("goalie")
     req = g.tick(ctx, 0)
     assert g.mode == "clear" and req.defense_areas == "none"
+
+
+def test_goalie_covers_the_kick_line_of_an_opponent_at_the_ball():
+    ball = (-0.5, 0.1)
+    aim_y = -0.2  # the kicker behind the ball faces a point low in our mouth, not its centre
+    heading = math.atan2(aim_y - ball[1], -HL - ball[0])
+    kicker = robot(3, ball[0] - 0.11 * math.cos(heading), ball[1] - 0.11 * math.sin(heading), heading)
+    ctx = context(world([robot(0, -1.3, 0.0)], [kicker], ball=ball))
+    assert kick_line_crossing(ctx) == pytest.approx((-HL, aim_y))
+    req = make_tactic("goalie").tick(ctx, 0)
+    gx, gy = req.target.x, req.target.y
+    # on the kick line, not on the ball → centre line
+    assert gy == pytest.approx(ball[1] + (gx - ball[0]) * math.tan(heading), abs=1e-6)
+    assert gy < 0.0
+    # the same opponent turned away from our goal, or with the ball beside it: no kick line
+    away = robot(3, kicker.x, kicker.y, heading + math.pi)
+    assert kick_line_crossing(context(world([robot(0, -1.3, 0.0)], [away], ball=ball))) is None
+    side = robot(3, ball[0], ball[1] - 0.12, heading)
+    assert kick_line_crossing(context(world([robot(0, -1.3, 0.0)], [side], ball=ball))) is None
+    # facing wide of the goal: none either
+    wide = math.atan2(0.9 - ball[1], -HL - ball[0])
+    w_kicker = robot(3, ball[0] - 0.11 * math.cos(wide), ball[1] - 0.11 * math.sin(wide), wide)
+    assert kick_line_crossing(context(world([robot(0, -1.3, 0.0)], [w_kicker], ball=ball))) is None
 
 
 def test_legal_field_point_never_inside_area():

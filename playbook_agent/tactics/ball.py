@@ -166,9 +166,24 @@ class Pass(_KickTactic):
         return self._kick(ctx, me, target, speed, tol)
 
 
+def _lane_clear(
+    ctx: TacticContext, p: tuple[float, float], u: tuple[float, float], length: float, width: float
+) -> bool:
+    """No opponent's centre within ``width`` of the segment from ``p`` along unit ``u`` for ``length`` m."""
+    for r in ctx.world.theirs:
+        rx, ry = r.x - p[0], r.y - p[1]
+        along = rx * u[0] + ry * u[1]
+        if -0.05 < along < length and abs(-rx * u[1] + ry * u[0]) < width:
+            return False
+    return True
+
+
 @register_tactic
 class Clear(_KickTactic):
-    """Kick the ball up-field, away from danger: at the widest open stretch of the far end of the field."""
+    """Kick the ball up-field, away from danger: at the widest open stretch of the far end of the field. A robot
+    already coming at the ball up-field (within 0.6 m, its approach within about 66° of +x) clears straight on
+    when that way is open at the far end, or when no opponent stands within 0.22 m of the first 0.6 m of it
+    (no time spent going round the ball to line up on a better direction)."""
 
     name = "clear"
     doc = "kick the ball up-field, away from danger"
@@ -189,6 +204,9 @@ class Clear(_KickTactic):
             quick = best_aim((b.x, b.y), (x, py - 0.3), (x, py + 0.3), others)
             if quick.is_open and quick.width > math.radians(6):
                 return self._kick(ctx, me, quick.target, ctx.kick_max_speed, 0.2)
+            if _lane_clear(ctx, (b.x, b.y), (dx / d, dy / d), 0.6, 0.22):
+                # the far end is crowded, but nothing stands in the first 0.6 m: away on our line, at once
+                return self._kick(ctx, me, (b.x + dx / d * 2.0, b.y + dy / d * 2.0), ctx.kick_max_speed, 0.25)
         aim = best_aim((b.x, b.y), (x, -edge), (x, edge), others, previous=self.aim, hysteresis=math.radians(8))
         self.aim = aim
         target = aim.target if aim.is_open else (x, 0.0)
@@ -548,7 +566,7 @@ class ActiveDef(Tactic):
         return (b.x, b.y)
 
     def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
-        holder = _ball_holder(ctx, 0.18)
+        holder = _ball_holder(ctx, 0.24 if self.mode == "steal" else 0.16)  # hysteresis: no flicker
         mode = "steal" if holder is not None and self.mode != "steal_done" else "clear"
         if mode != self.mode:
             (self.steal if mode == "steal" else self.clear).reset()

@@ -107,6 +107,7 @@ __all__ = [
     "goalie_arc_spot",
     "goalie_line_spot",
     "goalie_spot",
+    "kick_line_crossing",
     "legal_field_point",
     "mark_spot",
     "screen_spot",
@@ -150,6 +151,10 @@ class DefenseConfig:
             ``goalie_arc_radius`` (further out, nearer the ball, at the centre).
         goalie_aim: ``"centre"``: the goalie's line runs from the ball to our goal centre; ``"threat"``: to the
             centre of the widest part of our goal the settled teammates leave open.
+        kick_line_margin: When an opponent at the ball faces our goal (:func:`kick_line_crossing`, its heading
+            crossing our goal line within the mouth plus this, m), the goalie's line runs along that heading
+            instead: the ball it sees leaves 0.1 s (the latency) plus a frame after the kick, too late to move
+            across the goal. None: off.
     """
 
     stand_off: float = 0.14
@@ -175,6 +180,7 @@ class DefenseConfig:
     goalie_settled_speed: float = 0.3
     goalie_style: str = "line"
     goalie_aim: str = "threat"
+    kick_line_margin: float | None = 0.1
 
     def __post_init__(self) -> None:
         if self.goalie_style not in ("line", "arc"):
@@ -429,6 +435,32 @@ def goalie_line_spot(ball: Point, aim: Point, field: FieldGeometry, config: Defe
     else:  # the ball level with the goal line or behind it: stand at its side of the goal
         y = by
     return gx, _clamp(y, -config.goalie_max_y, config.goalie_max_y)
+
+
+def kick_line_crossing(ctx: TacticContext, margin: float = 0.1) -> Point | None:
+    """Where the kick of an opponent at the ball would cross our goal line, if it faces our goal.
+
+    An opponent whose centre is within 0.17 m of the ball, with the ball within 35° of its heading, kicks along
+    that heading: the point of our goal line (``(−half_length, y)``) the ray from the ball along it reaches,
+    when ``|y|`` is within the mouth plus ``margin``. None otherwise (the nearest such opponent counts)."""
+    b = ctx.world.ball
+    f = ctx.field
+    best, best_d = None, 0.17
+    for r in ctx.world.theirs:
+        d = math.hypot(b.x - r.x, b.y - r.y)
+        if d < best_d and (r.visible or r.age < 0.2):
+            best, best_d = r, d
+    if best is None:
+        return None
+    cx, cy = math.cos(best.theta), math.sin(best.theta)
+    if best_d > 1e-6 and ((b.x - best.x) * cx + (b.y - best.y) * cy) / best_d < math.cos(math.radians(35.0)):
+        return None  # the ball is not on its kicker
+    if cx > -0.1:
+        return None  # not facing our goal line
+    y = b.y + (-f.half_length - b.x) / cx * cy
+    if abs(y) > f.goal_width / 2 + margin:
+        return None
+    return (-f.half_length, _clamp(y, -f.goal_width / 2, f.goal_width / 2))
 
 
 def goalie_spot(ball: Point, aim: Point, field: FieldGeometry, config: DefenseConfig = DEFAULT_CONFIG) -> Point:
@@ -853,12 +885,20 @@ class Goalie(_ShotAware):
             return self._inside(ctx, shot, ctx.world.ball)
         b = ctx.world.ball
         c = self.config
+        kick = kick_line_crossing(ctx, c.kick_line_margin) if c.kick_line_margin is not None else None
+        if kick is not None:  # an opponent at the ball faces our goal: its kick will come along its heading
+            return goalie_spot((b.x, b.y), kick, f, c)
         if c.goalie_aim == "centre":
             return goalie_spot((b.x, b.y), (-f.half_length, 0.0), f, c)
         theirs = tuple(r.id for r in ctx.world.theirs)
         # teammates still on their way (a kickoff formation, a play change) cover nothing yet: the goalie counts
-        # only those standing, or it leaves the centre to a blocker that is not there when the shot comes
-        unsettled = tuple(r.id for r in ctx.world.ours if r.id == me.id or r.speed > self.config.goalie_settled_speed)
+        # only those standing, or it leaves the centre to a blocker that is not there when the shot comes; nor
+        # does one at the ball (contesting it, it is pushed aside by the kick it seems to block)
+        unsettled = tuple(
+            r.id
+            for r in ctx.world.ours
+            if r.id == me.id or r.speed > c.goalie_settled_speed or math.hypot(r.x - b.x, r.y - b.y) < 0.3
+        )
         aim = our_goal_threat(ctx.world, field=f, exclude_ours=unsettled, exclude_theirs=theirs, previous=self._aim)
         self._aim = aim
         target = aim.target if aim.width > 0 else (-f.half_length, 0.0)
