@@ -51,12 +51,19 @@ class KickConfig:
         push_speed: Speed of the last approach through the ball (m/s).
         aim_tolerance: Heading error within which the kicker is armed (rad).
         kicked_speed: Ball speed along the aim line that counts as "kicked" (m/s).
+
+    The line tolerances and the push speed were 0.035 / 0.07 m and 0.9 m/s: accurate, but a robot that had
+    to be within 3.5 cm of the line before pushing lost most ball battles to an opponent that simply drives
+    through the ball. The kick still fires only within ``aim_tolerance`` of the aim. In team scenarios
+    against the ``scripted`` team (``experiments.team_scenarios``, 60 trials of 8 s each): ball in their half,
+    we scored 7 and conceded 3 (0.035 / 0.07 / 0.9: 3 and 5); ball in ours, conceded 8 (seeds 0–29: 4
+    against 6).
     """
 
     stand_off: float = 0.22
-    line_tolerance: float = 0.035
-    line_release: float = 0.07
-    push_speed: float = 0.9
+    line_tolerance: float = 0.06
+    line_release: float = 0.10
+    push_speed: float = 1.2
     aim_tolerance: float = 0.06
     kicked_speed: float = 1.0
 
