@@ -14,7 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from playbook_agent.evaluation.ball import ball_position_walled
+from playbook_agent.evaluation.ball import ball_position_walled, robot_time_to_point
 from playbook_agent.motion import MotionTarget
 from playbook_agent.skills.base import MotionRequest, SkillStatus
 from playbook_agent.world import RobotState, WorldModel
@@ -145,9 +145,7 @@ class KickSkill:
             t = 0.05 * k
             x, y = ball_position_walled(p, v, t, ball_decel, self.field)
             d = max(0.0, math.hypot(x - me.x, y - me.y) - reach)
-            ramp = 0.5 * speed * speed / accel
-            need = math.sqrt(2.0 * d / accel) if d <= ramp else d / speed + 0.5 * speed / accel
-            if need <= t:
+            if robot_time_to_point((0.0, 0.0), (d, 0.0), speed, accel) <= t:
                 return t
         return 1.5
 
