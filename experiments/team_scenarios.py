@@ -9,7 +9,7 @@ weights do not carry over) and trial ``k`` is the same start whatever else is ru
 
 Why: a 2-minute match against the ``scripted`` team has about 2.5 goals, and with its chaos the difference of
 two versions of the playbook over 12 paired games resolves only ±1 goal per game. The ``defend`` scenario
-concedes in about a quarter to a third of 8-second trials (measured 2026-12-13: 14–19 of 60), so 60 trials
+concedes in 13–32 % of 8-second trials (measured 2026-12-13 over this session's variants), so 60 trials
 (about 2 CPU-minutes) give a rate to about ±6 %.
 
 Run: ``python -m experiments.team_scenarios defend --trials 60 --json`` (``--blue``, ``--yellow``,

@@ -539,19 +539,17 @@ class Steal(Tactic):
         return MotionRequest(MotionTarget(tx, ty, approach, 0.0), dribble=True, label="steal: approach")
 
 
-RADIAL_CLEAR = True  # active_def in our half clears straight away from our goal centre
-
-
 @register_tactic
 class ActiveDef(Tactic):
     """The defender that goes to the ball: steal it when an opponent has it, else clear it (toward ``coord``
     when given; in our half straight away from our goal centre, up-field otherwise).
 
-    The clear in our half goes along the line from our goal centre through the ball (``RADIAL_CLEAR``), not
+    The clear in our half goes along the line from our goal centre through the ball, not
     at the widest open stretch of the far end: that stretch jumps as robots move, and the lining-up point
     jumped round the ball with it — a robot 0.3 m from a still ball took 1.2 s to line up in one trial against
     the ``scripted`` team, and the attacker scored first. In the defend scenario (the ball in our half, the
-    ``scripted`` team, 60 trials of 8 s) 14 goals against with it, 16 without."""
+    ``scripted`` team, 60 trials of 8 s, run one after another with one team) 14 goals against with it, 16
+    without."""
 
     name = "active_def"
     ball = True
@@ -589,7 +587,7 @@ class ActiveDef(Tactic):
         if self.coord is not None:
             target = resolve_point(self.coord, ctx)
             request = self.clear._kick(ctx, me, target, ctx.kick_max_speed, 0.15)
-        elif RADIAL_CLEAR and b.x < 0.0:
+        elif b.x < 0.0:
             # in our half: straight away from our goal centre, a direction that moves only with the ball (the
             # widest opening up-field jumps as robots move, and the lining-up point with it)
             gx = -ctx.field.half_length
