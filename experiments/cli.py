@@ -57,7 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--workers", type=int, help="opponent-model: worker processes (default 1)")
     b.add_argument("--opponents", help="opponent-model: comma-separated opponents (default: the four built for it)")
 
-    t = sub.add_parser("tournament", help="many seeded games: win rates with Wilson 95% intervals")
+    t = sub.add_parser("tournament", help="many seeded games: win rates with Wilson 95%% intervals")
     t.add_argument("--blue", default="playbook", help="blue team: a registered name or path/to/file.py:ClassName")
     t.add_argument("--yellow", default="scripted", help="yellow team, likewise")
     t.add_argument("--games", type=int, default=50, help="number of games (default 50)")

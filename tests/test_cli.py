@@ -174,3 +174,18 @@ def test_compare_pairs_two_tournaments_by_seed(tmp_path, capsys):
     assert "+1.00" in capsys.readouterr().out
     (tmp_path / "c.json").write_text("not json")
     assert main(["compare", str(tmp_path / "a.json"), str(tmp_path / "c.json")]) != 0
+
+
+def test_every_help_text_renders(capsys):
+    """`--help` of the program and of each subcommand prints (a stray `%` in a help string once crashed it)."""
+    from experiments.cli import build_parser
+
+    parser = build_parser()
+    subactions = [a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction"]
+    names = list(subactions[0].choices)
+    assert "tournament" in names and "bench" in names
+    for argv in [["--help"]] + [[name, "--help"] for name in names]:
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 0, argv
+        assert "usage:" in capsys.readouterr().out
