@@ -8,9 +8,10 @@ scored) or 0. Each trial builds both teams afresh, so trials are independent (a 
 weights do not carry over) and trial ``k`` is the same start whatever else is run.
 
 Why: a 2-minute match against the ``scripted`` team has about 2.5 goals, and with its chaos the difference of
-two versions of the playbook over 12 paired games resolves only ±1 goal per game. The ``defend`` scenario
-concedes in 13–32 % of 8-second trials (measured 2026-12-13 over this session's variants), so 60 trials
-(about 2 CPU-minutes) give a rate to about ±6 %.
+two versions of the playbook over 12 paired games resolves only ±1 goal per game. Rates are small, so mind
+the sampling error: the scripted team playing itself concedes in 3, 8 and 7 of 60 defend trials on seeds
+0–59, 60–119 and 120–179 (measured 2026-12-13) — 60 trials (about 2 CPU-minutes) give a rate to about ±7 %,
+and only differences well beyond that mean anything.
 
 Run: ``python -m experiments.team_scenarios defend --trials 60 --json`` (``--blue``, ``--yellow``,
 ``--seconds``, ``--seed``).
