@@ -9,6 +9,7 @@ from sslenv.policies import register_team
 register_team("formation", "playbook_agent.formation:FormationTeam")
 register_team("playbook", "playbook_agent.team:PlaybookTeam")
 register_team("playbook-model", "playbook_agent.team:ModelPlaybookTeam")
+register_team("playbook-point", "playbook_agent.team:PointPlaybookTeam")
 
 import experiments.opponents  # noqa: E402,F401  (registers the fixed-strategy opponents of issue 7)
 from learners.policy import register_rl_teams  # noqa: E402  (rl:, tuned: and bandit: team names)

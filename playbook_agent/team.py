@@ -80,6 +80,9 @@ class PlaybookTeam:
             bring new vision frames (or a new referee command), as the 2002 system ran once per camera frame;
             the steps in between only re-run Go2Point and the velocity check from the predicted state toward
             the waypoints already chosen. ``"every_step"``: decide on every control step.
+        motion: ``"paper"`` (Nav2Point and Go2Point) or ``"point"``, an ablation that drives every request
+            straight to its target with the baseline teams' point controller (see
+            :mod:`playbook_agent.tactics.controller`); registered as the team ``playbook-point``.
     """
 
     observation = "frames"
@@ -99,6 +102,7 @@ class PlaybookTeam:
         model_dir: str | Path | None = None,
         model_period_s: float = 1.0,
         navigation: dict[str, Any] | None = None,
+        motion: str = "paper",
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -138,6 +142,7 @@ class PlaybookTeam:
                 context.kick_max_speed,
                 seed=seed * 16 + i,
                 navigation=navigation,
+                motion=motion,
             )  # fmt: skip
             for i, spec in enumerate(context.specs)
         ]
@@ -446,6 +451,14 @@ _SET_PIECE_PREDICATES = frozenset(
 def _names_set_piece(play: Any) -> bool:
     """The play's APPLICABLE asks for a set piece (a set-piece predicate, not negated, in one of its lines)."""
     return any(not p.negated and p.name in _SET_PIECE_PREDICATES for conj in play.applicable for p in conj)
+
+
+class PointPlaybookTeam(PlaybookTeam):
+    """The playbook with ``motion="point"`` (registered as ``playbook-point``): the motion ablation of issue 6."""
+
+    def __init__(self, context: TeamContext, **kwargs: Any) -> None:
+        kwargs.setdefault("motion", "point")
+        super().__init__(context, **kwargs)
 
 
 class ModelPlaybookTeam(PlaybookTeam):

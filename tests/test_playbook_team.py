@@ -306,3 +306,26 @@ def test_at_a_set_piece_only_the_plays_written_for_it_apply():
     everything = [n for n, p in team.plays.items() if p.is_applicable(team.ctx, team.game, team.predicates)]
     assert "Our Kickoff Side Pass" in everything and len(everything) > 1
     assert team._applicable(team.ctx, team.game) == ["Our Kickoff Side Pass"]
+
+
+def test_the_point_motion_ablation_drives_straight_at_the_target_and_rejects_unknown_modes():
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics.controller import RobotController
+
+    with pytest.raises(ValueError, match="motion must be 'paper' or 'point'"):
+        RobotController(omnibot(), 1 / 60, FIELD, 4.0, motion="fast")
+    # an opponent stands on the straight line: the paper's stack plans round it, the ablation drives at it
+    ours = (robot(1, -0.5, 0.0),)
+    theirs = (RobotState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)
+    w = WorldModel(1.0, ours, theirs, BallState(1.0, 1.0, 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
+    request = MotionRequest(MotionTarget(0.5, 0.0, 0.0), label="go")
+    point = RobotController(omnibot(), 1 / 60, FIELD, 4.0, motion="point")(w, 1, request)
+    paper = RobotController(omnibot(), 1 / 60, FIELD, 4.0)(w, 1, request)
+    vx, vy, _ = point.command
+    assert vx > 0.5 and abs(vy) < 1e-6  # straight along +x (robot frame = team frame at θ = 0)
+    assert abs(paper.command[1]) > 0.05 or not paper.waypoint_final  # goes round the opponent
+    assert point.action.shape == (5,) and np.all(np.abs(point.action[:3]) <= 1.0)
+    again = RobotController(omnibot(), 1 / 60, FIELD, 4.0, motion="point")
+    again(w, 1, request)
+    assert np.allclose(again.repeat(w, 1).action, point.action)

@@ -1,6 +1,12 @@
 """From a tactic's :class:`~playbook_agent.skills.MotionRequest` to the robot's action: Nav2Point (ERRT and
 the velocity check) or a straight Go2Point, then the kicker and dribbler.
 
+``motion="point"`` is an ablation, not the paper's stack: every request goes straight to its target under the
+baseline teams' proportional point controller (:func:`sslenv.policies.control.go_to`: no planner, no velocity
+check, no trapezoidal profile). Against the ``scripted`` team it concedes far fewer goals than the paper's
+stack (README, issue 6), which is what it is kept for: to find which property of the motion makes that
+difference.
+
 Speed and acceleration caps of a request get their own Go2Point (a dribbling robot must not accelerate the
 ball off its dribbler); those are built once per cap and kept.
 """
@@ -51,6 +57,11 @@ class RobotController:
         seed: Seed of the planner.
         navigation: Keyword arguments for every :class:`~playbook_agent.navigation.Nav2Point` it builds (e.g.
             ``{"reuse_path": 0}``); ``motion`` is set per speed/acceleration cap.
+        motion: ``"paper"`` (Nav2Point and Go2Point, the default) or ``"point"`` (the ablation of the module
+            docstring).
+
+    Raises:
+        ValueError: for an unknown ``motion``.
     """
 
     def __init__(
@@ -61,7 +72,11 @@ class RobotController:
         kick_max_speed: float,
         seed: int = 0,
         navigation: dict[str, Any] | None = None,
+        motion: str = "paper",
     ):
+        if motion not in ("paper", "point"):
+            raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
+        self.motion = motion
         self.spec = spec
         self.dt = dt
         self.field = field
@@ -109,6 +124,9 @@ class RobotController:
         me = world.our_robot(robot_id)
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
+        if self.motion == "point":
+            self._last = (request, request.target, True)
+            return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         final = True
         if request.direct:
@@ -140,11 +158,27 @@ class RobotController:
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
         request, waypoint, final = self._last
+        if self.motion == "point":
+            return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         motion = go(waypoint, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
         if request.avoid_robots:
             motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check if request.direct else None)
         return self._output(motion, request, final)
+
+    def _point(self, me: Any, request: MotionRequest) -> ControlOutput:
+        """``motion="point"``: the proportional point controller straight at the request's target."""
+        from sslenv.policies.control import go_to
+        from sslenv.soccer.observation import ObjectView
+
+        spec = self.spec
+        t = request.target
+        ego = ObjectView(me.x, me.y, me.theta, me.vx, me.vy, me.omega, True, 0.0)
+        fx, fy, fw = go_to(ego, spec, (t.x, t.y), t.theta, speed_limit=request.max_speed)
+        vx, vy, omega = float(fx) * spec.max_speed, float(fy) * spec.max_speed, float(fw) * spec.peak_angular_speed
+        wheels = tuple(float(w) for w in spec.wheel_speeds(vx, vy, omega))
+        eta = math.hypot(t.x - me.x, t.y - me.y) / max(0.8 * spec.max_speed, 1e-6)
+        return self._output(MotionCommand(vx, vy, omega, wheels, eta, t), request, True)
 
     def _output(self, motion: MotionCommand, request: MotionRequest, final: bool) -> ControlOutput:
         kick = request.kick / self.kick_max_speed if request.kick > 0 else 0.0
