@@ -22,9 +22,11 @@ import numpy as np
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
 from playbook_agent.skills.base import MotionRequest
-from playbook_agent.world import WorldModel
+from playbook_agent.world import RobotState, WorldModel
 from sslenv.field import FieldGeometry
+from sslenv.policies.control import go_to
 from sslenv.robots import RobotSpec
+from sslenv.soccer.observation import ObjectView
 
 __all__ = ["RobotController", "ControlOutput"]
 
@@ -166,11 +168,8 @@ class RobotController:
             motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check if request.direct else None)
         return self._output(motion, request, final)
 
-    def _point(self, me: Any, request: MotionRequest) -> ControlOutput:
+    def _point(self, me: RobotState, request: MotionRequest) -> ControlOutput:
         """``motion="point"``: the proportional point controller straight at the request's target."""
-        from sslenv.policies.control import go_to
-        from sslenv.soccer.observation import ObjectView
-
         spec = self.spec
         t = request.target
         ego = ObjectView(me.x, me.y, me.theta, me.vx, me.vy, me.omega, True, 0.0)
