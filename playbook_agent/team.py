@@ -28,7 +28,7 @@ from playbook_agent.plays.predicates import GameState, PredicateState
 from playbook_agent.plays.selector import PlaySelector, SelectorConfig
 from playbook_agent.skills import MotionRequest
 from playbook_agent.tactics import Tactic, TacticContext, make_tactic
-from playbook_agent.tactics.controller import RobotController
+from playbook_agent.tactics.controller import DEFAULT_CLOSE_RANGE, RobotController
 from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, goalie_ids, keeps_away
 from sslenv.policies.base import TeamContext
 from sslenv.tracking import TrackerConfig
@@ -83,6 +83,9 @@ class PlaybookTeam:
         motion: ``"paper"`` (Nav2Point and Go2Point) or ``"point"``, an ablation that drives every request
             straight to its target with the baseline teams' point controller (see
             :mod:`playbook_agent.tactics.controller`); registered as the team ``playbook-point``.
+        close_range: Within this distance of its target (m) a robot drives straight at it without giving way to
+            other robots (:mod:`playbook_agent.tactics.controller`); None plans every request to the end (the
+            2002 behaviour; for real robots under the league's crash rules).
     """
 
     observation = "frames"
@@ -103,6 +106,7 @@ class PlaybookTeam:
         model_period_s: float = 1.0,
         navigation: dict[str, Any] | None = None,
         motion: str = "paper",
+        close_range: float | None = DEFAULT_CLOSE_RANGE,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -143,6 +147,7 @@ class PlaybookTeam:
                 seed=seed * 16 + i,
                 navigation=navigation,
                 motion=motion,
+                close_range=close_range,
             )  # fmt: skip
             for i, spec in enumerate(context.specs)
         ]
@@ -426,7 +431,7 @@ class PlaybookTeam:
         speed = min(request.max_speed or _STOP_SPEED, _STOP_SPEED)
         return MotionRequest(
             MotionTarget(x, y, t.theta, 0.0), 0.0, False, True, request.avoid_robots, False, request.defense_areas,
-            speed, request.max_accel, request.label + " (keep away)",
+            speed, request.max_accel, request.label + " (keep away)", give_way=True,
         )  # fmt: skip
 
     # ---------------------------------------------------------------------------------------------- report

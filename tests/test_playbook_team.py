@@ -329,3 +329,40 @@ def test_the_point_motion_ablation_drives_straight_at_the_target_and_rejects_unk
     again = RobotController(omnibot(), 1 / 60, FIELD, 4.0, motion="point")
     again(w, 1, request)
     assert np.allclose(again.repeat(w, 1).action, point.action)
+
+
+def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robot():
+    import dataclasses
+
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics.controller import RobotController
+
+    def controller(**kw):
+        return RobotController(omnibot(), 1 / 60, FIELD, 4.0, **kw)
+
+    # an opponent stands between us and a target 0.6 m away
+    ours = (robot(1, -0.3, 0.0),)
+    theirs = (RobotState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)
+    w = WorldModel(1.0, ours, theirs, BallState(1.0, 1.0, 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
+    near = MotionRequest(MotionTarget(0.3, 0.0, 0.0), label="block")
+    straight = controller()(w, 1, near)
+    assert straight.waypoint_final and straight.command[0] > 0.05 and abs(straight.command[1]) < 1e-6
+    c = controller()
+    c(w, 1, near)
+    assert np.allclose(c.repeat(w, 1).action, straight.action)  # no velocity check in between either
+    # planning all the way (the 2002 behaviour), giving way (STOP), or a target beyond the range: round it
+    for planned in (
+        controller(close_range=None)(w, 1, near),
+        controller()(w, 1, dataclasses.replace(near, give_way=True)),
+        controller(close_range=0.5)(w, 1, near),
+    ):
+        assert abs(planned.command[1]) > 0.05 or not planned.waypoint_final
+    # the ball's keep-out still counts: a ball on the line sends the robot round it
+    on_line = WorldModel(1.0, ours, (), BallState(0.0, 0.0, 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
+    round_ball = controller()(on_line, 1, near)
+    assert abs(round_ball.command[1]) > 0.05 or not round_ball.waypoint_final
+    assert controller()(on_line, 1, dataclasses.replace(near, avoid_ball=False)).waypoint_final
+    for bad in (-0.1, float("nan"), "1"):
+        with pytest.raises(ValueError, match="close_range"):
+            controller(close_range=bad)

@@ -268,7 +268,8 @@ class KickSkill:
             defense_areas=defense_areas,
             direct=near and along < -contact and abs(lateral) < 0.15,
             label="line up",
-        )
+            give_way=True,  # getting behind the ball on the aim line: the planner's way round is the better
+        )  # one (table 1's passes reach their receiver more often), and the push that follows contests the ball
 
 
 def _unit(dx: float, dy: float) -> tuple[float, float, float]:

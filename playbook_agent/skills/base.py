@@ -40,6 +40,8 @@ class MotionRequest:
         max_speed: Speed cap for this request (m/s), or None for the robot's bound.
         max_accel: Acceleration cap (m/s²), or None for the robot's traction limit (dribbling needs less).
         label: What the skill is doing, for logs and displays.
+        give_way: Plan round the robots all the way to the target, even within the close range of
+            :class:`~playbook_agent.tactics.controller.RobotController` (e.g. while keeping the STOP distance).
     """
 
     target: MotionTarget
@@ -52,6 +54,7 @@ class MotionRequest:
     max_speed: float | None = None
     max_accel: float | None = None
     label: str = ""
+    give_way: bool = False
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.kick) and self.kick >= 0):

@@ -1,6 +1,20 @@
 """From a tactic's :class:`~playbook_agent.skills.MotionRequest` to the robot's action: Nav2Point (ERRT and
 the velocity check) or a straight Go2Point, then the kicker and dribbler.
 
+**Close range.** Within ``close_range`` (1 m by default) of its target, a robot drives straight at it under
+Go2Point and gives way to no robot — no ERRT round them, no velocity check, and a ``direct`` request (the
+last centimetres to the ball) without the contact check — as long as that straight line keeps out of the ball's
+keep-out and any defense area the request forbids (otherwise Nav2Point plans as usual). ERRT and the velocity
+check make a robot give way to every robot near its path, which is right in transit and wrong at the end of
+it: the spot between an attacker and our goal, a loose ball, a ball on an opponent's dribbler are *meant* to
+be contested, and a robot that steps aside for an opponent driving at it hands the ball over. Against the
+``scripted`` team, whose robots never give way, planning all the way conceded about four times as many goals
+(issue 6; the 50-game figures are in the README). Contact is legal under the
+env's default rules (the league's crash and pushing fouls are optional and off, SPEC §5); ``close_range=None``
+plans every request to the end — the 2002 behaviour, and the setting for real robots under the league's crash
+rules. Requests with ``give_way`` always plan (keeping the STOP distance; the kick skill lining up behind the
+ball, where the planner's way round it makes the more accurate kick).
+
 ``motion="point"`` is an ablation, not the paper's stack: every request goes straight to its target under the
 baseline teams' proportional point controller (:func:`sslenv.policies.control.go_to`: no planner, no velocity
 check, no trapezoidal profile). Against the ``scripted`` team it concedes far fewer goals than the paper's
@@ -14,13 +28,14 @@ ball off its dribbler); those are built once per cap and kept.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
+from playbook_agent.navigation.obstacles import obstacles_from_world
 from playbook_agent.skills.base import MotionRequest
 from playbook_agent.world import RobotState, WorldModel
 from sslenv.field import FieldGeometry
@@ -28,7 +43,9 @@ from sslenv.policies.control import go_to
 from sslenv.robots import RobotSpec
 from sslenv.soccer.observation import ObjectView
 
-__all__ = ["RobotController", "ControlOutput"]
+__all__ = ["RobotController", "ControlOutput", "DEFAULT_CLOSE_RANGE"]
+
+DEFAULT_CLOSE_RANGE = 1.0
 
 
 @dataclass(frozen=True)
@@ -61,9 +78,11 @@ class RobotController:
             ``{"reuse_path": 0}``); ``motion`` is set per speed/acceleration cap.
         motion: ``"paper"`` (Nav2Point and Go2Point, the default) or ``"point"`` (the ablation of the module
             docstring).
+        close_range: Within this distance of its target (m) a request goes straight, without robot avoidance
+            (module docstring); None: always plan.
 
     Raises:
-        ValueError: for an unknown ``motion``.
+        ValueError: for an unknown ``motion`` or a ``close_range`` that is not a distance >= 0.
     """
 
     def __init__(
@@ -75,9 +94,15 @@ class RobotController:
         seed: int = 0,
         navigation: dict[str, Any] | None = None,
         motion: str = "paper",
+        close_range: float | None = DEFAULT_CLOSE_RANGE,
     ):
         if motion not in ("paper", "point"):
             raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
+        if close_range is not None and not (
+            isinstance(close_range, (int, float)) and math.isfinite(close_range) and close_range >= 0
+        ):
+            raise ValueError(f"close_range must be a distance >= 0 m or None, got {close_range!r}")
+        self.close_range = None if close_range is None else float(close_range)
         self.motion = motion
         self.spec = spec
         self.dt = dt
@@ -93,8 +118,9 @@ class RobotController:
         self._contact_check = VelocitySafety(
             spec.max_speed, spec.max_accel, spec.radius, SafetyConfig(clearance=0.0), forward_only=spec.is_diff
         )
-        # what the last full call steered toward, for :meth:`repeat`: (request, Go2Point target, final)
-        self._last: tuple[MotionRequest, MotionTarget, bool] | None = None
+        # what the last full call steered toward, for :meth:`repeat`: (request, Go2Point target, final, the
+        # velocity check it ran: "full", "contact" or None)
+        self._last: tuple[MotionRequest, MotionTarget, bool, str | None] | None = None
 
     def reset(self, seed: int | None = None) -> None:
         """Forget the planner's cache."""
@@ -127,15 +153,19 @@ class RobotController:
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
         if self.motion == "point":
-            self._last = (request, request.target, True)
+            self._last = (request, request.target, True, None)
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         final = True
-        if request.direct:
+        if request.direct or self._close(world, robot_id, me, request, nav.margin):
+            # straight at the target: within the close range nothing gives way; otherwise (no close range, the
+            # 2002 behaviour, or a request that gives way) a direct request keeps a contact-only check
+            yields = self.close_range is None or request.give_way
+            check = "contact" if request.direct and request.avoid_robots and yields else None
             motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
-            if request.avoid_robots:  # no planner, but still no driving into robots
+            if check is not None:
                 motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check)
-            self._last = (request, request.target, True)
+            self._last = (request, request.target, True, check)
         else:
             cmd = nav(
                 world,
@@ -146,8 +176,23 @@ class RobotController:
                 avoid_robots=request.avoid_robots,
             )
             motion, final = cmd.motion, cmd.final
-            self._last = (request, cmd.waypoint, final)
+            self._last = (request, cmd.waypoint, final, "full" if request.avoid_robots else None)
         return self._output(motion, request, final)
+
+    def _close(self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float) -> bool:
+        """The close-range shortcut applies: near the target, and the straight line to it is clear of the ball's
+        keep-out and the forbidden defense areas (robots do not count)."""
+        if self.close_range is None or request.give_way or not request.avoid_robots:
+            return False
+        t = request.target
+        if math.hypot(t.x - me.x, t.y - me.y) >= self.close_range:
+            return False
+        alone = replace(world, ours=(me,), theirs=())
+        obstacles = obstacles_from_world(
+            alone, robot_id, self.field, avoid_ball=request.avoid_ball, defense_areas=request.defense_areas,
+            robot_radius=self.spec.radius, margin=margin,
+        )  # fmt: skip
+        return obstacles._segment_free_xy(me.x, me.y, t.x, t.y)
 
     def repeat(self, world: WorldModel, robot_id: int) -> ControlOutput | None:
         """The last call's request again without replanning: Go2Point from the robot's new state toward the
@@ -159,13 +204,13 @@ class RobotController:
         me = world.our_robot(robot_id)
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
-        request, waypoint, final = self._last
+        request, waypoint, final, check = self._last
         if self.motion == "point":
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         motion = go(waypoint, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
-        if request.avoid_robots:
-            motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check if request.direct else None)
+        if check is not None:
+            motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check if check == "contact" else None)
         return self._output(motion, request, final)
 
     def _point(self, me: RobotState, request: MotionRequest) -> ControlOutput:
