@@ -103,6 +103,12 @@ def build_parser() -> argparse.ArgumentParser:
     ru.add_argument("--duration", type=float, default=60.0, help="game time to run (s)")
     ru.add_argument("--seed", type=int, default=0)
     ru.add_argument("--json", help="write the record as JSON here")
+    ru.add_argument(
+        "--close-range",
+        default="auto",
+        help="the playbook's close range in m, or 'none' to plan every move round the robots "
+        "(default 'auto': none on real robots, 1 m elsewhere)",
+    )
     se = sub.add_parser("serve", help="run the embedded simulator in real time on the league's ports (loopback)")
     se.add_argument("--field", default="cmdragons2002", choices=sorted(FIELD_PRESETS))
     se.add_argument("--realism", default="cmdragons2002", choices=sorted(REALISM_PRESETS))
@@ -218,6 +224,19 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
     return 0
 
 
+def _close_range(text: str) -> float | None | str:
+    """``--close-range``: "auto", "none" or a distance >= 0 (m)."""
+    if text in ("auto", "none"):
+        return None if text == "none" else "auto"
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value >= 0 and value != float("inf")):
+        raise ValueError(f"--close-range must be 'auto', 'none' or a distance >= 0 m, got {text!r}")
+    return value
+
+
 def _cmd_run(args: argparse.Namespace) -> int:
     from experiments.run_backend import run
 
@@ -239,6 +258,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         seed=args.seed,
         embedded=args.embedded,
         progress=True,
+        close_range=_close_range(args.close_range),
     )
     print(json.dumps(record, indent=2, default=str))
     if args.json:

@@ -27,16 +27,18 @@ BACKENDS = ("sim", "simproto", "grsim", "real")
 GRSIM_VISION_PORT = 10020
 
 
-def _team_spec(team: str, playbook: str | None) -> Any:
-    """A registered team name, or (for the playbook with another playbook file) a factory."""
+def _team_spec(team: str, playbook: str | None, close_range: float | None | str = "default") -> Any:
+    """A registered team name, or (for the playbook with another playbook file or close range) a factory."""
     import experiments  # noqa: F401  (registers the playbook team)
 
-    if playbook is None or team != "playbook":
+    if team != "playbook" or (playbook is None and close_range == "default"):
         return team
     from playbook_agent.team import PlaybookTeam
 
+    options: dict[str, Any] = {} if close_range == "default" else {"close_range": close_range}
+
     def factory(context: Any) -> Any:
-        return PlaybookTeam(context, playbook=playbook)
+        return PlaybookTeam(context, playbook=playbook, **options)
 
     return factory
 
@@ -64,6 +66,7 @@ def run(
     sim_ports: tuple[int, int, int] = (10300, 10301, 10302),
     grsim_port: int = 20011,
     progress: bool = False,
+    close_range: float | None | str = "auto",
 ) -> dict[str, Any]:
     """Run ``team`` as ``colour`` on a backend for ``duration_s`` and return a JSON-ready record.
 
@@ -90,6 +93,9 @@ def run(
         sim_ports: The simulator's control, blue and yellow ports (``simproto``).
         grsim_port: grSim's command port (``grsim``).
         progress: Show a progress bar.
+        close_range: The playbook team's close range (m; None: plan every move round the robots, see
+            :mod:`playbook_agent.tactics.controller`). ``"auto"``: None on real robots, where contact is a foul
+            and damages robots, the team's default elsewhere.
 
     Raises:
         ValueError: for an unknown backend, or ``real`` without a serial port.
@@ -100,7 +106,9 @@ def run(
     if backend not in BACKENDS:
         raise ValueError(f"unknown backend {backend!r}; expected one of {BACKENDS}")
     ours = Team.parse(colour)
-    teams: dict[Team, Any] = {ours: _team_spec(team, playbook)}
+    if close_range == "auto":
+        close_range = None if backend == "real" else "default"
+    teams: dict[Team, Any] = {ours: _team_spec(team, playbook, close_range)}
     if backend == "sim" and opponent is None:
         opponent = "idle"
     if opponent is not None:

@@ -17,9 +17,8 @@ ball, where the planner's way round it makes the more accurate kick).
 
 ``motion="point"`` is an ablation, not the paper's stack: every request goes straight to its target under the
 baseline teams' proportional point controller (:func:`sslenv.policies.control.go_to`: no planner, no velocity
-check, no trapezoidal profile). Against the ``scripted`` team it concedes far fewer goals than the paper's
-stack (README, issue 6), which is what it is kept for: to find which property of the motion makes that
-difference.
+check, no trapezoidal profile). It is the reference that found the close range (README, issue 6): adding our
+velocity check to it alone made it concede as much as the stack did before.
 
 Speed and acceleration caps of a request get their own Go2Point (a dribbling robot must not accelerate the
 ball off its dribbler); those are built once per cap and kept.
