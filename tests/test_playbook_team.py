@@ -341,28 +341,36 @@ def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robo
     def controller(**kw):
         return RobotController(omnibot(), 1 / 60, FIELD, 4.0, **kw)
 
-    # an opponent stands between us and a target 0.6 m away
+    def straight(out):  # heading for the request's own target along +x, no detour
+        t = out.motion.target
+        return out.waypoint_final and (t.x, t.y) == (0.3, 0.0) and out.command[0] > 0.05 and abs(out.command[1]) < 1e-6
+
+    def them(*xy):
+        return tuple(RobotState(x, y, 0.0, 0.0, 0.0, 0.0, True, 0.0, k) for k, (x, y) in enumerate(xy))
+
+    ball = BallState(1.0, 1.0, 0.0, 0.0, True, 0.0)
     ours = (robot(1, -0.3, 0.0),)
-    theirs = (RobotState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)
-    w = WorldModel(1.0, ours, theirs, BallState(1.0, 1.0, 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
+    # an opponent contests our target spot (0.3, 0): the planner would stop short of it or go round
+    w = WorldModel(1.0, ours, them((0.45, 0.05)), ball, Team.BLUE, FIELD)
     near = MotionRequest(MotionTarget(0.3, 0.0, 0.0), label="block")
-    straight = controller()(w, 1, near)
-    assert straight.waypoint_final and straight.command[0] > 0.05 and abs(straight.command[1]) < 1e-6
+    out = controller()(w, 1, near)
+    assert straight(out)
     c = controller()
     c(w, 1, near)
-    assert np.allclose(c.repeat(w, 1).action, straight.action)  # no velocity check in between either
-    # planning all the way (the 2002 behaviour), giving way (STOP), or a target beyond the range: round it
+    assert np.allclose(c.repeat(w, 1).action, out.action)  # no velocity check in between either
+    # planning all the way (the 2002 behaviour), giving way (STOP), or a target beyond the range: not straight
     for planned in (
         controller(close_range=None)(w, 1, near),
         controller()(w, 1, dataclasses.replace(near, give_way=True)),
         controller(close_range=0.5)(w, 1, near),
     ):
-        assert abs(planned.command[1]) > 0.05 or not planned.waypoint_final
+        assert not straight(planned)
+    # a robot standing on the way, away from the target, is driven round, not into
+    assert not straight(controller()(WorldModel(1.0, ours, them((0.0, 0.0)), ball, Team.BLUE, FIELD), 1, near))
     # the ball's keep-out still counts: a ball on the line sends the robot round it
     on_line = WorldModel(1.0, ours, (), BallState(0.0, 0.0, 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
-    round_ball = controller()(on_line, 1, near)
-    assert abs(round_ball.command[1]) > 0.05 or not round_ball.waypoint_final
-    assert controller()(on_line, 1, dataclasses.replace(near, avoid_ball=False)).waypoint_final
+    assert not straight(controller()(on_line, 1, near))
+    assert straight(controller()(on_line, 1, dataclasses.replace(near, avoid_ball=False)))
     for bad in (-0.1, float("nan"), "1"):
         with pytest.raises(ValueError, match="close_range"):
             controller(close_range=bad)

@@ -4,7 +4,8 @@ the velocity check) or a straight Go2Point, then the kicker and dribbler.
 **Close range.** Within ``close_range`` (1 m by default) of its target, a robot drives straight at it under
 Go2Point and gives way to no robot — no ERRT round them, no velocity check, and a ``direct`` request (the
 last centimetres to the ball) without the contact check — as long as that straight line keeps out of the ball's
-keep-out and any defense area the request forbids (otherwise Nav2Point plans as usual). ERRT and the velocity
+keep-out, any defense area the request forbids and the body of any robot standing on it away from the target
+(otherwise Nav2Point plans as usual). ERRT and the velocity
 check make a robot give way to every robot near its path, which is right in transit and wrong at the end of
 it: the spot between an attacker and our goal, a loose ball, a ball on an opponent's dribbler are *meant* to
 be contested, and a robot that steps aside for an opponent driving at it hands the ball over. Against the
@@ -45,6 +46,15 @@ from sslenv.soccer.observation import ObjectView
 __all__ = ["RobotController", "ControlOutput", "DEFAULT_CLOSE_RANGE"]
 
 DEFAULT_CLOSE_RANGE = 1.0
+_CONTEST_SLACK = 0.07  # a robot this close to contact with the target spot is contesting it (m)
+
+
+def _segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Distance from the point p to the segment a–b (m)."""
+    dx, dy = bx - ax, by - ay
+    n2 = dx * dx + dy * dy
+    u = 0.0 if n2 < 1e-12 else min(max(((px - ax) * dx + (py - ay) * dy) / n2, 0.0), 1.0)
+    return math.hypot(px - ax - u * dx, py - ay - u * dy)
 
 
 @dataclass(frozen=True)
@@ -186,6 +196,13 @@ class RobotController:
         t = request.target
         if math.hypot(t.x - me.x, t.y - me.y) >= self.close_range:
             return False
+        # a robot standing on the way (not at the target: that one is the contest) is driven round, not into
+        contact = 2.0 * self.spec.radius
+        for r in (*world.ours, *world.theirs):
+            if r is me or math.hypot(r.x - t.x, r.y - t.y) < contact + _CONTEST_SLACK:
+                continue
+            if _segment_distance(r.x, r.y, me.x, me.y, t.x, t.y) < contact:
+                return False
         alone = replace(world, ours=(me,), theirs=())
         obstacles = obstacles_from_world(
             alone, robot_id, self.field, avoid_ball=request.avoid_ball, defense_areas=request.defense_areas,
