@@ -190,7 +190,8 @@ class RobotController:
 
     def _close(self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float) -> bool:
         """The close-range shortcut applies: near the target, and the straight line to it is clear of the ball's
-        keep-out and the forbidden defense areas (robots do not count)."""
+        keep-out, the forbidden defense areas and the bodies of robots standing on it (those at the target,
+        contesting it, do not count)."""
         if self.close_range is None or request.give_way or not request.avoid_robots:
             return False
         t = request.target
