@@ -9,8 +9,8 @@ keep-out, any defense area the request forbids and the body of any robot standin
 check make a robot give way to every robot near its path, which is right in transit and wrong at the end of
 it: the spot between an attacker and our goal, a loose ball, a ball on an opponent's dribbler are *meant* to
 be contested, and a robot that steps aside for an opponent driving at it hands the ball over. Against the
-``scripted`` team, whose robots never give way, planning all the way conceded about four times as many goals
-(issue 6; the 50-game figures are in the README). Contact is legal under the
+``scripted`` team, whose robots never give way, planning all the way conceded 105 goals in 50 games, the close
+range 63 (issue 6; README). Contact is legal under the
 env's default rules (the league's crash and pushing fouls are optional and off, SPEC §5); ``close_range=None``
 plans every request to the end — the 2002 behaviour, and the setting for real robots under the league's crash
 rules. Requests with ``give_way`` always plan (keeping the STOP distance; the kick skill lining up behind the
@@ -37,6 +37,7 @@ from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, Motio
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
 from playbook_agent.navigation.obstacles import obstacles_from_world
 from playbook_agent.skills.base import MotionRequest
+from playbook_agent.tactics.oroles import distance_to_segment
 from playbook_agent.world import RobotState, WorldModel
 from sslenv.field import FieldGeometry
 from sslenv.policies.control import go_to
@@ -47,14 +48,6 @@ __all__ = ["RobotController", "ControlOutput", "DEFAULT_CLOSE_RANGE"]
 
 DEFAULT_CLOSE_RANGE = 1.0
 _CONTEST_SLACK = 0.07  # a robot this close to contact with the target spot is contesting it (m)
-
-
-def _segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
-    """Distance from the point p to the segment a–b (m)."""
-    dx, dy = bx - ax, by - ay
-    n2 = dx * dx + dy * dy
-    u = 0.0 if n2 < 1e-12 else min(max(((px - ax) * dx + (py - ay) * dy) / n2, 0.0), 1.0)
-    return math.hypot(px - ax - u * dx, py - ay - u * dy)
 
 
 @dataclass(frozen=True)
@@ -202,7 +195,7 @@ class RobotController:
         for r in (*world.ours, *world.theirs):
             if r is me or math.hypot(r.x - t.x, r.y - t.y) < contact + _CONTEST_SLACK:
                 continue
-            if _segment_distance(r.x, r.y, me.x, me.y, t.x, t.y) < contact:
+            if distance_to_segment(r.x, r.y, me.x, me.y, t.x, t.y) < contact:
                 return False
         alone = replace(world, ours=(me,), theirs=())
         obstacles = obstacles_from_world(

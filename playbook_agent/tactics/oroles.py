@@ -39,6 +39,7 @@ __all__ = [
     "PRESENT_AGE",
     "check_opponent_role",
     "default_opponent_role",
+    "distance_to_segment",
     "opponent_for_role",
     "opponent_role_name",
     "present_opponents",
@@ -103,7 +104,8 @@ def present_opponents(ctx: TacticContext) -> list[RobotState]:
     return [r for r in ctx.world.theirs if r.visible or r.age <= PRESENT_AGE]
 
 
-def _dist_to_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+def distance_to_segment(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Distance from the point p to the segment a–b (m)."""
     sx, sy = bx - ax, by - ay
     n2 = sx * sx + sy * sy
     t = 0.0 if n2 <= 0.0 else max(0.0, min(1.0, ((px - ax) * sx + (py - ay) * sy) / n2))
@@ -163,7 +165,7 @@ def resolve_opponent_role(ctx: TacticContext, name: str, exclude: Collection[int
     elif name == "closest_to_ball":
         key = lambda r: math.hypot(r.x - b.x, r.y - b.y)  # noqa: E731
     elif name == "closest_to_shot":
-        key = lambda r: _dist_to_segment(r.x, r.y, b.x, b.y, gx, 0.0)  # noqa: E731
+        key = lambda r: distance_to_segment(r.x, r.y, b.x, b.y, gx, 0.0)  # noqa: E731
     elif name == "best_shot":
         key = lambda r: (-round(_shot_width(ctx, r), 6), math.hypot(r.x - gx, r.y))  # noqa: E731
     else:  # best_pass
