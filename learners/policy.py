@@ -153,15 +153,27 @@ class RLTeam:
     vector, the others stand still. With ``action_repeat=k`` the policy decides at every k-th call (from the
     first after :meth:`reset`) and repeats its actions in between.
 
+    With ``support`` (a registered team name acting from vector observations, e.g. ``"scripted"``) a model
+    trained with ``control="attacker"`` plays one role inside that team: the support team commands every robot
+    at every call and the learned attacker's action replaces the command of the robot nearest the ball; robot 0
+    (the support team's goalie) is never the attacker. Team name ``rl+scripted:PATH``.
+
     Args:
         context: The team's context (field, team size and layout must match the model's).
         path: The model file.
         deterministic: Act with the policy's mean action (default) or sample.
+        support: The team the attacker plays in (None: the others stand still).
+
+    Raises:
+        ValueError: a ``support`` team for a model trained with ``control="team"``, or one that does not act
+            from vector observations.
     """
 
     observation = "vector"
 
-    def __init__(self, context: TeamContext, path: str | Path, deterministic: bool = True) -> None:
+    def __init__(
+        self, context: TeamContext, path: str | Path, deterministic: bool = True, support: str | None = None
+    ) -> None:
         self.context = context
         self.path = Path(path)
         self.model, self.meta = load_model(self.path, context)
@@ -183,12 +195,26 @@ class RLTeam:
         self.attacker = -1
         self._calls = 0
         self._held: dict[str, np.ndarray] = {}
+        self.support_name = support
+        self.support: Any = None
+        if support is not None:
+            from sslenv.policies import make_team, team_observation
+
+            if self.control != "attacker":
+                raise ValueError(f"RL model {str(self.path)!r} drives the whole team (control='team'); a support "
+                                 f"team ({support!r}) needs a model trained with --control attacker")  # fmt: skip
+            if team_observation(support) != "vector":
+                raise ValueError(f"support team {support!r} acts from {team_observation(support)!r} observations; "
+                                 "expected a team acting from 'vector' observations (e.g. scripted)")  # fmt: skip
+            self.support = make_team(support, context)
 
     def reset(self, seed: int | None = None) -> None:
         """Forget the held action and the attacker; seeds a stochastic policy."""
         self._calls = 0
         self._held = {}
         self.attacker = -1
+        if self.support is not None:
+            self.support.reset(seed)
         if seed is not None and not self.deterministic:
             import torch
 
@@ -202,6 +228,12 @@ class RLTeam:
         self._calls += 1
         if decide:
             self._held = self._decide(observations)
+        if self.support is not None:
+            out = {a: np.asarray(v, dtype=np.float32) for a, v in self.support.act(observations).items()}
+            me = self.context.agents[self.attacker] if self.attacker >= 0 else None
+            if me in observations and me in self._held:
+                out[me] = self._held[me]
+            return {a: out.get(a, self._zero_act) for a in observations}
         return {a: self._held.get(a, self._zero_act) for a in observations}
 
     def _features(self, flat: np.ndarray, n: int) -> np.ndarray:
@@ -221,7 +253,8 @@ class RLTeam:
                          for i in range(len(self.context.agents))]  # fmt: skip
             any_obs = next(iter(present.values()))
             ball = (float(any_obs[10]) * sx, float(any_obs[11]) * sy)  # after the ego block (10 values)
-            self.attacker = pick_attacker(positions, ball, self.attacker, sorted(present))
+            eligible = sorted(i for i in present if self.support is None or i != 0 or len(present) == 1)
+            self.attacker = pick_attacker(positions, ball, self.attacker, eligible)
             action, _ = self.model.policy.predict(self._features(present[self.attacker], 1),
                                                   deterministic=self.deterministic)  # fmt: skip
             action = np.clip(np.asarray(action, dtype=np.float32).reshape(-1), -1.0, 1.0)
@@ -286,18 +319,20 @@ class PoolTeam:
 
 
 class _RLFactory:
-    """Builds :class:`RLTeam` for one model file; has ``observation = "vector"`` for match runners."""
+    """Builds :class:`RLTeam` for one model file (inside a ``support`` team, if given); has ``observation =
+    "vector"`` for match runners."""
 
     observation = "vector"
 
-    def __init__(self, path: str) -> None:
+    def __init__(self, path: str, support: str | None = None) -> None:
         self.path = path
+        self.support = support
 
     def __call__(self, context: TeamContext) -> RLTeam:
-        return RLTeam(context, self.path)
+        return RLTeam(context, self.path, support=self.support)
 
     def __repr__(self) -> str:
-        return f"rl:{self.path}"
+        return f"rl:{self.path}" if self.support is None else f"rl+{self.support}:{self.path}"
 
 
 def rl_factory(path: str | Path) -> _RLFactory:
@@ -313,6 +348,26 @@ def rl_factory(path: str | Path) -> _RLFactory:
         raise ValueError("team 'rl:' needs a model path: rl:path/to/model.zip")
     read_meta(text)
     return _RLFactory(text)
+
+
+def rl_scripted_factory(path: str | Path) -> _RLFactory:
+    """The team factory of ``rl+scripted:PATH``: an attacker model (``--control attacker``) playing the
+    attacker's role in the ``scripted`` team (goalie, circle defenders and supports scripted).
+
+    Raises:
+        FileNotFoundError, ValueError: as :func:`read_meta`; ValueError for a model that drives a whole team.
+    """
+    text = str(path)
+    if text.startswith("rl+scripted:"):
+        text = text[len("rl+scripted:") :]
+    if not text:
+        raise ValueError("team 'rl+scripted:' needs a model path: rl+scripted:path/to/model.zip")
+    meta = read_meta(text)
+    control = meta.get("control", "team")
+    if control != "attacker":
+        raise ValueError(f"team 'rl+scripted:{text}': the model drives the whole team (control={control!r}); "
+                         "rl+scripted needs a model trained with --control attacker")  # fmt: skip
+    return _RLFactory(text, support="scripted")
 
 
 class _TunedFactory:
@@ -354,7 +409,12 @@ class _BanditFactory:
         return f"bandit:{self.path}"
 
 
-PREFIXES: dict[str, Any] = {"rl": rl_factory, "tuned": _TunedFactory, "bandit": _BanditFactory}
+PREFIXES: dict[str, Any] = {
+    "rl": rl_factory,
+    "rl+scripted": rl_scripted_factory,
+    "tuned": _TunedFactory,
+    "bandit": _BanditFactory,
+}
 """Team-name prefixes of learned teams: ``rl:model.zip`` (kind a), ``tuned:params.json`` (b),
 ``bandit:selector.json`` (c)."""
 

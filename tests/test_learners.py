@@ -199,6 +199,13 @@ def test_self_play_pool_and_frozen_rl_opponent(rl_model, tmp_path):
     cfg2 = _cfg(tmp_path, kind="a", opponent=f"rl:{rl_model}", steps=64, eval_games=0, run_name="vs-rl",
                 ppo=TINY_PPO, curriculum=parse_curriculum("small_sided:1"))  # fmt: skip
     assert train(cfg2).is_file()
+    # a team-control model cannot play one role in the scripted team
+    from learners.policy import PREFIXES
+
+    with pytest.raises(ValueError, match="drives the whole team.*--control attacker"):
+        PREFIXES["rl+scripted"](f"rl+scripted:{rl_model}")
+    with pytest.raises(FileNotFoundError, match="nowhere.zip"):
+        PREFIXES["rl+scripted"]("rl+scripted:nowhere.zip")
 
 
 def test_vectorised_envs_in_two_processes(tmp_path):
@@ -321,6 +328,26 @@ def test_attacker_model_plays_as_it_was_trained(tmp_path):
     w = env.match.world
     d = np.hypot(*(w.robots[:5, :2] - w.ball[:2]).T)
     assert d[team.attacker] <= d.min() + 0.3  # the robot nearest the ball attacks
+
+    # inside the scripted team (rl+scripted:PATH): the scripted team commands the others, the model the attacker
+    from learners.policy import PREFIXES
+    from sslenv.policies import make_team
+
+    ctx = TeamContext.from_env(env, "blue")
+    hybrid = PREFIXES["rl+scripted"](f"rl+scripted:{path}")(ctx)
+    alone, scripted = RLTeam(ctx, path), make_team("scripted", ctx)
+    obs, _ = env.reset(seed=3)
+    for t in (hybrid, alone, scripted):
+        t.reset(3)
+    for _ in range(9):
+        ours = {a: o for a, o in obs.items() if a.startswith("blue")}
+        got, learned, script = hybrid.act(ours), alone.act(ours), scripted.act(ours)
+        me = f"blue_{hybrid.attacker}"
+        assert hybrid.attacker != 0, "the support team's goalie is never the attacker"
+        assert np.array_equal(got[me], learned[me]) if alone.attacker == hybrid.attacker else True
+        assert all(np.array_equal(got[a], script[a]) for a in ours if a != me)
+        assert any(np.any(got[a]) for a in ours if a != me), "the others play (the scripted team), not parked"
+        obs, *_ = env.step({**got})
 
 
 # ------------------------------------------------------------------------------------------------ kind b
