@@ -35,6 +35,10 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--video", help="write a video of the match (.gif or .mp4)")
     m.add_argument("--video-every", type=float, default=0.5, help="simulated seconds between video frames")
     m.add_argument("--video-fps", type=float, default=10.0)
+    m.add_argument(
+        "--goal-frames", metavar="DIR",
+        help="write a picture of the last 3 s before every goal into DIR (paths, plays and tactic labels)",
+    )  # fmt: skip
     m.add_argument("--json", help="write the result as JSON here")
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
 
@@ -137,6 +141,7 @@ def _cmd_match(args: argparse.Namespace) -> int:
         video_every_s=args.video_every,
         video_fps=args.video_fps,
         progress=not args.no_progress,
+        goal_frames=args.goal_frames,
     )
     print(
         f"final score: {args.blue} (blue) {result.score_blue} : {result.score_yellow} {args.yellow} (yellow)"
@@ -158,6 +163,8 @@ def _cmd_match(args: argparse.Namespace) -> int:
             )
     if result.video:
         print(f"video: {result.video}")
+    for path in result.goal_frames:
+        print(f"goal replay: {path}")
     if args.json:
         print(f"result: {result.save(args.json)}")
     return 0

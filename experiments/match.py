@@ -37,6 +37,7 @@ class MatchResult:
         kicks: Kicks in the match.
         video: Path of the video written, if any.
         play_statistics: Per team colour, the per-play statistics of a team that keeps them (the playbook).
+        goal_frames: The goal replay pictures written (``goal_frames=DIR``), in order.
     """
 
     blue: str
@@ -53,6 +54,7 @@ class MatchResult:
     kicks: int = 0
     video: str | None = None
     play_statistics: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
+    goal_frames: list[str] = field(default_factory=list)
 
     @property
     def winner(self) -> str:
@@ -87,6 +89,7 @@ def play_match(
     video_fps: float = 10.0,
     video_width: int = 480,
     progress: bool = True,
+    goal_frames: str | Path | None = None,
     **env_kwargs: Any,
 ) -> MatchResult:
     """Play a full match (two halves of ``minutes / 2`` each) and return its result.
@@ -103,6 +106,8 @@ def play_match(
         video_fps: Frames per second of the video (with the defaults it plays at 5× speed).
         video_width: Video width (px).
         progress: Show a progress bar.
+        goal_frames: Write a replay picture of the last 3 s before every goal into this directory
+            (:mod:`experiments.goal_replay`); the files are listed in the result's ``goal_frames``.
         **env_kwargs: More :class:`SSLSoccerEnv` keywords.
 
     Raises:
@@ -134,6 +139,12 @@ def play_match(
         video_every = max(1, int(round(video_every_s / env.physics_config.dt)))
         recorder = VideoRecorder(video, fps=video_fps)
 
+    replay = None
+    if goal_frames is not None:
+        from experiments.goal_replay import GoalReplay
+
+        replay = GoalReplay(goal_frames, env.field, env.match.n_blue)
+
     obs, _ = env.reset(seed=seed)
     if recorder is not None:
         recorder.add(env.render())
@@ -159,6 +170,13 @@ def play_match(
         new_events = first.get("events", ())
         for event in new_events:
             events.append((round(env.match.time, 3), event))
+        if replay is not None:
+            referee = env.match.referee
+            signs = {t: referee.team_sign(t) for t in Team}
+            for event in new_events:
+                if event.startswith("goal_"):
+                    replay.goal(event[len("goal_") :], signs)
+            replay.record(env.match.time, env.match.world, teams, signs)
         if recorder is not None and steps % video_every == 0:
             recorder.add(env.render())
         if bar is not None:
@@ -193,4 +211,5 @@ def play_match(
         play_statistics={
             t.value: p.play_statistics() for t, p in teams.items() if callable(getattr(p, "play_statistics", None))
         },
+        goal_frames=[str(p) for p in replay.written] if replay is not None else [],
     )
