@@ -106,6 +106,11 @@ def add_train_parser(subparsers: Any) -> argparse.ArgumentParser:
         help="kind a: observation features (default raw; egocentric: + ball and goal in the robot's frame)",
     )
     t.add_argument("--reference", help="kind a: a team (e.g. ballchaser) evaluated on the same scenario episodes")
+    t.add_argument(
+        "--support",
+        help="kind a, --control attacker: a team (e.g. scripted) playing our other robots in full games",
+    )
+    t.add_argument("--init-model", help="kind a: start from this model's weights (same control/features)")
     t.add_argument("--self-play-every", type=int, help="kind a: steps between pool snapshots (default 20000)")
     t.add_argument("--pool-size", type=int, help="kind a: snapshots kept in the self-play pool (default 8)")
     t.add_argument("--game-seconds", type=float, help="b, c and evaluation: game length (s, default 60)")
@@ -155,6 +160,8 @@ def config_from_args(args: argparse.Namespace) -> Any:
         "action_repeat": args.action_repeat,
         "features": args.features,
         "reference": args.reference,
+        "support": args.support,
+        "init_model": args.init_model,
     }
     base.update({k: v for k, v in fields.items() if v is not None})
     if args.no_progress:

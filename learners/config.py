@@ -153,6 +153,12 @@ class TrainConfig:
         reference: Kind ``a``: a registered team (e.g. ``ballchaser``) also evaluated on the final evaluation's
             scenario episodes (same seeds; at 60 Hz; with ``control="attacker"`` only its attacker acts), or
             None.
+        support: Kind ``a`` with ``control="attacker"``: a team (e.g. ``"scripted"``, acting from vector
+            observations) that plays our other robots in ``full`` episodes — the learned attacker is then the
+            field robot nearest the ball (never robot 0, the support team's goalie) and its action replaces the
+            support team's command for it. Saved in the model's metadata: ``rl:`` plays the model the same way.
+        init_model: Kind ``a``: start from this model's weights (a ``.zip`` of ``learners.train`` with the same
+            control, features and action repeat), e.g. to fine-tune an attacker inside a team.
         torch_threads: Kind ``a``: torch's intra-op threads in the learner's process (1 is fastest for these small
             networks on a busy machine: measured 0.09 k steps/s with 2 threads against 0.78 k with 1 on the
             project's 2-core machine).
@@ -187,6 +193,8 @@ class TrainConfig:
     action_repeat: int = 1
     features: str = "raw"
     reference: str | None = None
+    support: str | None = None
+    init_model: str | None = None
     torch_threads: int = 1
 
     def __post_init__(self) -> None:
@@ -225,6 +233,14 @@ class TrainConfig:
             raise ValueError(f"features must be one of {FEATURES}, got {self.features!r}")
         if self.reference is not None and (not isinstance(self.reference, str) or not self.reference):
             raise ValueError(f"reference must be a team name or None, got {self.reference!r}")
+        if self.support is not None:
+            if not isinstance(self.support, str) or not self.support:
+                raise ValueError(f"support must be a team name or None, got {self.support!r}")
+            if self.control != "attacker":
+                raise ValueError(f"support {self.support!r} needs control='attacker' (the support team plays the "
+                                 f"other robots), got control={self.control!r}")  # fmt: skip
+        if self.init_model is not None and (not isinstance(self.init_model, str) or not self.init_model):
+            raise ValueError(f"init_model must be a model path or None, got {self.init_model!r}")
         if self.team not in ("blue", "yellow"):
             raise ValueError(f"team must be 'blue' or 'yellow', got {self.team!r}")
         if kind == "a" and not self.curriculum:

@@ -156,7 +156,8 @@ class RLTeam:
     With ``support`` (a registered team name acting from vector observations, e.g. ``"scripted"``) a model
     trained with ``control="attacker"`` plays one role inside that team: the support team commands every robot
     at every call and the learned attacker's action replaces the command of the robot nearest the ball; robot 0
-    (the support team's goalie) is never the attacker. Team name ``rl+scripted:PATH``.
+    (the support team's goalie) is never the attacker. Team name ``rl+scripted:PATH``; a model trained with a
+    support team (its metadata's ``support``) plays inside it as ``rl:PATH`` too.
 
     Args:
         context: The team's context (field, team size and layout must match the model's).
@@ -195,6 +196,8 @@ class RLTeam:
         self.attacker = -1
         self._calls = 0
         self._held: dict[str, np.ndarray] = {}
+        if support is None:
+            support = self.meta.get("support")  # trained inside a team: it plays inside that team
         self.support_name = support
         self.support: Any = None
         if support is not None:

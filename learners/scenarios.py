@@ -23,8 +23,11 @@ first, so one policy fits every robot): in ``empty_goal``, ``goalie`` and ``smal
 (a random id each episode) starts on the field and the rest are parked at our goal line's corners with zero
 actions; in ``full`` every robot is on the field and the policy drives the one nearest the ball
 (:func:`pick_attacker`, the rule :class:`~learners.policy.RLTeam` plays with), the others stand still.
-``action_repeat=k``: every action is held for ``k`` control periods (the policy decides at 60/k Hz); the
-rewards of those periods are summed and an episode may end inside them.
+With ``support`` (a team name, e.g. ``"scripted"``) the other robots of a ``full`` episode are not still: the
+support team commands all of them at every control period and the policy's action replaces its command for the
+attacker, the field robot nearest the ball (robot 0, the support team's goalie, never attacks) — training one
+role inside a team. ``action_repeat=k``: every action is held for ``k`` control periods (the policy decides at
+60/k Hz); the rewards of those periods are summed and an episode may end inside them.
 
 ``info`` at every step has ``scenario``; at the end of an episode also ``goal`` (+1 scored, −1 conceded, 0 none).
 """
@@ -278,6 +281,8 @@ class ScenarioEnv(gymnasium.Env):
         action_repeat: Control periods every action is held for (1: the policy acts at 60 Hz).
         features: ``"raw"`` (the env's vectors) or ``"egocentric"`` (each robot's vector followed by
             :data:`learners.features.EGO_FEATURES`).
+        support: With ``control="attacker"``: a team acting from vector observations that plays our other
+            robots in ``full`` episodes (module docstring); None: they stand still.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
@@ -297,6 +302,7 @@ class ScenarioEnv(gymnasium.Env):
         control: str = "team",
         action_repeat: int = 1,
         features: str = "raw",
+        support: str | None = None,
     ) -> None:
         from learners.features import EGO_FEATURES, FEATURES
         from sslenv.wrappers.single_team import SingleTeamEnv
@@ -310,6 +316,11 @@ class ScenarioEnv(gymnasium.Env):
             raise ValueError(
                 f"action_repeat must be a positive int (control periods per action), got {action_repeat!r}"
             )
+        if support is not None and control != "attacker":
+            raise ValueError(f"support {support!r} needs control='attacker', got control={control!r}")
+        if support is not None and team_observation(support) != "vector":
+            raise ValueError(f"support team {support!r} acts from {team_observation(support)!r} observations; "
+                             "expected a team acting from 'vector' observations (e.g. scripted)")  # fmt: skip
         self.control = control
         self.action_repeat = action_repeat
         self.scenarios = tuple(scenarios)
@@ -362,6 +373,10 @@ class ScenarioEnv(gymnasium.Env):
         self._flat = np.zeros(first.observation_space.shape, dtype=np.float32)
         self._eligible: tuple[int, ...] = tuple(range(self.n_ours))
         self.attacker = 0
+        self.support: Any = None
+        if support is not None:
+            self.support = make_team(support, TeamContext.from_env(first.env, self.team))
+        self._supported = False
         self._rng = np.random.default_rng(seed)
         self._current: Any = None
         self._steps = 0
@@ -443,6 +458,11 @@ class ScenarioEnv(gymnasium.Env):
         self._steps = 0
         self._limit = max(1, int(round(seconds / self.dt)))
         self._eligible = tuple(range(self.n_ours)) if learner is None else (learner,)
+        self._supported = self.support is not None and scenario == "full"
+        if self._supported:
+            self.support.reset(episode_seed)
+            if self.n_ours > 1:
+                self._eligible = tuple(range(1, self.n_ours))  # robot 0 is the support team's goalie
         self.attacker = -1
         info = dict(info, scenario=scenario)
         return self._observe(obs), info
@@ -507,7 +527,10 @@ class ScenarioEnv(gymnasium.Env):
         info: dict[str, Any] = {}
         flat = self._flat
         for _ in range(self.action_repeat):
+            if self._supported:
+                a = self._with_support(a)
             flat, reward, terminated, truncated, info = self._current.step(a)
+            self._flat = flat
             total += reward
             self._steps += 1
             if not terminated and self._steps >= self._limit:
@@ -519,6 +542,15 @@ class ScenarioEnv(gymnasium.Env):
             ours, theirs = info.get("score", (0, 0))
             info["goal"] = int(np.sign(ours - theirs))
         return self._observe(flat), float(total), terminated, truncated, info
+
+    def _with_support(self, full: np.ndarray) -> np.ndarray:
+        """The support team's commands for every robot but the attacker, whose row of ``full`` is kept."""
+        commands = self.support.act(self.team_observations())
+        out = np.array(full, dtype=np.float32, copy=True)
+        for i, agent in enumerate(self._current.agents):
+            if i != self.attacker and agent in commands:
+                out[i * self._act_size : (i + 1) * self._act_size] = np.asarray(commands[agent], dtype=np.float32)
+        return out
 
     def render(self) -> np.ndarray | None:
         """Render the current episode."""

@@ -148,6 +148,7 @@ def _make_env(config: TrainConfig, rank: int, pool_dir: str, setup: Setup) -> An
         control=config.control,
         action_repeat=config.action_repeat,
         features=config.features,
+        support=config.support,
     )
     return Monitor(env, info_keywords=("goal", "scenario"))
 
@@ -298,6 +299,25 @@ def _logger(run_dir: Path) -> Any:
     return configure(str(run_dir), formats)
 
 
+def _init_weights(config: TrainConfig, context: Any) -> dict[str, Any]:
+    """The policy weights of ``config.init_model``, checked against the run (same control, features, action
+    repeat, field and team size).
+
+    Raises:
+        FileNotFoundError, ValueError: a missing file, not a model, or one trained another way.
+    """
+    from learners.policy import load_model
+
+    model, meta = load_model(config.init_model, context)
+    want = {"control": config.control, "features": config.features, "action_repeat": config.action_repeat}
+    have = {"control": meta.get("control", "team"), "features": meta.get("features", "raw"),
+            "action_repeat": int(meta.get("action_repeat", 1))}  # fmt: skip
+    if have != want:
+        diff = ", ".join(f"{k}={have[k]!r} (this run {want[k]!r})" for k in want if have[k] != want[k])
+        raise ValueError(f"init_model {config.init_model!r} was trained with {diff}; expected the same settings")
+    return model.policy.state_dict()
+
+
 def _train_rl(config: TrainConfig, setup: Setup) -> Path:
     from stable_baselines3 import PPO
 
@@ -318,7 +338,9 @@ def _train_rl(config: TrainConfig, setup: Setup) -> Path:
         control=config.control,
         action_repeat=config.action_repeat,
         features=config.features,
+        **({"support": config.support} if config.support is not None else {}),
     )
+    init = _init_weights(config, context) if config.init_model is not None else None
     vec = make_vec_env(config, pool_dir, setup)
     import torch
 
@@ -328,6 +350,12 @@ def _train_rl(config: TrainConfig, setup: Setup) -> Path:
             model = PPO("MlpPolicy", vec, seed=config.seed, device="cpu", verbose=0, **_ppo_kwargs(config))
         except TypeError as error:
             raise ValueError(f"bad PPO option in config.ppo {dict(config.ppo)}: {error}") from None
+        if init is not None:
+            try:
+                model.policy.load_state_dict(init)
+            except RuntimeError as error:
+                shape = f"another network shape than this run's PPO policy ({error.__class__.__name__})"
+                raise ValueError(f"init_model {config.init_model!r} has {shape}; use the same net_arch") from None
         model.set_logger(_logger(run_dir))
         decisions = -(-config.steps // config.action_repeat)
         model.learn(total_timesteps=decisions, callback=_callbacks(config, run_dir, pool_dir, meta))
@@ -382,7 +410,7 @@ def evaluate_scenarios(
     if Path(str(model_path)).suffix == ".zip" or Path(str(model_path)).is_file():
         model, meta = load_model(model_path)
         config = config.replace(control=meta.get("control", "team"), action_repeat=int(meta.get("action_repeat", 1)),
-                                features=meta.get("features", "raw"))  # fmt: skip
+                                features=meta.get("features", "raw"), support=meta.get("support"))  # fmt: skip
     else:
         config = config.replace(action_repeat=1)
     pool_dir = Path(config.run_dir) / "pool"

@@ -243,6 +243,68 @@ def test_attacker_options_are_checked():
     assert TrainConfig.from_dict(cfg.to_dict()) == cfg
 
 
+def test_support_team_plays_the_other_robots_in_full_games():
+    import experiments  # noqa: F401  (registers the playbook's team names)
+
+    with pytest.raises(ValueError, match="support 'scripted' needs control='attacker'"):
+        ScenarioEnv("idle", scenarios=("full",), support="scripted")
+    with pytest.raises(ValueError, match="needs control='attacker'"):
+        TrainConfig(support="scripted")
+    with pytest.raises(ValueError, match="expected a team acting from 'vector'"):
+        ScenarioEnv("idle", scenarios=("full",), control="attacker", support="playbook")
+    env = ScenarioEnv("idle", scenarios=("full", "empty_goal"), control="attacker", action_repeat=2,
+                      support="scripted", seed=0)  # fmt: skip
+    env.reset(seed=4)
+    inner = env._current
+    world = inner.env.match.world
+    start = world.robots[:5, :2].copy()
+    for _ in range(60):
+        env.step(np.zeros(5, dtype=np.float32))
+        assert env.attacker != 0, "the support team's goalie never attacks"
+    moved = np.hypot(*(world.robots[:5, :2] - start).T)
+    assert np.sum(np.delete(moved, env.attacker) > 0.05) >= 2, "the support team moves the other robots"
+    # the support team's commands are what the others get: one step checked against the team itself
+    obs = env.team_observations()
+    expected = env.support.act(obs)
+    full = env._with_support(np.zeros(25, dtype=np.float32))
+    for i, agent in enumerate(inner.agents):
+        row = full[i * 5 : (i + 1) * 5]
+        if i == env.attacker:
+            assert not np.any(row), "the attacker's row is the policy's action"
+        else:
+            assert np.array_equal(row, np.asarray(expected[agent], dtype=np.float32))
+    # outside full games the others stay parked
+    env.reset(seed=4, options={"scenario": "empty_goal"})
+    assert not env._supported and len(env._eligible) == 1
+    env.close()
+
+
+def test_attacker_fine_tuned_inside_the_scripted_team(tmp_path):
+    import torch
+
+    from learners.policy import RLTeam, load_model, read_meta
+    from learners.train import train
+    from sslenv.policies import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    first = train(_cfg(tmp_path, kind="a", opponent="idle", steps=128, ppo=TINY_PPO, control="attacker",
+                       features="egocentric", eval_games=0, run_name="alone",
+                       curriculum=parse_curriculum("empty_goal:1")))  # fmt: skip
+    frozen = dict(TINY_PPO, learning_rate=0.0)  # no update: the run must end with the weights it started from
+    tuned = train(_cfg(tmp_path, kind="a", opponent="ballchaser", steps=128, ppo=frozen, control="attacker",
+                       features="egocentric", support="scripted", init_model=str(first), eval_games=0,
+                       run_name="in-team", curriculum=parse_curriculum("full:1")))  # fmt: skip
+    assert read_meta(tuned)["support"] == "scripted"
+    a, b = load_model(first)[0].policy.state_dict(), load_model(tuned)[0].policy.state_dict()
+    assert all(torch.equal(a[k], b[k]) for k in a), "the run started from init_model's weights"
+    team = RLTeam(TeamContext.from_env(SSLSoccerEnv(), "blue"), tuned)
+    assert team.support_name == "scripted", "rl:PATH of a model trained in a team plays in that team"
+    with pytest.raises(ValueError, match=r"trained with features='egocentric' \(this run 'raw'\)"):
+        train(_cfg(tmp_path, kind="a", opponent="idle", steps=64, ppo=TINY_PPO, control="attacker",
+                   init_model=str(first), eval_games=0, run_name="bad",
+                   curriculum=parse_curriculum("empty_goal:1")))  # fmt: skip
+
+
 def test_attacker_env_drives_one_robot_and_repeats_actions():
     from learners.features import EGO_FEATURES
 
