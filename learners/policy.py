@@ -201,14 +201,10 @@ class RLTeam:
         self.support_name = support
         self.support: Any = None
         if support is not None:
-            from sslenv.policies import make_team, team_observation
+            from learners.scenarios import check_support
+            from sslenv.policies import make_team
 
-            if self.control != "attacker":
-                raise ValueError(f"RL model {str(self.path)!r} drives the whole team (control='team'); a support "
-                                 f"team ({support!r}) needs a model trained with --control attacker")  # fmt: skip
-            if team_observation(support) != "vector":
-                raise ValueError(f"support team {support!r} acts from {team_observation(support)!r} observations; "
-                                 "expected a team acting from 'vector' observations (e.g. scripted)")  # fmt: skip
+            check_support(support, self.control, f"RL model {str(self.path)!r}")
             self.support = make_team(support, context)
 
     def reset(self, seed: int | None = None) -> None:
@@ -256,7 +252,9 @@ class RLTeam:
                          for i in range(len(self.context.agents))]  # fmt: skip
             any_obs = next(iter(present.values()))
             ball = (float(any_obs[10]) * sx, float(any_obs[11]) * sy)  # after the ego block (10 values)
-            eligible = sorted(i for i in present if self.support is None or i != 0 or len(present) == 1)
+            eligible = sorted(present)
+            if self.support is not None and len(eligible) > 1:  # robot 0 is the support team's goalie
+                eligible = [i for i in eligible if i != 0]
             self.attacker = pick_attacker(positions, ball, self.attacker, eligible)
             action, _ = self.model.policy.predict(self._features(present[self.attacker], 1),
                                                   deterministic=self.deterministic)  # fmt: skip
@@ -365,11 +363,9 @@ def rl_scripted_factory(path: str | Path) -> _RLFactory:
         text = text[len("rl+scripted:") :]
     if not text:
         raise ValueError("team 'rl+scripted:' needs a model path: rl+scripted:path/to/model.zip")
-    meta = read_meta(text)
-    control = meta.get("control", "team")
-    if control != "attacker":
-        raise ValueError(f"team 'rl+scripted:{text}': the model drives the whole team (control={control!r}); "
-                         "rl+scripted needs a model trained with --control attacker")  # fmt: skip
+    from learners.scenarios import check_support
+
+    check_support("scripted", read_meta(text).get("control", "team"), f"team 'rl+scripted:{text}'")
     return _RLFactory(text, support="scripted")
 
 

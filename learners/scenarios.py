@@ -46,7 +46,16 @@ from sslenv.field import FieldGeometry
 from sslenv.policies.base import TeamContext, TeamPolicy, make_team, team_observation
 from sslenv.types import Team
 
-__all__ = ["CONTROLS", "SCENARIOS", "MaskedTeam", "Scenario", "ScenarioEnv", "pick_attacker", "sample_start"]
+__all__ = [
+    "CONTROLS",
+    "SCENARIOS",
+    "MaskedTeam",
+    "Scenario",
+    "ScenarioEnv",
+    "check_support",
+    "pick_attacker",
+    "sample_start",
+]
 
 _R = 0.09  # robot radius used for spacing (m)
 _BALL_CLEAR = 0.2  # robots start at least this far from the ball (m)
@@ -156,6 +165,19 @@ def _our_parking(field: FieldGeometry, n: int) -> list[tuple[float, float]]:
         side = 1.0 if k % 2 == 0 else -1.0
         spots.append((x, side * (hw - 1.5 * _R - (k // 2) * 3.0 * _R)))
     return spots
+
+
+def check_support(support: str, control: str, owner: str) -> None:
+    """Raise ``ValueError`` unless ``support`` can play the other robots of a learned ``control`` policy: the
+    policy must drive one attacker and the support team act from vector observations (``owner`` names what
+    asks, for the message)."""
+    if control != "attacker":
+        raise ValueError(f"{owner}: a support team ({support!r}) plays the robots a learned attacker does not; "
+                         f"it needs control='attacker' (--control attacker), got control={control!r}")  # fmt: skip
+    mode = team_observation(support)
+    if mode != "vector":
+        raise ValueError(f"{owner}: support team {support!r} acts from {mode!r} observations; expected a team "
+                         "acting from 'vector' observations (e.g. scripted)")  # fmt: skip
 
 
 def pick_attacker(
@@ -316,11 +338,8 @@ class ScenarioEnv(gymnasium.Env):
             raise ValueError(
                 f"action_repeat must be a positive int (control periods per action), got {action_repeat!r}"
             )
-        if support is not None and control != "attacker":
-            raise ValueError(f"support {support!r} needs control='attacker', got control={control!r}")
-        if support is not None and team_observation(support) != "vector":
-            raise ValueError(f"support team {support!r} acts from {team_observation(support)!r} observations; "
-                             "expected a team acting from 'vector' observations (e.g. scripted)")  # fmt: skip
+        if support is not None:
+            check_support(support, control, "ScenarioEnv")
         self.control = control
         self.action_repeat = action_repeat
         self.scenarios = tuple(scenarios)

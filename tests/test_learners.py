@@ -202,7 +202,7 @@ def test_self_play_pool_and_frozen_rl_opponent(rl_model, tmp_path):
     # a team-control model cannot play one role in the scripted team
     from learners.policy import PREFIXES
 
-    with pytest.raises(ValueError, match="drives the whole team.*--control attacker"):
+    with pytest.raises(ValueError, match="needs control=.attacker. \\(--control attacker\\)"):
         PREFIXES["rl+scripted"](f"rl+scripted:{rl_model}")
     with pytest.raises(FileNotFoundError, match="nowhere.zip"):
         PREFIXES["rl+scripted"]("rl+scripted:nowhere.zip")
@@ -246,7 +246,7 @@ def test_attacker_options_are_checked():
 def test_support_team_plays_the_other_robots_in_full_games():
     import experiments  # noqa: F401  (registers the playbook's team names)
 
-    with pytest.raises(ValueError, match="support 'scripted' needs control='attacker'"):
+    with pytest.raises(ValueError, match="needs control=.attacker."):
         ScenarioEnv("idle", scenarios=("full",), support="scripted")
     with pytest.raises(ValueError, match="needs control='attacker'"):
         TrainConfig(support="scripted")
