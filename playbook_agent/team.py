@@ -86,6 +86,11 @@ class PlaybookTeam:
         close_range: Within this distance of its target (m) a robot drives straight at it without giving way to
             other robots (:mod:`playbook_agent.tactics.controller`); None plans every request to the end (the
             2002 behaviour; for real robots under the league's crash rules).
+        ball_in_own_area: A field robot playing the ball (kick, steal, clear, collect, dribble) may go into our
+            own defense area (its other moves keep out). Contact with the ball there is legal while the optional
+            defender-in-area foul is off (the default, SPEC §5); False keeps every field robot out (the league's
+            rule, for real robots). Measured against ``scripted`` over seeds 0–47 (2 × 60 s games): 34 : 47
+            goals with it, 34 : 60 without.
     """
 
     observation = "frames"
@@ -107,6 +112,7 @@ class PlaybookTeam:
         navigation: dict[str, Any] | None = None,
         motion: str = "paper",
         close_range: float | None = DEFAULT_CLOSE_RANGE,
+        ball_in_own_area: bool = True,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -153,6 +159,7 @@ class PlaybookTeam:
         ]
         self.seed = seed
         self.rng = np.random.default_rng(seed)
+        self.ball_areas = "none" if ball_in_own_area else "own"
         self.possession = PossessionTracker()
         self.predicates = PredicateState()
         self.game: GameState | None = None
@@ -357,6 +364,7 @@ class PlaybookTeam:
             opponent=self.opponent_summary,
             opponent_speed=opp_speed,
             opponent_accel=opp_accel,
+            ball_areas=self.ball_areas,
         )
         self.ctx = ctx
         # a new set piece ends the running play (its situation is gone)

@@ -247,3 +247,21 @@ def test_bench_tactics_prints_every_check():
     names = [c["name"] for c in record["checks"]]
     assert any("empty goal" in n for n in names) and any("saves" in n for n in names)
     assert all(set(c) == {"name", "value", "unit", "target", "met"} for c in record["checks"])
+
+
+def test_a_robot_playing_the_ball_may_enter_our_defense_area_only_when_allowed():
+    """ctx.ball_areas: a loose ball inside our defense area is played from inside it with "none"; with "own" (the
+    league's rule for field robots) the lining-up point stays out of the area."""
+    import dataclasses
+
+    half, depth = FIELD.half_length, FIELD.defense_depth
+    ball = (-half + 0.12, 0.15)  # inside our defense area, slow: active_def clears it
+    for areas, inside_ok in (("none", True), ("own", False)):
+        me = robot(1, -half + 0.6, 0.6)
+        tactic = make_tactic("active_def")
+        ctx = dataclasses.replace(ctx_for(world([robot(0, -half + 0.1, -0.2), me], ball=ball)), ball_areas=areas)
+        request = tactic.tick(ctx, 1)
+        assert request.defense_areas == ("none" if inside_ok else "own")
+        t = request.target
+        in_area = t.x < -half + depth + 0.09 and abs(t.y) < FIELD.defense_width / 2 + 0.09
+        assert in_area == inside_ok, (areas, t)

@@ -72,7 +72,7 @@ class _KickTactic(Tactic):
 
     def _kick(self, ctx: TacticContext, me: RobotState, aim: tuple[float, float], speed: float, tol=None):
         skill = self.skill(ctx, me.id)
-        request = skill(ctx.world, me, aim, speed, ctx.ball_decel, aim_tolerance=tol)
+        request = skill(ctx.world, me, aim, speed, ctx.ball_decel, defense_areas=ctx.ball_areas, aim_tolerance=tol)
         if skill.status is SkillStatus.SUCCEEDED:
             self.status = TacticStatus.SUCCEEDED
         return request
@@ -256,7 +256,7 @@ class ReceivePass(_ReceiveTactic):
         if self.wait is None:
             self.wait = (me.x, me.y)
         skill = self.skill(ctx, me)
-        request = skill(ctx.world, me, self.wait, ctx.ball_decel, collect_distance=0.5)
+        request = skill(ctx.world, me, self.wait, ctx.ball_decel, defense_areas=ctx.ball_areas, collect_distance=0.5)
         if skill.status is SkillStatus.SUCCEEDED:
             self.status = TacticStatus.SUCCEEDED
         elif skill.status is SkillStatus.FAILED:
@@ -375,7 +375,7 @@ class _DribbleTactic(Tactic):
             self.arrived = True
         if self.arrived:
             return None
-        request = self._dribble(ctx.world, me, self.point, tolerance=0.1)
+        request = self._dribble(ctx.world, me, self.point, tolerance=0.1, defense_areas=ctx.ball_areas)
         if self._dribble.status is SkillStatus.FAILED:
             self.status = TacticStatus.FAILED
         return request
@@ -505,6 +505,7 @@ class Steal(Tactic):
                 avoid_robots=False,
                 max_speed=0.6,
                 max_accel=1.2,
+                defense_areas=ctx.ball_areas,
                 label="pull away",
             )
         # approach: the point on the ball's side toward `side`, then drive onto the ball
@@ -533,10 +534,13 @@ class Steal(Tactic):
                 avoid_robots=False,
                 direct=True,
                 max_speed=0.8,
+                defense_areas=ctx.ball_areas,
                 label="steal: push in",
             )
         tx, ty = b.x + ux * (contact + 0.12), b.y + uy * (contact + 0.12)
-        return MotionRequest(MotionTarget(tx, ty, approach, 0.0), dribble=True, label="steal: approach")
+        return MotionRequest(
+            MotionTarget(tx, ty, approach, 0.0), dribble=True, defense_areas=ctx.ball_areas, label="steal: approach"
+        )
 
 
 @register_tactic

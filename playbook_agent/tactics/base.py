@@ -90,6 +90,9 @@ class TacticContext:
         opponent_speed: The opponents' speed bound in intercept and pass-safety estimates (m/s): the default
             robot model's, or the model's estimate of their top speed once it is confident.
         opponent_accel: Their acceleration in those estimates (m/s²).
+        ball_areas: The defense areas a robot playing the ball (kicking, stealing, collecting, dribbling) keeps
+            out of: ``"own"`` (the league's rule for field robots) or ``"none"`` (our own defense area allowed,
+            as when the optional defender-in-area foul is off; :class:`~playbook_agent.PlaybookTeam`'s default).
         cache: Per-frame memo for evaluations several tactics share (cleared each frame by the owner).
     """
 
@@ -108,6 +111,7 @@ class TacticContext:
     opponent: Any = None
     opponent_speed: float = ROBOT_MAX_SPEED
     opponent_accel: float = ROBOT_ACCEL
+    ball_areas: str = "own"
     cache: dict[Any, Any] = field(default_factory=dict)
 
     @property
