@@ -27,20 +27,15 @@ BACKENDS = ("sim", "simproto", "grsim", "real")
 GRSIM_VISION_PORT = 10020
 
 
-def _team_spec(
-    team: str, playbook: str | None, close_range: float | None | str = "default", ball_in_own_area: bool = True
-) -> Any:
-    """A registered team name, or (for the playbook with another playbook file, close range or defense-area
-    rule) a factory."""
+def _team_spec(team: str, playbook: str | None, close_range: float | None | str = "default") -> Any:
+    """A registered team name, or (for the playbook with another playbook file or close range) a factory."""
     import experiments  # noqa: F401  (registers the playbook team)
 
-    if team != "playbook" or (playbook is None and close_range == "default" and ball_in_own_area):
+    if team != "playbook" or (playbook is None and close_range == "default"):
         return team
     from playbook_agent.team import PlaybookTeam
 
     options: dict[str, Any] = {} if close_range == "default" else {"close_range": close_range}
-    if not ball_in_own_area:
-        options["ball_in_own_area"] = False
 
     def factory(context: Any) -> Any:
         return PlaybookTeam(context, playbook=playbook, **options)
@@ -113,8 +108,7 @@ def run(
     ours = Team.parse(colour)
     if close_range == "auto":
         close_range = None if backend == "real" else "default"
-    # on real robots the league's rules hold: field robots keep out of our defense area
-    teams: dict[Team, Any] = {ours: _team_spec(team, playbook, close_range, ball_in_own_area=backend != "real")}
+    teams: dict[Team, Any] = {ours: _team_spec(team, playbook, close_range)}
     if backend == "sim" and opponent is None:
         opponent = "idle"
     if opponent is not None:

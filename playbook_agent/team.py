@@ -87,10 +87,10 @@ class PlaybookTeam:
             other robots (:mod:`playbook_agent.tactics.controller`); None plans every request to the end (the
             2002 behaviour; for real robots under the league's crash rules).
         ball_in_own_area: A field robot playing the ball (kick, steal, clear, collect, dribble) may go into our
-            own defense area (its other moves keep out). Contact with the ball there is legal while the optional
-            defender-in-area foul is off (the default, SPEC §5); False keeps every field robot out (the league's
-            rule, for real robots). Measured against ``scripted`` over seeds 0–47 (2 × 60 s games): 34 : 47
-            goals with it, 34 : 60 without.
+            own defense area (its other moves keep out) — legal while the optional defender-in-area foul is off
+            (SPEC §5). False (the default) keeps every field robot out, the league's rule. Not a measurable gain:
+            50 games against ``scripted`` (seeds 0–49, 2 × 60 s) went 8 / 16 / 26, goals 26 : 57, against
+            10 / 18 / 22, 37 : 63 without (paired −0.10 goals per game, 95 % −0.60 to +0.40).
     """
 
     observation = "frames"
@@ -112,7 +112,7 @@ class PlaybookTeam:
         navigation: dict[str, Any] | None = None,
         motion: str = "paper",
         close_range: float | None = DEFAULT_CLOSE_RANGE,
-        ball_in_own_area: bool = True,
+        ball_in_own_area: bool = False,
     ) -> None:
         from playbook_agent.plays import load_playbook
 

@@ -374,3 +374,17 @@ def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robo
     for bad in (-0.1, float("nan"), "1"):
         with pytest.raises(ValueError, match="close_range"):
             controller(close_range=bad)
+
+
+def test_ball_in_own_area_reaches_the_tactics():
+    import experiments  # noqa: F401  (registers the playbook team)
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames", "yellow": "vector"})
+    obs, _ = env.reset(seed=0)
+    for allowed, areas in ((False, "own"), (True, "none")):
+        team = PlaybookTeam(TeamContext.from_env(env, "blue"), ball_in_own_area=allowed)
+        team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        assert team.ctx is not None and team.ctx.ball_areas == areas

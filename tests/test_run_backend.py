@@ -85,11 +85,10 @@ def test_the_playbook_plans_every_move_round_robots_on_real_robots_unless_told_o
     env = ssl_soccer_v0.parallel_env()
     context = TeamContext.from_env(env, "blue")
     assert _team_spec("playbook", None) == "playbook"  # the team's own default
-    real = _team_spec("playbook", None, None, ball_in_own_area=False)(context)  # run(backend="real") on "auto"
+    real = _team_spec("playbook", None, None)(context)  # what run() passes for backend="real" on "auto"
     assert all(c.close_range is None for c in real.controllers)
-    assert real.ball_areas == "own", "on real robots field robots keep out of our defense area"
     chosen = _team_spec("playbook", None, 0.5)(context)
-    assert all(c.close_range == 0.5 for c in chosen.controllers) and chosen.ball_areas == "none"
+    assert all(c.close_range == 0.5 for c in chosen.controllers)
     assert _close_range("none") is None and _close_range("auto") == "auto" and _close_range("0.8") == 0.8
     for bad in ("-1", "far", "inf"):
         assert main(["run", "--backend", "sim", "--close-range", bad, "--duration", "0.1"]) != 0

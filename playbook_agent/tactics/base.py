@@ -92,7 +92,7 @@ class TacticContext:
         opponent_accel: Their acceleration in those estimates (m/s²).
         ball_areas: The defense areas a robot playing the ball (kicking, stealing, collecting, dribbling) keeps
             out of: ``"own"`` (the league's rule for field robots) or ``"none"`` (our own defense area allowed,
-            as when the optional defender-in-area foul is off; :class:`~playbook_agent.PlaybookTeam`'s default).
+            as when the optional defender-in-area foul is off: ``PlaybookTeam(ball_in_own_area=True)``).
         cache: Per-frame memo for evaluations several tactics share (cleared each frame by the owner).
     """
 
