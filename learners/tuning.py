@@ -17,7 +17,7 @@ parameter                  range         default  effect
 ``mark_distance``          0.18 … 0.5    0.27     m that ``mark`` and ``screen`` stand from their opponent
 ``opportunism_s``          0.1 … 1.2     0.5      a robot this close in time to the ball shoots/clears (s)
 ``open_shot_deg``          1 … 12        4        open angle an opportunistic shot needs (degrees)
-``goalie_arc_radius``      0.45 … 0.7    0.55     radius of the goalie's arc (m)
+``goalie_min_x``           0.09 … 0.25   0.12     how far in front of the goal line the goalie stands (m)
 =========================  ============  =======  ============================================================
 
 :func:`cem` is the learner: the cross-entropy method over the normalised vector, every candidate of a
@@ -77,7 +77,7 @@ PARAM_SPACE: tuple[ParamSpec, ...] = (
     ParamSpec("mark_distance", 0.18, 0.5, DEFAULT_CONFIG.mark_distance, "m from a marked opponent"),
     ParamSpec("opportunism_s", 0.1, 1.2, 0.5, "s to the ball within which a robot takes an open shot or a clear"),
     ParamSpec("open_shot_deg", 1.0, 12.0, 4.0, "degrees of open angle an opportunistic shot needs"),
-    ParamSpec("goalie_arc_radius", 0.45, 0.7, DEFAULT_CONFIG.goalie_arc_radius, "m, the goalie's arc radius"),
+    ParamSpec("goalie_min_x", 0.09, 0.25, DEFAULT_CONFIG.goalie_min_x, "m, the goalie in front of the goal line"),
 )
 _BY_NAME = {p.name: p for p in PARAM_SPACE}
 
@@ -150,7 +150,7 @@ def _tune_tactic(tactic: Any, params: TacticParams) -> Any:
         tactic.dmax = max(tactic.dmin, tactic.dmax + off)
     if isinstance(tactic, _DefenseTactic):
         tactic.config = replace(
-            tactic.config, mark_distance=params["mark_distance"], goalie_arc_radius=params["goalie_arc_radius"]
+            tactic.config, mark_distance=params["mark_distance"], goalie_min_x=params["goalie_min_x"]
         )
     return tactic
 

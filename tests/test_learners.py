@@ -427,6 +427,15 @@ def test_tuned_executor_applies_parameters():
     assert isinstance(shoot, TunedShoot) and shoot.offset == 0.5
     assert block.dmin == pytest.approx(0.5) and block.dmax == pytest.approx(0.9)
     assert mark.config.mark_distance == 0.4
+    # the goalie's parameter moves the default (line) goalie: its spot is goalie_min_x in front of the goal line
+    from learners.tuning import _tune_tactic
+    from playbook_agent.tactics import make_tactic
+    from playbook_agent.tactics.defense import goalie_spot
+
+    field = get_field("cmdragons2002")
+    goalie = _tune_tactic(make_tactic("goalie"), check_params({"goalie_min_x": 0.2}))
+    x, _ = goalie_spot((0.0, 0.3), (-field.half_length, 0.0), field, goalie.config)
+    assert x == pytest.approx(-field.half_length + 0.2)
     with pytest.raises(ValueError, match="unknown tactic parameter"):
         check_params({"aim": 1})
     with pytest.raises(ValueError, match=r"block_offset.*\[-0.1, 0.3\]"):
