@@ -9,6 +9,7 @@ datagram was lost. Nothing leaves the machine: multicast goes out on the loopbac
 
 from __future__ import annotations
 
+import errno
 import socket
 import threading
 import time
@@ -58,6 +59,17 @@ class Loop:
         publish: dict | None = None,
         **sim_kw,
     ):
+        # the ports picked here are free when picked, but another socket (the server's own ephemeral ports) may
+        # take one before the backend binds it: pick again then (a race of the test, not of the code under test)
+        for attempt in range(5):
+            try:
+                self._open(protocol, multicast, lockstep, lockstep_wait_s, publish, sim_kw)
+                return
+            except OSError as error:
+                if error.errno != errno.EADDRINUSE or attempt == 4:
+                    raise
+
+    def _open(self, protocol, multicast, lockstep, lockstep_wait_s, publish, sim_kw) -> None:
         vport, rport = _free_port(), _free_port()
         vgroup = net.VISION_GROUP if multicast else None
         rgroup = net.REFEREE_GROUP if multicast else None
@@ -83,7 +95,14 @@ class Loop:
             "sync_referee": True,
             "wait_s": 0.5,
         }
-        self.backend = ExternalSimBackend(
+        try:
+            self.backend = self._backend(protocol, grsim_port, vport, vgroup, rport, rgroup, lockstep, lock)
+        except OSError:
+            self.server.close()
+            raise
+
+    def _backend(self, protocol, grsim_port, vport, vgroup, rport, rgroup, lockstep, lock) -> ExternalSimBackend:
+        return ExternalSimBackend(
             protocol,
             control_port=self.server.control_port,
             blue_port=self.server.port("blue"),
