@@ -78,8 +78,8 @@ class PlaybookTeam:
             ``{"reuse_path": 0, "unreachable_budget": None}`` for the paper's replanning every frame).
         decide: ``"vision"`` (default): the team decides — play, roles, tactics, ERRT — on control steps that
             bring new vision frames (or a new referee command), as the 2002 system ran once per camera frame;
-            the steps in between only re-run Go2Point and the velocity check from the predicted state toward
-            the waypoints already chosen. ``"every_step"``: decide on every control step.
+            the steps in between only command the robots toward the waypoints already chosen (see
+            ``between_frames``). ``"every_step"``: decide on every control step.
         motion: ``"paper"`` (Nav2Point and Go2Point) or ``"point"``, an ablation that drives every request
             straight to its target with the baseline teams' point controller (see
             :mod:`playbook_agent.tactics.controller`); registered as the team ``playbook-point``.
@@ -91,6 +91,10 @@ class PlaybookTeam:
             (SPEC §5). False (the default) keeps every field robot out, the league's rule. Not a measurable gain:
             50 games against ``scripted`` (seeds 0–49, 2 × 60 s) went 8 / 16 / 26, goals 26 : 57, against
             10 / 18 / 22, 37 : 63 without (paired −0.10 goals per game, 95 % −0.60 to +0.40).
+        between_frames: What a step without new vision commands (``decide="vision"``): ``"follow"`` (default)
+            reads the command off the Go2Point profiles the last decision planned (no planning; a command the
+            velocity check replaced is planned again), ``"replan"`` re-runs Go2Point from the predicted state.
+            Either way the velocity check runs again on the predicted world.
     """
 
     observation = "frames"
@@ -113,6 +117,7 @@ class PlaybookTeam:
         motion: str = "paper",
         close_range: float | None = DEFAULT_CLOSE_RANGE,
         ball_in_own_area: bool = False,
+        between_frames: str = "follow",
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -154,6 +159,7 @@ class PlaybookTeam:
                 navigation=navigation,
                 motion=motion,
                 close_range=close_range,
+                between_frames=between_frames,
             )  # fmt: skip
             for i, spec in enumerate(context.specs)
         ]

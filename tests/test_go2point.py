@@ -291,3 +291,29 @@ def test_an_unreachable_pass_through_speed_never_makes_the_robot_back_away(make)
     cmd = go(MotionTarget(1.28, 0.63, math.pi, 0.5), (1.30, 0.63, math.pi, 0.0, 0.0, 0.0))
     world_vx = math.cos(math.pi) * cmd.vx - math.sin(math.pi) * cmd.vy
     assert world_vx < -1e-3
+
+
+def test_follow_reads_the_next_command_off_the_last_plan_as_planning_again_would():
+    """Between vision frames the team reads commands off the profiles of its last decision (``follow``) instead
+    of planning again from the predicted state: along the plan the two agree."""
+    target = MotionTarget(1.2, -0.6, 1.5)
+    go = Go2Point(omnibot(), DT)
+    assert go.follow((0.0, 0.0, 0.0, 0.0, 0.0, 0.0), DT) is None  # nothing planned yet
+    state = (0.1, 0.2, -0.3, 0.4, 0.1, 0.5)
+    go(target, state)
+    translation, rotation = go._plans[0], go._plans[1]
+    for k in (1, 2, 5):
+        t = k * DT
+        x, y, vx, vy = translation.state(t)[:4]
+        th, w = rotation.state(t)[:2]
+        on_plan = (x, y, th, vx, vy, w)
+        followed = go.follow(on_plan, t)
+        replanned = Go2Point(omnibot(), DT)(target, on_plan)
+        assert math.hypot(followed.vx - replanned.vx, followed.vy - replanned.vy) < 0.02  # m/s
+        assert abs(followed.omega - replanned.omega) < 0.05  # rad/s
+        assert abs(followed.eta - replanned.eta) < 0.02  # s
+    with pytest.raises(ValueError, match="elapsed"):
+        go.follow(state, -0.1)
+    diff = Go2Point(diffbot(), DT)
+    diff(target, state)
+    assert diff.follow(state, DT) is None  # a diffbot always plans again

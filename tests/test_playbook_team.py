@@ -315,6 +315,8 @@ def test_the_point_motion_ablation_drives_straight_at_the_target_and_rejects_unk
 
     with pytest.raises(ValueError, match="motion must be 'paper' or 'point'"):
         RobotController(omnibot(), 1 / 60, FIELD, 4.0, motion="fast")
+    with pytest.raises(ValueError, match="between_frames must be one of"):
+        RobotController(omnibot(), 1 / 60, FIELD, 4.0, between_frames="hold")
     # an opponent stands on the straight line: the paper's stack plans round it, the ablation drives at it
     ours = (robot(1, -0.5, 0.0),)
     theirs = (RobotState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)

@@ -28,6 +28,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -38,7 +39,7 @@ from playbook_agent.motion.sync_2d import (
     _plan_rotation,
     wrap_angle,
 )
-from playbook_agent.motion.trapezoid import DEFAULT_SAFETY_FACTOR, _build, _time
+from playbook_agent.motion.trapezoid import DEFAULT_SAFETY_FACTOR, Profile1D, _build, _time
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 
@@ -225,6 +226,9 @@ class Go2Point:
             omega_in_place=max(spec.max_turn_in_place_speed, spec.max_angular_speed),
             wheel_rows=rows,
         )
+        # the last omni command's profiles, for :meth:`follow`: (translation or None when holding, rotation,
+        # target, clamped, holding, eta)
+        self._plans: tuple[Any, Profile1D, MotionTarget, bool, bool, float] | None = None
         if field is not None:
             self._bounds: tuple[float, float] | None = (
                 field.boundary_half_length - spec.radius,
@@ -340,7 +344,49 @@ class Go2Point:
         c, s = math.cos(th), math.sin(th)
         cvx, cvy = c * wx + s * wy, c * wy - s * wx
         eta = t_move if t_move > rotation.duration else rotation.duration
+        self._plans = (None if holding else plan, rotation, goal, clamped, holding, eta)
         return MotionCommand(cvx, cvy, omega, self._wheels(cvx, cvy, omega), eta, goal, clamped, False, holding)
+
+    def follow(self, state: Sequence[float] | np.ndarray, elapsed: float) -> MotionCommand | None:
+        """The command ``elapsed`` s after the last :meth:`command`, read off the profiles that call planned
+        instead of planning again (omnidirectional robots; None for a diffbot or before any command).
+
+        For control steps between two vision frames: the state then is the tracker's prediction along the
+        commands already sent, so planning again from it would give the same profiles shifted by ``elapsed``.
+        The command keeps the same bounds as :meth:`command`: the speed bound and what the traction limit
+        reaches from ``state``'s velocity in one period.
+
+        Args:
+            state: ``(x, y, theta, vx, vy, omega)`` now (world frame).
+            elapsed: Time since the state the last command was planned from (s, >= 0).
+        """
+        plans = self._plans
+        if plans is None or self.spec.is_diff:
+            return None
+        if not (math.isfinite(elapsed) and elapsed >= 0.0):
+            raise ValueError(f"elapsed must be a finite time >= 0 s, got {elapsed!r}")
+        plan, rotation, goal, clamped, holding, eta = plans
+        _, _, th, vx, vy, _ = self._state(state)
+        lim = self._limits
+        t = elapsed + self.dt
+        if plan is None:
+            wx = wy = 0.0
+        else:
+            wx, wy = plan.state(t)[2:4]
+            speed = math.hypot(wx, wy)
+            if speed > lim.speed:
+                wx, wy = wx * lim.speed / speed, wy * lim.speed / speed
+            step = lim.accel * self.dt
+            ex, ey = wx - vx, wy - vy
+            need = math.hypot(ex, ey)
+            if need > step:
+                k = step * 0.999 / need
+                wx, wy = vx + ex * k, vy + ey * k
+        omega = rotation.state(t)[1]
+        c, s = math.cos(th), math.sin(th)
+        cvx, cvy = c * wx + s * wy, c * wy - s * wx
+        left = eta - elapsed if eta > elapsed else 0.0
+        return MotionCommand(cvx, cvy, omega, self._wheels(cvx, cvy, omega), left, goal, clamped, False, holding)
 
     def _diff(
         self, goal: MotionTarget, clamped: bool, x: float, y: float, th: float, vx: float, vy: float, w: float

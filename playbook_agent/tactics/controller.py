@@ -47,6 +47,7 @@ from sslenv.soccer.observation import ObjectView
 __all__ = ["RobotController", "ControlOutput", "DEFAULT_CLOSE_RANGE"]
 
 DEFAULT_CLOSE_RANGE = 1.0
+_BETWEEN_FRAMES = ("follow", "replan")
 _CONTEST_SLACK = 0.07  # a robot this close to contact with the target spot is contesting it (m)
 
 
@@ -97,6 +98,7 @@ class RobotController:
         navigation: dict[str, Any] | None = None,
         motion: str = "paper",
         close_range: float | None = DEFAULT_CLOSE_RANGE,
+        between_frames: str = "follow",
     ):
         if motion not in ("paper", "point"):
             raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
@@ -104,6 +106,9 @@ class RobotController:
             isinstance(close_range, (int, float)) and math.isfinite(close_range) and close_range >= 0
         ):
             raise ValueError(f"close_range must be a distance >= 0 m or None, got {close_range!r}")
+        if between_frames not in _BETWEEN_FRAMES:
+            raise ValueError(f"between_frames must be one of {_BETWEEN_FRAMES}, got {between_frames!r}")
+        self.between_frames = between_frames
         self.close_range = None if close_range is None else float(close_range)
         self.motion = motion
         self.spec = spec
@@ -121,8 +126,8 @@ class RobotController:
             spec.max_speed, spec.max_accel, spec.radius, SafetyConfig(clearance=0.0), forward_only=spec.is_diff
         )
         # what the last full call steered toward, for :meth:`repeat`: (request, Go2Point target, final, the
-        # velocity check it ran: "full", "contact" or None)
-        self._last: tuple[MotionRequest, MotionTarget, bool, str | None] | None = None
+        # velocity check it ran: "full", "contact" or None, the world time it planned at, its Go2Point)
+        self._last: tuple[MotionRequest, MotionTarget, bool, str | None, float, Go2Point | None] | None = None
 
     def reset(self, seed: int | None = None) -> None:
         """Forget the planner's cache."""
@@ -155,7 +160,7 @@ class RobotController:
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
         if self.motion == "point":
-            self._last = (request, request.target, True, None)
+            self._last = (request, request.target, True, None, world.time, None)
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         final = True
@@ -165,9 +170,11 @@ class RobotController:
             yields = self.close_range is None or request.give_way
             check = "contact" if request.direct and request.avoid_robots and yields else None
             motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
+            changed = False
             if check is not None:
-                motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check)
-            self._last = (request, request.target, True, check)
+                motion, verdict = nav.check_velocity(world, robot_id, motion, self._contact_check)
+                changed = verdict is not None and verdict.changed
+            self._last = (request, request.target, True, check, world.time, None if changed else go)
         else:
             cmd = nav(
                 world,
@@ -178,7 +185,9 @@ class RobotController:
                 avoid_robots=request.avoid_robots,
             )
             motion, final = cmd.motion, cmd.final
-            self._last = (request, cmd.waypoint, final, "full" if request.avoid_robots else None)
+            # a command the velocity check replaced is not Go2Point's: the next step plans again
+            follow = None if cmd.safety is not None and cmd.safety.changed else nav.go2point
+            self._last = (request, cmd.waypoint, final, "full" if request.avoid_robots else None, world.time, follow)
         return self._output(motion, request, final)
 
     def _close(self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float) -> bool:
@@ -205,20 +214,27 @@ class RobotController:
         return obstacles._segment_free_xy(me.x, me.y, t.x, t.y)
 
     def repeat(self, world: WorldModel, robot_id: int) -> ControlOutput | None:
-        """The last call's request again without replanning: Go2Point from the robot's new state toward the
-        waypoint the planner chose last time, under the same velocity check. For control steps between two
-        vision frames, where the world model has only been predicted forward (the obstacles are where the
-        planner already put them). None before the first call."""
+        """The last call's request again without replanning, under the same velocity check. For control steps
+        between two vision frames, where the world model has only been predicted forward (the obstacles are
+        where the planner already put them). With ``between_frames="follow"`` the command is read off the
+        Go2Point profiles the last call planned (:meth:`Go2Point.follow`), otherwise (and for a diffbot, or
+        after the velocity check replaced the last call's command) Go2Point plans again from the robot's new
+        state toward the waypoint chosen last time. None before the first call."""
         if self._last is None:
             return None
         me = world.our_robot(robot_id)
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
-        request, waypoint, final, check = self._last
+        request, waypoint, final, check, planned_at, planner = self._last
         if self.motion == "point":
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
-        motion = go(waypoint, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
+        state = (me.x, me.y, me.theta, me.vx, me.vy, me.omega)
+        motion = None
+        if self.between_frames == "follow" and planner is not None and world.time >= planned_at:
+            motion = planner.follow(state, world.time - planned_at)
+        if motion is None:
+            motion = go(waypoint, state)
         if check is not None:
             motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check if check == "contact" else None)
         return self._output(motion, request, final)
