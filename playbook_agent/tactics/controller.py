@@ -170,11 +170,10 @@ class RobotController:
             yields = self.close_range is None or request.give_way
             check = "contact" if request.direct and request.avoid_robots and yields else None
             motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
-            changed = False
             if check is not None:
-                motion, verdict = nav.check_velocity(world, robot_id, motion, self._contact_check)
-                changed = verdict is not None and verdict.changed
-            self._last = (request, request.target, True, check, world.time, None if changed else go)
+                motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check)
+            # the end of a move (often at the ball or contesting a spot) plans again on the next step
+            self._last = (request, request.target, True, check, world.time, None)
         else:
             cmd = nav(
                 world,
@@ -185,8 +184,11 @@ class RobotController:
                 avoid_robots=request.avoid_robots,
             )
             motion, final = cmd.motion, cmd.final
-            # a command the velocity check replaced is not Go2Point's: the next step plans again
-            follow = None if cmd.safety is not None and cmd.safety.changed else nav.go2point
+            # a command the velocity check replaced is not Go2Point's, and a robot playing the ball needs the
+            # feedback of every step: both plan again on the next step (see ``between_frames``)
+            replaced = cmd.safety is not None and cmd.safety.changed
+            touches = request.kick > 0.0 or request.dribble or not request.avoid_ball
+            follow = None if replaced or touches else nav.go2point
             self._last = (request, cmd.waypoint, final, "full" if request.avoid_robots else None, world.time, follow)
         return self._output(motion, request, final)
 
