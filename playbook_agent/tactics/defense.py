@@ -722,6 +722,8 @@ class Block(_ShotAware):
 class _OpponentTactic(_DefenseTactic):
     """mark and screen: follow one opponent role, with a switching delay."""
 
+    threats_only = False  # leave out the robots the opponent model found holding a post (oroles)
+
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
         self.target_id: int | None = None
@@ -733,7 +735,7 @@ class _OpponentTactic(_DefenseTactic):
         self._pending = None
 
     def _update(self, ctx: TacticContext, me: RobotState) -> None:
-        choice = opponent_for_role(ctx, self.role)
+        choice = opponent_for_role(ctx, self.role, self.threats_only)
         present = {r.id for r in present_opponents(ctx)}
         if choice is None:
             self._pending = None
@@ -753,7 +755,7 @@ class _OpponentTactic(_DefenseTactic):
         """The opponent followed this frame (None: gone)."""
         tid = self.target_id
         if tid is None:  # not ticked yet (a cost query): the role's current choice
-            return opponent_for_role(ctx, self.role)
+            return opponent_for_role(ctx, self.role, self.threats_only)
         for r in present_opponents(ctx):
             if r.id == tid:
                 return r
@@ -809,6 +811,7 @@ class Mark(_OpponentTactic):
         Param("toward", "choice", "ball", ("ball", "our_goal", "their_goal", "shot"), "where to stand toward"),
     )
     doc = "stand 0.27 m from opponent role k toward the ball, our goal, their goal or its shot"
+    threats_only = True  # with the opponent model: never a robot that holds its post (oroles)
 
     def toward_point(self, ctx: TacticContext, me: RobotState, opp: RobotState) -> Point:
         f = ctx.field

@@ -22,6 +22,12 @@ Role names (team frame: our goal at −x; every role but ``goalie`` leaves their
 robots the lower-numbered roles took (two markers of declared roles do not mark the same opponent; an
 undeclared role number resolves on its own); it is memoised per frame in ``ctx.cache``.
 A robot counts while it is tracked and was seen within :data:`PRESENT_AGE` s.
+
+With the opponent model (``ctx.opponent``, once it has its data) the field roles leave out the robots it found
+holding a post — a static spot or a circle round their goal — while they are at it
+(:func:`harmless_opponents`): marking a robot that never leaves its spot wastes a defender, so the markers go
+to the robots that attack instead, two on one when nobody else is left. ``screen`` keeps them (screening a robot
+that blocks our shot is the point of it).
 """
 
 from __future__ import annotations
@@ -40,6 +46,7 @@ __all__ = [
     "check_opponent_role",
     "default_opponent_role",
     "distance_to_segment",
+    "harmless_opponents",
     "opponent_for_role",
     "opponent_role_name",
     "present_opponents",
@@ -71,6 +78,9 @@ DEFAULT_OPPONENT_ROLES: dict[int, str] = {
 
 PRESENT_AGE: float = 0.5
 """An opponent whose last detection is older than this (s) is treated as gone."""
+
+HARMLESS_SPOT_M: float = 0.25
+"""How near its static spot or its circle a robot the model found holding a post counts as at it (m)."""
 
 _PASSER_DISTANCE = 0.25  # an opponent this near the ball is the passer, not a receiver (m)
 
@@ -137,8 +147,11 @@ def _pass_score(ctx: TacticContext, r: RobotState, candidates: list[RobotState])
     return ev.score
 
 
-def resolve_opponent_role(ctx: TacticContext, name: str, exclude: Collection[int] = ()) -> RobotState | None:
-    """The opponent filling role ``name`` this frame, leaving out the ids in ``exclude`` (None: nobody).
+def resolve_opponent_role(
+    ctx: TacticContext, name: str, exclude: Collection[int] = (), threats_only: bool = False
+) -> RobotState | None:
+    """The opponent filling role ``name`` this frame, leaving out the ids in ``exclude`` (None: nobody);
+    ``threats_only`` leaves out the :func:`harmless_opponents` too.
 
     Raises:
         TacticError: for an unknown role name (the message lists the valid ones).
@@ -153,6 +166,12 @@ def resolve_opponent_role(ctx: TacticContext, name: str, exclude: Collection[int
                     return r
         return min(everyone, key=lambda r: math.hypot(r.x - f.half_length, r.y), default=None)
     candidates = [r for r in everyone if r.id != ctx.their_goalie_id]
+    harmless = harmless_opponents(ctx) if threats_only else frozenset()
+    if harmless:
+        threats = [r for r in candidates if r.id not in harmless]
+        if not threats:  # only robots at their posts are left: double up on a threat a lower role took
+            threats = [r for r in present_opponents(ctx) if r.id != ctx.their_goalie_id and r.id not in harmless]
+        candidates = threats
     if not candidates:
         return None
     b = ctx.world.ball
@@ -178,20 +197,53 @@ def resolve_opponent_role(ctx: TacticContext, name: str, exclude: Collection[int
     return min(candidates, key=key)
 
 
-def resolve_opponent_roles(ctx: TacticContext, k: int | None = None) -> dict[int, RobotState | None]:
+def harmless_opponents(ctx: TacticContext) -> frozenset[int]:
+    """Opponents the opponent model says hold their posts and that are at them now (memoised per frame): a
+    robot that holds a static spot (within :data:`HARMLESS_SPOT_M` of it), or a circle defender round their
+    goal (within :data:`HARMLESS_SPOT_M` of its circle). Empty without a model or before the model has its
+    ``min_seconds`` of data. With ``threats_only`` (``mark``) the field roles leave these robots out; when
+    nobody else is left, a role may take a robot a lower role took."""
+    summary = ctx.opponent
+    if summary is None or summary.observed_seconds < summary.min_seconds:
+        return frozenset()
+    key = ("harmless_opponents",)
+    cached = ctx.cache.get(key)
+    if cached is not None:
+        return cached
+    by_id = {r.id: r for r in present_opponents(ctx)}
+    gx = ctx.field.half_length  # their goal centre, team frame
+    out = set()
+    for role in summary.roles.roles:
+        r = by_id.get(role.robot_id)
+        if r is None:
+            continue
+        if role.role == "static" and role.centre is not None:
+            if math.hypot(r.x - role.centre[0], r.y - role.centre[1]) <= HARMLESS_SPOT_M:
+                out.add(r.id)
+        elif role.role == "circle" and role.radius is not None:
+            if abs(math.hypot(r.x - gx, r.y) - role.radius) <= HARMLESS_SPOT_M:
+                out.add(r.id)
+    result = frozenset(out)
+    ctx.cache[key] = result
+    return result
+
+
+def resolve_opponent_roles(
+    ctx: TacticContext, k: int | None = None, threats_only: bool = False
+) -> dict[int, RobotState | None]:
     """The play's opponent roles this frame (the numbers of ``ctx.opponent_roles``, plus ``k`` when given),
     resolved in number order, each leaving out the robots taken by lower numbers of that set; memoised per
     frame in ``ctx.cache``. Role numbers that are neither declared nor ``k`` take nobody (two undeclared
     roles may name the same robot)."""
     numbers = tuple(sorted(set(ctx.opponent_roles) | ({k} if k is not None else set())))
-    key = ("opponent_roles", numbers)
+    key = ("opponent_roles", numbers, threats_only)
     cached = ctx.cache.get(key)
     if cached is not None:
         return cached
     taken: list[int] = []
     out: dict[int, RobotState | None] = {}
     for j in numbers:
-        r = resolve_opponent_role(ctx, opponent_role_name(ctx, j), exclude=taken)
+        r = resolve_opponent_role(ctx, opponent_role_name(ctx, j), exclude=taken, threats_only=threats_only)
         out[j] = r
         if r is not None:
             taken.append(r.id)
@@ -199,6 +251,6 @@ def resolve_opponent_roles(ctx: TacticContext, k: int | None = None) -> dict[int
     return out
 
 
-def opponent_for_role(ctx: TacticContext, k: int) -> RobotState | None:
+def opponent_for_role(ctx: TacticContext, k: int, threats_only: bool = False) -> RobotState | None:
     """The opponent of role number ``k`` this frame (see :func:`resolve_opponent_roles`), or None."""
-    return resolve_opponent_roles(ctx, k).get(k)
+    return resolve_opponent_roles(ctx, k, threats_only).get(k)
