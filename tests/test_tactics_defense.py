@@ -533,3 +533,48 @@ def test_scenario_mark_screen_several_seeds():
         print(seed, out)
         for case, r in out.items():
             assert r["mean"] < 0.2, (seed, case, r)
+
+
+def test_with_the_opponent_model_marks_leave_robots_at_their_posts_alone():
+    """Opponents the model found holding a static spot or a circle round their goal are harmless while they
+    are at their post: ``mark`` (threats only) follows the others, two on one when nobody else is left;
+    ``screen`` and the model-less team still see everyone."""
+    from types import SimpleNamespace
+
+    from playbook_agent.opponent_model.estimates import RoleEstimate
+    from playbook_agent.tactics.oroles import harmless_opponents, resolve_opponent_roles
+
+    roles = (
+        RoleEstimate(0, "goalie", None, None, 1.0, 60.0),
+        RoleEstimate(1, "static", None, (0.7, 0.46), 0.9, 60.0),
+        RoleEstimate(2, "circle", 1.0, None, 0.8, 60.0),
+        RoleEstimate(3, "attacker", None, None, 0.6, 60.0),
+        RoleEstimate(4, "static", None, (0.7, -0.46), 0.9, 60.0),
+    )
+    summary = SimpleNamespace(observed_seconds=60.0, min_seconds=20.0, roles=SimpleNamespace(roles=roles))
+    theirs = (
+        robot(0, HL - 0.12, 0.0),
+        robot(1, 0.72, 0.45),  # at its spot
+        robot(2, HL - 1.0 * math.cos(0.3), 1.0 * math.sin(0.3)),  # on its circle
+        robot(3, -0.6, 0.3),  # attacking
+        robot(4, 0.1, -0.1),  # away from its spot: it may do anything
+    )
+    w = world(ours=(robot(1, -1.0, 0.0), robot(2, -0.9, 0.4)), theirs=theirs, ball=(-0.5, 0.3))
+    ctx = context(w, opponent=summary, their_goalie_id=0)
+    assert harmless_opponents(ctx) == {1, 2}
+    assert harmless_opponents(context(w, their_goalie_id=0)) == frozenset()  # no model
+    young = SimpleNamespace(observed_seconds=5.0, min_seconds=20.0, roles=summary.roles)
+    assert harmless_opponents(context(w, opponent=young, their_goalie_id=0)) == frozenset()  # too little data
+    # most_upfield: the robot at its spot (1) for everyone, the wandering robot 4 for threats only
+    assert resolve_opponent_role(ctx, "most_upfield").id == 1
+    assert resolve_opponent_role(ctx, "most_upfield", threats_only=True).id == 4
+    ctx.opponent_roles = {1: "closest_to_ball", 2: "most_upfield", 3: "most_upfield"}
+    taken = resolve_opponent_roles(ctx, threats_only=True)
+    assert taken[1].id == 3 and taken[2].id == 4
+    assert taken[3].id in (3, 4)  # only harmless robots are left: it doubles up on a threat
+    # the tactics: mark follows a threat, screen keeps the robot at its post
+    ctx2 = context(w, opponent=summary, their_goalie_id=0, opponent_roles={1: "most_upfield"})
+    mark, screen = make_tactic("mark", 1), make_tactic("screen", 1)
+    mark.tick(ctx2, 1)
+    screen.tick(ctx2, 2)
+    assert mark.target_id == 4 and screen.target_id == 1
