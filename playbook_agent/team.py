@@ -92,9 +92,13 @@ class PlaybookTeam:
             50 games against ``scripted`` (seeds 0–49, 2 × 60 s) went 8 / 16 / 26, goals 26 : 57, against
             10 / 18 / 22, 37 : 63 without (paired −0.10 goals per game, 95 % −0.60 to +0.40).
         between_frames: What a step without new vision commands (``decide="vision"``): ``"follow"`` (default)
-            reads the command off the Go2Point profiles the last decision planned (no planning; a command the
-            velocity check replaced is planned again), ``"replan"`` re-runs Go2Point from the predicted state.
-            Either way the velocity check runs again on the predicted world.
+            lets the robots in transit read their command off the Go2Point profiles of the last decision (no
+            planning; robots playing the ball, at the end of a move or whose command the velocity check replaced
+            plan again), ``"replan"`` re-runs Go2Point for every robot from the predicted state. Either way the
+            velocity check runs again on the predicted world. Measured (50 games against ``scripted``, seeds
+            0–49): the same strength (8 / 18 / 24, 32 : 59 against 10 / 18 / 22, 37 : 63; paired −0.02 goals per
+            game, −0.52 to +0.48) in 12 % less time; following every robot, the ball players too, scored 0.32
+            goals per game fewer (−0.60 to −0.04).
     """
 
     observation = "frames"

@@ -390,3 +390,31 @@ def test_ball_in_own_area_reaches_the_tactics():
         team = PlaybookTeam(TeamContext.from_env(env, "blue"), ball_in_own_area=allowed)
         team.act({a: o for a, o in obs.items() if a.startswith("blue")})
         assert team.ctx is not None and team.ctx.ball_areas == areas
+
+
+def test_between_frames_a_robot_in_transit_follows_its_plan_and_a_ball_player_plans_again():
+    import dataclasses
+
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics.controller import RobotController
+
+    ball = BallState(1.0, 1.0, 0.0, 0.0, True, 0.0)
+    w0 = WorldModel(1.0, (robot(1, -1.0, -0.5),), (), ball, Team.BLUE, FIELD)
+    moved = dataclasses.replace(w0.ours[0], x=-0.99, vx=0.06)
+    w1 = WorldModel(1.0 + 1 / 60, (moved,), (), ball, Team.BLUE, FIELD)
+    state = (moved.x, moved.y, moved.theta, moved.vx, moved.vy, moved.omega)
+    transit = MotionRequest(MotionTarget(0.8, 0.4, 0.0), label="go")  # 2 m away: through the planner
+    for kind, request in (("transit", transit), ("kick", dataclasses.replace(transit, kick=3.0))):
+        follow = RobotController(omnibot(), 1 / 60, FIELD, 4.0)
+        replan = RobotController(omnibot(), 1 / 60, FIELD, 4.0, between_frames="replan")
+        follow(w0, 1, request)
+        replan(w0, 1, request)
+        expected = follow.nav.go2point.follow(state, 1 / 60)  # read off the plan made at w0
+        got, again = follow.repeat(w1, 1).command, replan.repeat(w1, 1).command
+        if kind == "transit":
+            assert np.allclose(got, (expected.vx, expected.vy, expected.omega))
+            assert not np.allclose(got, again, atol=1e-9)  # planning again from `moved` differs a little
+            assert np.allclose(got, again, atol=0.05)
+        else:  # playing the ball: planned again, exactly as in "replan"
+            assert np.allclose(got, again, atol=1e-12)

@@ -218,10 +218,11 @@ class RobotController:
     def repeat(self, world: WorldModel, robot_id: int) -> ControlOutput | None:
         """The last call's request again without replanning, under the same velocity check. For control steps
         between two vision frames, where the world model has only been predicted forward (the obstacles are
-        where the planner already put them). With ``between_frames="follow"`` the command is read off the
-        Go2Point profiles the last call planned (:meth:`Go2Point.follow`), otherwise (and for a diffbot, or
-        after the velocity check replaced the last call's command) Go2Point plans again from the robot's new
-        state toward the waypoint chosen last time. None before the first call."""
+        where the planner already put them). With ``between_frames="follow"`` a robot in transit (the last call
+        went through the planner, no ball play, the velocity check left the command alone) reads its command
+        off the Go2Point profiles the last call planned (:meth:`Go2Point.follow`); otherwise (and for a
+        diffbot) Go2Point plans again from the robot's new state toward the waypoint chosen last time. None
+        before the first call."""
         if self._last is None:
             return None
         me = world.our_robot(robot_id)
