@@ -78,19 +78,26 @@ def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) ->
 
 def speed_variants(seconds: float = 20.0, repeats: int = 3) -> dict[str, Any]:
     """Playbook-vs-playbook real-time factors side by side in one run, medians over ``repeats`` seeded games:
-    deciding every control step without path reuse, deciding once per camera frame, and once per frame with
-    Nav2Point's path reuse and unreachable-goal budget (the default)."""
+    deciding every control step without path reuse, deciding once per camera frame, once per frame with
+    Nav2Point's path reuse and unreachable-goal budget, and that with the robots in transit following their
+    Go2Point plans between frames (the default)."""
     import experiments  # noqa: F401
     from playbook_agent.team import PlaybookTeam
     from sslenv import ssl_soccer_v0
     from sslenv.policies.base import TeamContext
 
-    def game(decide: str, reuse: bool, seed: int) -> float:
+    def game(decide: str, reuse: bool, between: str, seed: int) -> float:
         env = ssl_soccer_v0.parallel_env(observe={"blue": "frames", "yellow": "frames"}, half_duration_s=seconds / 2)
         obs, _ = env.reset(seed=seed)
         navigation = None if reuse else {"reuse_path": 0, "unreachable_budget": None}
         teams = {
-            c: PlaybookTeam(TeamContext.from_env(env, c), seed=seed + k, decide=decide, navigation=navigation)
+            c: PlaybookTeam(
+                TeamContext.from_env(env, c),
+                seed=seed + k,
+                decide=decide,
+                navigation=navigation,
+                between_frames=between,
+            )
             for k, c in enumerate(("blue", "yellow"))
         }
         start = time.perf_counter()
@@ -101,9 +108,14 @@ def speed_variants(seconds: float = 20.0, repeats: int = 3) -> dict[str, Any]:
             obs, *_ = env.step(actions)
         return env.match.time / (time.perf_counter() - start)
 
-    variants = {"every_step": ("every_step", False), "vision": ("vision", False), "vision_reuse": ("vision", True)}
+    variants = {
+        "every_step": ("every_step", False, "replan"),
+        "vision": ("vision", False, "replan"),
+        "vision_reuse": ("vision", True, "replan"),
+        "vision_reuse_follow": ("vision", True, "follow"),
+    }
     runs: dict[str, list[float]] = {k: [] for k in variants}
     for rep in range(repeats):
-        for name, (decide, reuse) in variants.items():
-            runs[name].append(game(decide, reuse, rep))
+        for name, (decide, reuse, between) in variants.items():
+            runs[name].append(game(decide, reuse, between, rep))
     return {name: {"median": float(statistics.median(v)), "runs": v} for name, v in runs.items()}

@@ -1,0 +1,30 @@
+"""``ssl-soccer bench agent`` (issue 6): a tiny run is well formed and its figures are consistent."""
+
+from __future__ import annotations
+
+import json
+import math
+
+from experiments.bench_agent import bench_agent, speed_variants
+
+
+def test_tiny_agent_bench_reports_its_three_checks_with_consistent_figures() -> None:
+    r = bench_agent(seconds=2.0)
+    json.dumps(r)  # JSON-ready
+    names = [c["name"] for c in r["checks"]]
+    assert len(names) == 3 and any("median" in n for n in names) and any("p99" in n for n in names)
+    for c in r["checks"]:
+        assert set(c) >= {"name", "value", "unit", "target", "met"}
+        assert math.isfinite(c["value"]) and c["value"] > 0
+        op, bound = c["target"].split()
+        assert c["met"] == (c["value"] <= float(bound) if op == "<=" else c["value"] >= float(bound))
+    # 2 s at 60 Hz: one timed act per control step
+    assert abs(r["frames"] - 120) <= 2
+    assert r["frame_ms_median"] <= r["frame_ms_p99"] <= r["frame_ms_max"]
+
+
+def test_speed_variants_run_side_by_side() -> None:
+    v = speed_variants(seconds=1.0, repeats=1)
+    assert set(v) == {"every_step", "vision", "vision_reuse", "vision_reuse_follow"}
+    for entry in v.values():
+        assert len(entry["runs"]) == 1 and entry["median"] > 0
