@@ -11,7 +11,8 @@ In one run:
   known opponent: the model keeps what it learned (and so do the play weights, in both arms). Reported per
   opponent: wins, draws, losses, the win rate with its Wilson 95 % interval, goals, the mean goal difference
   with a 95 % interval, and the paired difference of goal differences (same seeds) with its interval and a
-  paired t-test p-value.
+  paired t-test p-value; the per-game scores of both arms and each arm's play statistics (runs, outcomes,
+  goals while running, final weights) over the series.
 
 Targets (issue 7): better against each opponent (mean paired difference > 0), significantly (p < 0.05)
 against at least two.
@@ -55,11 +56,13 @@ def play_series(
         ref = env.match.referee.raw_state
         scores.append((int(ref.score_blue), int(ref.score_yellow)))
     model = getattr(teams.get("blue"), "opponent_model", None)
+    stats = getattr(teams.get("blue"), "play_statistics", None)
     return {
         "blue": blue,
         "yellow": yellow,
         "scores": scores,
         "model_seconds": model.observed_seconds() if model is not None else None,
+        "plays": stats() if stats is not None else None,
     }
 
 
@@ -133,6 +136,8 @@ def bench_opponent_model(
             "without_model": _record(wo["scores"]),
             "paired": paired,
             "model_seconds": w["model_seconds"],
+            "scores": {"with_model": w["scores"], "without_model": wo["scores"]},
+            "plays": {"with_model": w["plays"], "without_model": wo["plays"]},
         }
     checks = [
         check("OpponentModel.update, 5 opponents (median)", cost["median_ms"], "ms", "<= 0.2"),
