@@ -12,7 +12,8 @@ In one run:
   opponent: wins, draws, losses, the win rate with its Wilson 95 % interval, goals, the mean goal difference
   with a 95 % interval, and the paired difference of goal differences (same seeds) with its interval and a
   paired t-test p-value; the per-game scores of both arms and each arm's play statistics (runs, outcomes,
-  goals while running, final weights) over the series.
+  goals while running, final weights) over the series, and in how many games each of the model's ``opp_*``
+  predicates was true at the end.
 
 Targets (issue 7): better against each opponent (mean paired difference > 0), significantly (p < 0.05)
 against at least two.
@@ -42,6 +43,7 @@ def play_series(
     env = ssl_soccer_v0.parallel_env(observe=observe, half_duration_s=minutes * 30.0, field=field)
     teams: dict[str, Any] = {}
     scores = []
+    concluded: list[list[str]] = []  # the model's true predicates at the end of each game
     for g in range(games):
         obs, _ = env.reset(seed=seed + g)
         if not teams:
@@ -55,6 +57,8 @@ def play_series(
             obs, *_ = env.step(actions)
         ref = env.match.referee.raw_state
         scores.append((int(ref.score_blue), int(ref.score_yellow)))
+        summary = getattr(teams["blue"], "opponent_summary", None)
+        concluded.append(sorted(k for k, v in summary.predicates().items() if v) if summary is not None else [])
     model = getattr(teams.get("blue"), "opponent_model", None)
     stats = getattr(teams.get("blue"), "play_statistics", None)
     return {
@@ -63,6 +67,7 @@ def play_series(
         "scores": scores,
         "model_seconds": model.observed_seconds() if model is not None else None,
         "plays": stats() if stats is not None else None,
+        "model_predicates": concluded,
     }
 
 
@@ -99,6 +104,15 @@ def _paired(with_model: list[tuple[int, int]], without: list[tuple[int, int]]) -
     elif len(d) > 1 and mean != 0:
         p = 0.0  # every game moved the same way
     return {"difference_mean": mean, "difference_95": [lo, hi], "p_value": p}
+
+
+def _predicate_counts(per_game: list[list[str]]) -> dict[str, int]:
+    """In how many games each ``opp_*`` predicate was true at the end."""
+    counts: dict[str, int] = {}
+    for names in per_game:
+        for name in names:
+            counts[name] = counts.get(name, 0) + 1
+    return dict(sorted(counts.items()))
 
 
 def bench_opponent_model(
@@ -138,6 +152,7 @@ def bench_opponent_model(
             "model_seconds": w["model_seconds"],
             "scores": {"with_model": w["scores"], "without_model": wo["scores"]},
             "plays": {"with_model": w["plays"], "without_model": wo["plays"]},
+            "model_predicates": _predicate_counts(w["model_predicates"]),
         }
     checks = [
         check("OpponentModel.update, 5 opponents (median)", cost["median_ms"], "ms", "<= 0.2"),

@@ -23,6 +23,7 @@ def test_tiny_opponent_model_bench_pairs_both_arms_game_by_game() -> None:
         assert rec["wins"] + rec["draws"] + rec["losses"] == 2
         assert rec["goals_for"] == sum(a for a, _ in scores[arm])
         assert {p["play"] for p in entry["plays"][arm]}  # the play statistics of the arm's team
+    assert all(name.startswith("opp_") and 0 < n <= 2 for name, n in entry["model_predicates"].items())
     assert [c["name"] for c in r["checks"]][0].startswith("OpponentModel.update")
     assert all(set(c) >= {"name", "value", "unit", "target", "met"} for c in r["checks"])
     with pytest.raises(ValueError, match="games must be >= 2"):
