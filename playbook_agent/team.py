@@ -99,6 +99,9 @@ class PlaybookTeam:
             0–49): the same strength (8 / 18 / 24, 32 : 59 against 10 / 18 / 22, 37 : 63; paired −0.02 goals per
             game, −0.52 to +0.48) in 12 % less time; following every robot, the ball players too, scored 0.32
             goals per game fewer (−0.60 to −0.04).
+        model_plays_first: Among the applicable plays, choose from those written for a finding of the opponent
+            model (an ``opp_*`` predicate other than ``opp_model_ready`` in their APPLICABLE) when there are
+            any — a response to this opponent before the general plays. Only matters with the model on.
     """
 
     observation = "frames"
@@ -122,6 +125,7 @@ class PlaybookTeam:
         close_range: float | None = DEFAULT_CLOSE_RANGE,
         ball_in_own_area: bool = False,
         between_frames: str = "follow",
+        model_plays_first: bool = False,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -130,6 +134,7 @@ class PlaybookTeam:
         if decide not in ("vision", "every_step"):
             raise ValueError(f"decide must be 'vision' or 'every_step', got {decide!r}")
         self.decide = decide
+        self.model_plays_first = bool(model_plays_first)
         self.context = context
         self.opponent_name = opponent
         self.model_dir = Path(model_dir) if model_dir is not None else None
@@ -275,6 +280,11 @@ class PlaybookTeam:
             # a set piece: the plays written for it, when there are any (an open-play offense that happens to
             # apply to a ball on the centre spot is no kickoff defense)
             special = [n for n in names if _names_set_piece(self.plays[n])]
+            if special:
+                return special
+        if self.model_plays_first:
+            # a play written for what the model found in this opponent beats the general ones
+            special = [n for n in names if _names_model_finding(self.plays[n])]
             if special:
                 return special
         return names
@@ -469,6 +479,16 @@ _SET_PIECE_COMMANDS = ("PREPARE_KICKOFF", "PREPARE_PENALTY", "DIRECT_FREE")
 _SET_PIECE_PREDICATES = frozenset(
     ("our_kickoff", "their_kickoff", "our_freekick", "their_freekick", "our_penalty", "their_penalty")
 )
+
+
+def _names_model_finding(play: Any) -> bool:
+    """The play's APPLICABLE asks for something the opponent model found (an ``opp_*`` predicate other than
+    ``opp_model_ready``, not negated, in one of its lines)."""
+    return any(
+        not p.negated and p.name.startswith("opp_") and p.name != "opp_model_ready"
+        for conj in play.applicable
+        for p in conj
+    )
 
 
 def _names_set_piece(play: Any) -> bool:

@@ -122,3 +122,32 @@ def test_the_team_collects_the_model_uses_its_speed_and_saves_it(tmp_path):
     assert again.opponent_model.observed_seconds() == pytest.approx(team.opponent_model.observed_seconds())
     with pytest.raises(TypeError, match="opponent_model"):
         PlaybookTeam(ctx, opponent_model="yes")
+
+
+def test_model_plays_first_prefers_the_plays_written_for_a_finding_of_the_model():
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.plays.playbook import Playbook
+    from playbook_agent.team import _names_model_finding
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    plays = parse_plays(
+        "PLAY general\nAPPLICABLE offense\nROLE 1 stop\n"
+        "PLAY ready only\nAPPLICABLE opp_model_ready\nROLE 1 stop\n"
+        "PLAY for statics\nAPPLICABLE offense opp_static_positions\nROLE 1 stop\n"
+        "PLAY not statics\nAPPLICABLE !opp_static_positions\nROLE 1 stop\n"
+    )
+    assert [_names_model_finding(p) for p in plays] == [False, False, True, False]
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
+    env.reset(seed=0)
+    ctx = TeamContext.from_env(env, "blue")
+    book = Playbook(tuple(plays), (1.0,) * len(plays))
+    _, summary = _static_then_summary()
+    world = _world(30.0, [(0.9, 0.35, 0.0, 0.0), (-0.3, 0.0, 0.0, 1.2)], ball=(0.5, 0.0))
+    game = GameState()
+    for first, expected in ((False, {"general", "ready only", "for statics"}), (True, {"for statics"})):
+        team = PlaybookTeam(ctx, playbook=book, model_plays_first=first)
+        assert set(team._applicable(_ctx(world, summary), game)) == expected
+    # without what the model found, the general plays as usual
+    team = PlaybookTeam(ctx, playbook=book, model_plays_first=True)
+    assert set(team._applicable(_ctx(world), game)) == {"general", "not statics"}
