@@ -122,15 +122,18 @@ def bench_opponent_model(
     opponents: tuple[str, ...] = DEFAULT_OPPONENTS,
     workers: int = 1,
     update_frames: int = 3000,
+    arms: tuple[str, str] = ("playbook-model", "playbook"),
 ) -> dict[str, Any]:
-    """Run the benchmark (see the module docstring); returns the record with its ``checks``."""
+    """Run the benchmark (see the module docstring); returns the record with its ``checks``. ``arms``: the
+    registered teams played with and without the model (to compare a variant of either)."""
     from experiments.bench import check
     from playbook_agent.opponent_model import bench_update
 
     if games < 2:
         raise ValueError(f"games must be >= 2 (an interval needs two games), got {games}")
     cost = bench_update(update_frames, 5)
-    jobs = [(arm, opp) for opp in opponents for arm in ("playbook-model", "playbook")]
+    with_arm, without_arm = arms
+    jobs = [(arm, opp) for opp in opponents for arm in arms]
     if workers > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
             futures = [pool.submit(play_series, arm, opp, games, minutes, seed) for arm, opp in jobs]
@@ -141,7 +144,7 @@ def bench_opponent_model(
     per_opponent = {}
     better = significant = 0
     for opp in opponents:
-        w, wo = by[("playbook-model", opp)], by[("playbook", opp)]
+        w, wo = by[(with_arm, opp)], by[(without_arm, opp)]
         paired = _paired(w["scores"], wo["scores"])
         better += paired["difference_mean"] > 0
         significant += paired["difference_mean"] > 0 and paired["p_value"] < 0.05
@@ -164,6 +167,7 @@ def bench_opponent_model(
         "games": games,
         "minutes": minutes,
         "seed": seed,
+        "arms": list(arms),
         "update": cost,
         "opponents": per_opponent,
         "checks": checks,
