@@ -28,12 +28,12 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from playbook_agent.motion.sync_2d import (
     DEFAULT_SYNC_TOLERANCE_S,
+    Profile2D,
     SyncMethod,
     _plan_2d,
     _plan_rotation,
@@ -228,7 +228,7 @@ class Go2Point:
         )
         # the last omni command's profiles, for :meth:`follow`: (translation or None when holding, rotation,
         # target, clamped, holding, eta)
-        self._plans: tuple[Any, Profile1D, MotionTarget, bool, bool, float] | None = None
+        self._plans: tuple[Profile2D | None, Profile1D, MotionTarget, bool, bool, float] | None = None
         if field is not None:
             self._bounds: tuple[float, float] | None = (
                 field.boundary_half_length - spec.radius,
@@ -296,6 +296,21 @@ class Go2Point:
 
     __call__ = command
 
+    def _capped(self, wx: float, wy: float, vx: float, vy: float) -> tuple[float, float]:
+        """A planned velocity ``(wx, wy)`` held to the speed bound (the plan can exceed it for a moment when an
+        axis starts above its share) and to what the traction limit reaches from ``(vx, vy)`` in one period."""
+        lim = self._limits
+        speed = math.hypot(wx, wy)
+        if speed > lim.speed:
+            wx, wy = wx * lim.speed / speed, wy * lim.speed / speed
+        step = lim.accel * self.dt
+        ex, ey = wx - vx, wy - vy
+        need = math.hypot(ex, ey)
+        if need > step:
+            k = step * 0.999 / need
+            wx, wy = vx + ex * k, vy + ey * k
+        return wx, wy
+
     def _reachable_speed(self, vt: float, vx: float, vy: float, dx: float, dy: float, dist: float) -> float:
         """The target speed, capped at what accelerating all the way there gives: a pass-through speed the
         robot cannot reach in the distance left would make the plan back away for a run-up first (measured:
@@ -329,16 +344,7 @@ class Go2Point:
             )  # fmt: skip
             wx, wy = plan.state(dt)[2:4]
             t_move = plan.duration
-            # never ask for more than the speed bound (the plan can exceed it for a moment when an axis
-            # starts above its share) or the traction limit in one period
-            speed = math.hypot(wx, wy)
-            if speed > lim.speed:
-                wx, wy = wx * lim.speed / speed, wy * lim.speed / speed
-            ex, ey = wx - vx, wy - vy
-            need = math.hypot(ex, ey)
-            if need > step:
-                k = step * 0.999 / need
-                wx, wy = vx + ex * k, vy + ey * k
+            wx, wy = self._capped(wx, wy, vx, vy)
         rotation = _plan_rotation(th, w, goal.theta, t_move, lim.alpha, lim.omega, 1e-4)
         omega = rotation.state(dt)[1]
         c, s = math.cos(th), math.sin(th)
@@ -367,21 +373,11 @@ class Go2Point:
             raise ValueError(f"elapsed must be a finite time >= 0 s, got {elapsed!r}")
         plan, rotation, goal, clamped, holding, eta = plans
         _, _, th, vx, vy, _ = self._state(state)
-        lim = self._limits
         t = elapsed + self.dt
         if plan is None:
             wx = wy = 0.0
         else:
-            wx, wy = plan.state(t)[2:4]
-            speed = math.hypot(wx, wy)
-            if speed > lim.speed:
-                wx, wy = wx * lim.speed / speed, wy * lim.speed / speed
-            step = lim.accel * self.dt
-            ex, ey = wx - vx, wy - vy
-            need = math.hypot(ex, ey)
-            if need > step:
-                k = step * 0.999 / need
-                wx, wy = vx + ex * k, vy + ey * k
+            wx, wy = self._capped(*plan.state(t)[2:4], vx, vy)
         omega = rotation.state(t)[1]
         c, s = math.cos(th), math.sin(th)
         cvx, cvy = c * wx + s * wy, c * wy - s * wx
