@@ -152,15 +152,15 @@ def save_rate(
     goals = goals_on = on_target = kicked = contacts = 0
     results = []
     for shot in range(n_shots):
-        while True:  # a ball place with room for the shooter behind it
+        while True:  # a ball place with room for the shooter behind it (0.3 m further from our goal)
             dist = rng.uniform(min_distance, max_distance)
             angle = rng.uniform(-math.radians(65), math.radians(65))
             bx, by = gx + dist * math.cos(angle), dist * math.sin(angle)
-            if abs(by) <= field.half_width - 0.3:
+            ux, uy = gx - bx, -by
+            n = math.hypot(ux, uy)
+            ux, uy = ux / n, uy / n
+            if abs(by) <= field.half_width - 0.3 and abs(by - uy * 0.3) <= field.half_width - 0.12:
                 break
-        ux, uy = gx - bx, -by
-        n = math.hypot(ux, uy)
-        ux, uy = ux / n, uy / n
         robots = {
             "yellow_0": (bx - ux * 0.3, by - uy * 0.3, math.atan2(uy, ux)),
             "blue_0": (gx + 0.15, 0.0, 0.0),

@@ -202,7 +202,7 @@ def test_screen_spot_between_opponent_and_lane():
 
 def test_goalie_line_arc_and_shot_and_clear():
     # at rest: 0.12 m in front of the goal line, on the line from the ball to the mouth centre, in the area
-    for ball in ((0.0, 0.0), (-0.5, 0.8), (-1.2, -1.0), (-0.3, 0.2)):
+    for ball in ((0.0, 0.0), (-0.5, 0.8), (-1.0, -1.0), (-0.3, 0.2)):
         ctx = context(world([robot(0, -1.3, 0.0)], ball=ball))
         g = make_tactic("goalie")
         req = g.tick(ctx, 0)
@@ -214,6 +214,20 @@ def test_goalie_line_arc_and_shot_and_clear():
             posts = [math.atan2(s * FIELD.goal_width / 2 - ball[1], -HL - ball[0]) for s in (1, -1)]
             mid = math.atan2(sum(math.sin(a) for a in posts), sum(math.cos(a) for a in posts))
             assert math.atan2(y - ball[1], x - ball[0]) == pytest.approx(mid, abs=math.radians(1.0))
+    # the ball beside the goal near the goal line: seal the near post, nearer the line and out to 3 cm inside it
+    half = FIELD.goal_width / 2
+    for ball, side in (((-1.26, 0.61), 1.0), ((-1.2, -1.0), -1.0), ((-1.33, -0.63), -1.0)):
+        req = make_tactic("goalie").tick(context(world([robot(0, -1.3, 0.0)], ball=ball)), 0)
+        assert (req.target.x, req.target.y) == pytest.approx((-HL + 0.105, side * (half - 0.03)))
+        # a shot from there at the far post passes within reach of the goalie (its radius plus the ball's)
+        far = (-HL, -side * half)
+        dx, dy = far[0] - ball[0], far[1] - ball[1]
+        gap = abs((req.target.x - ball[0]) * dy - (req.target.y - ball[1]) * dx) / math.hypot(dx, dy)
+        assert gap < 0.09 + 0.0215
+    # level with the post, further out, or in front of the mouth: the usual line
+    for ball in ((-1.05, 0.6), (-0.9, 0.25)):
+        req = make_tactic("goalie").tick(context(world([robot(0, -1.3, 0.0)], ball=ball)), 0)
+        assert req.target.x == pytest.approx(-HL + 0.12) and abs(req.target.y) <= 0.25 + 1e-9
     # the arc style: further out at the centre, on the arc
     arc = make_tactic("goalie")
     arc.config = replace(arc.config, goalie_style="arc")

@@ -35,7 +35,7 @@ import numpy as np
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
-from playbook_agent.navigation.obstacles import obstacles_from_world
+from playbook_agent.navigation.obstacles import defense_area_boxes, obstacles_from_world
 from playbook_agent.skills.base import MotionRequest
 from playbook_agent.tactics.oroles import distance_to_segment
 from playbook_agent.world import RobotState, WorldModel
@@ -120,6 +120,7 @@ class RobotController:
         self._go: dict[tuple[float | None, float | None], Go2Point] = {(None, None): self.nav.go2point}
         self._navs: dict[tuple[float | None, float | None], Nav2Point] = {(None, None): self.nav}
         self._seed = seed
+        self._area_boxes: dict[str, list[tuple[float, ...]]] = {}
         # requests that skip the planner (the last centimetres to the ball) get a contact-only velocity check:
         # they may pass close to robots, never into them
         self._contact_check = VelocitySafety(
@@ -164,11 +165,14 @@ class RobotController:
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         final = True
-        if request.direct or self._close(world, robot_id, me, request, nav.margin):
+        # a direct request into a defense area it must keep out of (the ball just inside ours) is planned:
+        # the planner moves the goal to the area's edge, where the robot waits for the ball to come out
+        direct = request.direct and not self._in_forbidden_area(request)
+        if direct or self._close(world, robot_id, me, request, nav.margin):
             # straight at the target: within the close range nothing gives way; otherwise (no close range, the
             # 2002 behaviour, or a request that gives way) a direct request keeps a contact-only check
             yields = self.close_range is None or request.give_way
-            check = "contact" if request.direct and request.avoid_robots and yields else None
+            check = "contact" if direct and request.avoid_robots and yields else None
             motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
             if check is not None:
                 motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check)
@@ -191,6 +195,19 @@ class RobotController:
             follow = None if replaced or touches else nav.go2point
             self._last = (request, cmd.waypoint, final, "full" if request.avoid_robots else None, world.time, follow)
         return self._output(motion, request, final)
+
+    def _in_forbidden_area(self, request: MotionRequest) -> bool:
+        """The request's target is inside a defense area (grown by the robot radius) the request keeps out of."""
+        which = request.defense_areas
+        if which == "none":
+            return False
+        boxes = self._area_boxes.get(which)
+        if boxes is None:
+            boxes = self._area_boxes[which] = [
+                tuple(b) for b in defense_area_boxes(self.field, which, self.spec.radius)
+            ]
+        x, y = request.target.x, request.target.y
+        return any(x0 < x < x1 and y0 < y < y1 for x0, y0, x1, y1 in boxes)
 
     def _close(self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float) -> bool:
         """The close-range shortcut applies: near the target, and the straight line to it is clear of the ball's

@@ -142,6 +142,11 @@ class DefenseConfig:
         goalie_arc_radius: Radius of the goalie's arc (m).
         goalie_max_y: Largest ``|y|`` of the goalie's arc position (m).
         goalie_min_x: The goalie stays at least this far in front of the goal line (m).
+        goalie_post_depth: The line goalie seals the near post when the ball is beside the goal (``|y|`` beyond
+            the post) and less than this in front of the goal line (m; 0: off). Against ``scripted`` a shot from
+            there squeezed between a goalie 0.12 m out at ``|y|`` 0.25 m and the post.
+        goalie_post_x: Its distance from the goal line then (m): 1.5 cm of gap behind a 0.09 m robot.
+        goalie_post_inset: Its ``|y|`` then: this far inside the post (m).
         clear_speed: The goalie clears balls slower than this inside our defense area (m/s).
         clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
         goalie_settled_speed: The goalie leaves to teammates only the parts of the goal they block while moving
@@ -175,6 +180,9 @@ class DefenseConfig:
     goalie_arc_radius: float = 0.55
     goalie_max_y: float = 0.25
     goalie_min_x: float = 0.12
+    goalie_post_depth: float = 0.3
+    goalie_post_x: float = 0.105
+    goalie_post_inset: float = 0.03
     clear_speed: float = 0.4
     clear_y_fraction: float = 0.6
     goalie_settled_speed: float = 0.3
@@ -426,15 +434,23 @@ def goalie_arc_spot(ball: Point, aim: Point, field: FieldGeometry, config: Defen
 
 def goalie_line_spot(ball: Point, aim: Point, field: FieldGeometry, config: DefenseConfig = DEFAULT_CONFIG) -> Point:
     """The goalie's spot ``goalie_min_x`` in front of our goal line, on the line ``ball → aim``, ``|y|`` at most
-    ``goalie_max_y``."""
-    gx = -field.half_length + config.goalie_min_x
+    ``goalie_max_y``. With the ball beside the goal (``|y|`` beyond the post) and within ``goalie_post_depth``
+    of the goal line, the goalie seals the near post instead: back to ``goalie_post_x`` from the line and out
+    to ``goalie_post_inset`` inside the post, so no shot squeezes between its back and the post."""
+    gl = -field.half_length
+    half = field.goal_width / 2
     bx, by = ball
     ax, ay = aim
+    max_y = config.goalie_max_y
+    gx = gl + config.goalie_min_x
+    if config.goalie_post_depth > 0.0 and abs(by) > half and bx - gl < config.goalie_post_depth:
+        gx = gl + config.goalie_post_x
+        max_y = max(max_y, half - config.goalie_post_inset)
     if bx - ax > 0.05:
         y = ay + (by - ay) * (gx - ax) / (bx - ax)
     else:  # the ball level with the goal line or behind it: stand at its side of the goal
         y = by
-    return gx, _clamp(y, -config.goalie_max_y, config.goalie_max_y)
+    return gx, _clamp(y, -max_y, max_y)
 
 
 def kick_line_crossing(ctx: TacticContext, margin: float = 0.1) -> Point | None:
@@ -556,6 +572,34 @@ class _DefenseTactic(Tactic):
 
     def _direct(self, ctx: TacticContext, me: RobotState, x: float, y: float) -> bool:
         return False
+
+    def _straight_clear(
+        self,
+        ctx: TacticContext,
+        me: RobotState,
+        x: float,
+        y: float,
+        skip: int | None = None,
+        clearance: float | None = None,
+    ) -> bool:
+        """The straight way to ``(x, y)`` passes every other robot's centre (but ``skip``'s) at least ``clearance``
+        (default ``direct_clearance``) and keeps the robot off the ball."""
+        c = self.config
+        clear = c.direct_clearance if clearance is None else clearance
+        a, b = (me.x, me.y), (x, y)
+        others = [r for r in ctx.world.ours if r.id != me.id]
+        others += [r for r in ctx.world.theirs if r.id != skip]
+        for r in others:
+            q = _nearest_on_segment((r.x, r.y), a, b)
+            if math.hypot(r.x - q[0], r.y - q[1]) < clear:
+                return False
+        if skip is not None:
+            opp = next((r for r in ctx.world.theirs if r.id == skip), None)
+            if opp is not None and math.hypot(opp.x - x, opp.y - y) < c.direct_clearance:
+                return False
+        ball = ctx.world.ball
+        q = _nearest_on_segment((ball.x, ball.y), a, b)
+        return math.hypot(ball.x - q[0], ball.y - q[1]) >= _ROBOT_RADIUS + _BALL_RADIUS + 0.03
 
 
 def _led_ball(ctx: TacticContext, lead: float) -> Point:
@@ -783,23 +827,6 @@ class _OpponentTactic(_DefenseTactic):
             return False
         return self._straight_clear(ctx, me, x, y)
 
-    def _straight_clear(self, ctx: TacticContext, me: RobotState, x: float, y: float, skip: int | None = None) -> bool:
-        c = self.config
-        a, b = (me.x, me.y), (x, y)
-        others = [r for r in ctx.world.ours if r.id != me.id]
-        others += [r for r in ctx.world.theirs if r.id != skip]
-        for r in others:
-            q = _nearest_on_segment((r.x, r.y), a, b)
-            if math.hypot(r.x - q[0], r.y - q[1]) < c.direct_clearance:
-                return False
-        if skip is not None:
-            opp = next((r for r in ctx.world.theirs if r.id == skip), None)
-            if opp is not None and math.hypot(opp.x - x, opp.y - y) < c.direct_clearance:
-                return False
-        ball = ctx.world.ball
-        q = _nearest_on_segment((ball.x, ball.y), a, b)
-        return math.hypot(ball.x - q[0], ball.y - q[1]) >= _ROBOT_RADIUS + _BALL_RADIUS + 0.03
-
 
 @register_tactic
 class Mark(_OpponentTactic):
@@ -939,7 +966,13 @@ class Goalie(_ShotAware):
         self.spot = (x, y)
         self._set_status(me, x, y)
         label = "goalie: shot" if shooting else "goalie"
-        return self._request(ctx, me, x, y, label, direct=shooting)
+        # sealing the post (nearer the line than the planner's margin off the goal box allows: it would move the
+        # goal away), the goalie drives straight to its spot when near and the way is clear
+        post = x < -ctx.field.half_length + self.config.goalie_min_x - 1e-9
+        near = math.hypot(x - me.x, y - me.y) <= self.config.direct_distance
+        clear = near and self._straight_clear(ctx, me, x, y, clearance=2 * _ROBOT_RADIUS + 0.01)
+        direct = shooting or (post and clear)
+        return self._request(ctx, me, x, y, label, direct=direct)
 
     def _clear(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
         if self._skill is None or self._skill_robot != me.id:
