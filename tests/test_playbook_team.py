@@ -378,6 +378,33 @@ def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robo
             controller(close_range=bad)
 
 
+def test_a_direct_request_into_a_defense_area_it_must_keep_out_of_stops_at_the_edge():
+    import dataclasses
+
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics.controller import RobotController
+
+    hl = FIELD.half_length
+    edge = -hl + FIELD.defense_depth + 0.09  # the area grown by the robot radius
+    ours = (robot(1, -0.8, -0.2),)
+    ball = BallState(-hl + 0.15, -0.1, 0.0, 0.0, True, 0.0)  # a still ball inside our defense area
+    w = WorldModel(1.0, ours, (), ball, Team.BLUE, FIELD)
+    steal = MotionRequest(
+        MotionTarget(ball.x + 0.1, ball.y, math.pi), direct=True, avoid_ball=False, defense_areas="own", label="steal"
+    )
+    out = RobotController(omnibot(), 1 / 60, FIELD, 4.0)(w, 1, steal)
+    assert out.motion.target.x >= edge - 1e-6  # the planner moved the goal out of the area
+    assert out.command[0] < 0.0  # still heading for the ball (robot frame = team frame at θ = 0)
+    # allowed in the area (the goalie, or the defender-in-area foul off): straight at the target
+    free = RobotController(omnibot(), 1 / 60, FIELD, 4.0)(w, 1, dataclasses.replace(steal, defense_areas="none"))
+    assert (free.motion.target.x, free.motion.target.y) == pytest.approx((ball.x + 0.1, ball.y))
+    # outside the area a direct request goes straight as before
+    open_play = dataclasses.replace(steal, target=MotionTarget(-0.3, -0.2, 0.0))
+    out = RobotController(omnibot(), 1 / 60, FIELD, 4.0)(w, 1, open_play)
+    assert (out.motion.target.x, out.motion.target.y) == pytest.approx((-0.3, -0.2))
+
+
 def test_ball_in_own_area_reaches_the_tactics():
     import experiments  # noqa: F401  (registers the playbook team)
     from playbook_agent import PlaybookTeam

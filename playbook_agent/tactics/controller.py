@@ -16,6 +16,11 @@ plans every request to the end — the 2002 behaviour, and the setting for real 
 rules. Requests with ``give_way`` always plan (keeping the STOP distance; the kick skill lining up behind the
 ball, where the planner's way round it makes the more accurate kick).
 
+A ``direct`` request whose target lies inside a defense area the request must keep out of (a steal at a ball
+just inside our area) is planned like any other: the planner moves the goal to the area's edge. Driven
+straight, a field robot pushed into our area and squeezed the ball between itself and our clearing goalie
+into our own goal (against ``scripted``).
+
 ``motion="point"`` is an ablation, not the paper's stack: every request goes straight to its target under the
 baseline teams' proportional point controller (:func:`sslenv.policies.control.go_to`: no planner, no velocity
 check, no trapezoidal profile). It is the reference that found the close range (README, issue 6): adding our

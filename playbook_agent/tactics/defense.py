@@ -44,7 +44,10 @@ radians. ``B`` is the ball (the world model's, predicted through the latency), `
   the aim is what matters: line/threat saves 52 % alone and 97 % with ``block 300 700 1``, arc/threat 55 % and
   92 %, either style aimed at the centre 30–33 % and 40 %. A shot (as for block) sends it to the
   point of the ball's predicted path nearest to it, no nearer the goal line than 0.12 m (the goal walls);
-  a ball slower than 0.4 m/s inside our defense area is cleared: a :class:`~playbook_agent.skills.KickSkill`
+  with the ball beside the goal (``|y|`` beyond the post) less than 0.3 m in front of the goal line, the goalie
+  seals the near post instead: 0.105 m from the line, 3 cm inside the post (``goalie_post_*``), driving
+  straight there (the planner's margin off the goal box would move the spot out); a ball slower than 0.4 m/s
+  inside our defense area is cleared: a :class:`~playbook_agent.skills.KickSkill`
   kick at full speed toward ``(0, ±0.6 half_width)`` on the ball's side. Everything stays inside our
   defense area (it plans with ``defense_areas="none"``).
 
