@@ -193,3 +193,27 @@ def test_an_unreachable_goal_gets_a_smaller_budget_until_it_moves():
     assert [full(world, 0, MotionTarget(0.5, 0.0, 0.0)).plan.iterations for _ in range(2)] == [400, 400]
     with pytest.raises(ValueError, match="unreachable_budget"):
         Nav2Point(spec, 1 / 60, world.field, unreachable_budget=-5)
+
+
+def test_the_velocity_check_can_leave_teammates_to_the_planner():
+    import dataclasses
+
+    from playbook_agent.motion import MotionCommand
+    from playbook_agent.world import RobotState
+
+    spec = ssl_soccer_v0.parallel_env().specs[0]
+    base = _static_world([])
+    me = dataclasses.replace(base.ours[0], vx=1.5)
+    mate = RobotState(-0.75, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 1)  # standing 0.25 m ahead of us
+    opponent = RobotState(-0.75, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0)
+    at_mate = dataclasses.replace(base, ours=(me, mate))
+    at_opponent = dataclasses.replace(base, ours=(me,), theirs=(opponent,))
+    drive = MotionCommand(1.5, 0.0, 0.0, (0.0, 0.0, 0.0), 1.0, MotionTarget(0.5, 0.0, 0.0))
+    every = Nav2Point(spec, 1 / 60, base.field, seed=0)
+    opponents_only = Nav2Point(spec, 1 / 60, base.field, seed=0, check_teammates=False)
+    _, verdict = every.check_velocity(at_mate, 0, drive)
+    assert verdict is not None and verdict.changed  # full speed into a teammate: replaced
+    kept, verdict = opponents_only.check_velocity(at_mate, 0, drive)
+    assert verdict is not None and not verdict.changed and kept.vx == drive.vx
+    _, verdict = opponents_only.check_velocity(at_opponent, 0, drive)
+    assert verdict is not None and verdict.changed  # opponents still count

@@ -69,6 +69,8 @@ class Nav2Point:
             previous plan could not reach (status partial or failed): such goals (a spot walled in by robots)
             otherwise cost the full budget every frame while nothing changes. The waypoint cache still carries
             the partial path. None: always the full budget (the paper's behaviour).
+        check_teammates: The velocity check counts our other robots too (False: opponents only; ERRT still
+            plans round teammates).
     """
 
     def __init__(
@@ -85,6 +87,7 @@ class Nav2Point:
         reuse_path: int = 4,
         reuse_goal_shift: float = 0.10,
         unreachable_budget: int | None = 100,
+        check_teammates: bool = True,
     ) -> None:
         if not (math.isfinite(pass_speed) and pass_speed >= 0):
             raise ValueError(f"pass_speed must be a finite speed >= 0 m/s, got {pass_speed!r}")
@@ -95,6 +98,7 @@ class Nav2Point:
         if unreachable_budget is not None and not (isinstance(unreachable_budget, int) and unreachable_budget >= 0):
             raise ValueError(f"unreachable_budget must be an int >= 0 or None, got {unreachable_budget!r}")
         self.unreachable_budget = unreachable_budget
+        self.check_teammates = bool(check_teammates)
         self._unreachable: tuple[float, float] | None = None
         self.reuse_path = reuse_path
         self.reuse_goal_shift = float(reuse_goal_shift)
@@ -231,7 +235,8 @@ class Nav2Point:
         me = world.our_robot(robot_id)
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
-        others = [r for r in world.ours if r.id != robot_id] + list(world.theirs)
+        mates = [r for r in world.ours if r.id != robot_id] if self.check_teammates else []
+        others = mates + list(world.theirs)
         c, s = math.cos(me.theta), math.sin(me.theta)
         wvx, wvy = c * motion.vx - s * motion.vy, s * motion.vx + c * motion.vy
         verdict = check.check(
