@@ -217,3 +217,20 @@ def test_the_velocity_check_can_leave_teammates_to_the_planner():
     assert verdict is not None and not verdict.changed and kept.vx == drive.vx
     _, verdict = opponents_only.check_velocity(at_opponent, 0, drive)
     assert verdict is not None and verdict.changed  # opponents still count
+
+
+def test_teammates_can_be_left_out_of_the_plan():
+    import dataclasses
+
+    from playbook_agent.world import RobotState
+
+    spec = ssl_soccer_v0.parallel_env().specs[0]
+    base = _static_world([])
+    mate = RobotState(-0.5, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 1)  # on the straight line to the target
+    w = dataclasses.replace(base, ours=(*base.ours, mate))
+    target = MotionTarget(0.0, 0.0, 0.0)
+    around = Nav2Point(spec, 1 / 60, base.field, seed=0)(w, 0, target, avoid_ball=False)
+    assert around.plan.status != "trivial" and not around.final  # round the teammate first
+    through = Nav2Point(spec, 1 / 60, base.field, seed=0, plan_round_teammates=False)(w, 0, target, avoid_ball=False)
+    assert through.plan.status == "trivial" and through.final
+    assert through.obstacles.n_circles == 0 and around.obstacles.n_circles > 0

@@ -71,6 +71,9 @@ class Nav2Point:
             the partial path. None: always the full budget (the paper's behaviour).
         check_teammates: The velocity check counts our other robots too (False: opponents only; ERRT still
             plans round teammates).
+        plan_round_teammates: ERRT plans round our other robots (False: opponents, ball, walls and areas only;
+            teammates may meet, legal in the env by default). With ``check_teammates=False`` too, our robots
+            ignore each other like the baseline teams' (measured in the README).
     """
 
     def __init__(
@@ -88,6 +91,7 @@ class Nav2Point:
         reuse_goal_shift: float = 0.10,
         unreachable_budget: int | None = 100,
         check_teammates: bool = True,
+        plan_round_teammates: bool = True,
     ) -> None:
         if not (math.isfinite(pass_speed) and pass_speed >= 0):
             raise ValueError(f"pass_speed must be a finite speed >= 0 m/s, got {pass_speed!r}")
@@ -99,6 +103,7 @@ class Nav2Point:
             raise ValueError(f"unreachable_budget must be an int >= 0 or None, got {unreachable_budget!r}")
         self.unreachable_budget = unreachable_budget
         self.check_teammates = bool(check_teammates)
+        self.plan_round_teammates = bool(plan_round_teammates)
         self._unreachable: tuple[float, float] | None = None
         self.reuse_path = reuse_path
         self.reuse_goal_shift = float(reuse_goal_shift)
@@ -167,6 +172,7 @@ class Nav2Point:
                 defense_areas=defense_areas,
                 robot_radius=self.spec.radius,
                 margin=self.margin,
+                teammates=self.plan_round_teammates,
             )
         plan = self._reuse((me.x, me.y), (target.x, target.y), obstacles) if self.reuse_path else None
         if plan is None:

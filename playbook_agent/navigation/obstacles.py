@@ -683,6 +683,7 @@ def obstacles_from_world(
     goalie_radius: float = GOALIE_RADIUS,
     their_goalie_id: int | None = None,
     margin: float = 0.0,
+    teammates: bool = True,
 ) -> Obstacles:
     """The obstacles our robot ``robot_id`` plans around, from a team-frame world model (SPEC §9).
 
@@ -710,6 +711,7 @@ def obstacles_from_world(
         goalie_radius: Clearance to the opponents' goalie (m).
         their_goalie_id: Id of the opponents' goalie, or None if unknown.
         margin: Extra inflation of everything (m).
+        teammates: Our other robots are obstacles (False: opponents only).
 
     Raises:
         ValueError: if our robot ``robot_id`` is not in the world model.
@@ -721,7 +723,7 @@ def obstacles_from_world(
     own_p, own_v = me.position, me.velocity
     centers: list[tuple[float, float]] = []
     radii: list[float] = []
-    for r in world.ours:
+    for r in world.ours if teammates else ():
         if r.id == robot_id:
             continue
         _add_moving(
