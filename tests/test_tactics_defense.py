@@ -238,6 +238,8 @@ def test_goalie_line_arc_and_shot_and_clear():
     assert goalie_arc_spot((0.0, 0.0), GOAL, FIELD) == pytest.approx((-HL + 0.19, 0.0), abs=1e-3)
     with pytest.raises(ValueError, match="goalie_style"):
         replace(arc.config, goalie_style="post")
+    with pytest.raises(ValueError, match="goalie_post_x must be a finite distance"):
+        replace(arc.config, goalie_post_x=-0.1)
     # a shot at the far post: to the ball's path
     ball, v = (-0.4, 0.0), (-3.0, -0.8)
     cross = shot_crossing(world(ball=ball, ball_v=v).ball, FIELD, 0.3)

@@ -144,7 +144,7 @@ class DefenseConfig:
         goalie_arc_back: The goalie's arc centre is this far behind our goal line (m).
         goalie_arc_radius: Radius of the goalie's arc (m).
         goalie_max_y: Largest ``|y|`` of the goalie's arc position (m).
-        goalie_min_x: The goalie stays at least this far in front of the goal line (m).
+        goalie_min_x: The goalie stays at least this far in front of the goal line (m), but when sealing the post.
         goalie_post_depth: The line goalie seals the near post when the ball is beside the goal (``|y|`` beyond
             the post) and less than this in front of the goal line (m; 0: off). Against ``scripted`` a shot from
             there squeezed between a goalie 0.12 m out at ``|y|`` 0.25 m and the post.
@@ -198,6 +198,10 @@ class DefenseConfig:
             raise ValueError(f"goalie_style must be 'line' or 'arc', got {self.goalie_style!r}")
         if self.goalie_aim not in ("centre", "threat"):
             raise ValueError(f"goalie_aim must be 'centre' or 'threat', got {self.goalie_aim!r}")
+        for name in ("goalie_post_depth", "goalie_post_x", "goalie_post_inset"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} must be a finite distance >= 0 m, got {value!r}")
 
 
 DEFAULT_CONFIG = DefenseConfig()
