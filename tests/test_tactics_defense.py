@@ -224,6 +224,10 @@ def test_goalie_line_arc_and_shot_and_clear():
         dx, dy = far[0] - ball[0], far[1] - ball[1]
         gap = abs((req.target.x - ball[0]) * dy - (req.target.y - ball[1]) * dx) / math.hypot(dx, dy)
         assert gap < 0.09 + 0.0215
+    from playbook_agent.tactics.defense import goalie_seals_post
+
+    assert goalie_seals_post((-1.26, 0.61), FIELD) and not goalie_seals_post((-1.05, 0.6), FIELD)
+    assert not goalie_seals_post((-1.3, 0.2), FIELD)  # in front of the mouth
     # level with the post, further out, or in front of the mouth: the usual line
     for ball in ((-1.05, 0.6), (-0.9, 0.25)):
         req = make_tactic("goalie").tick(context(world([robot(0, -1.3, 0.0)], ball=ball)), 0)

@@ -109,6 +109,7 @@ __all__ = [
     "defend_point_spot",
     "goalie_arc_spot",
     "goalie_line_spot",
+    "goalie_seals_post",
     "goalie_spot",
     "kick_line_crossing",
     "legal_field_point",
@@ -439,20 +440,26 @@ def goalie_arc_spot(ball: Point, aim: Point, field: FieldGeometry, config: Defen
     return x, y
 
 
+def goalie_seals_post(ball: Point, field: FieldGeometry, config: DefenseConfig = DEFAULT_CONFIG) -> bool:
+    """The line goalie seals the near post: the ball beside the goal (``|y|`` beyond the post) and less than
+    ``goalie_post_depth`` in front of our goal line."""
+    depth = config.goalie_post_depth
+    return depth > 0.0 and abs(ball[1]) > field.goal_width / 2 and ball[0] + field.half_length < depth
+
+
 def goalie_line_spot(ball: Point, aim: Point, field: FieldGeometry, config: DefenseConfig = DEFAULT_CONFIG) -> Point:
     """The goalie's spot ``goalie_min_x`` in front of our goal line, on the line ``ball → aim``, ``|y|`` at most
     ``goalie_max_y``. With the ball beside the goal (``|y|`` beyond the post) and within ``goalie_post_depth``
     of the goal line, the goalie seals the near post instead: back to ``goalie_post_x`` from the line and out
     to ``goalie_post_inset`` inside the post, so no shot squeezes between its back and the post."""
     gl = -field.half_length
-    half = field.goal_width / 2
     bx, by = ball
     ax, ay = aim
     max_y = config.goalie_max_y
     gx = gl + config.goalie_min_x
-    if config.goalie_post_depth > 0.0 and abs(by) > half and bx - gl < config.goalie_post_depth:
+    if goalie_seals_post(ball, field, config):
         gx = gl + config.goalie_post_x
-        max_y = max(max_y, half - config.goalie_post_inset)
+        max_y = max(max_y, field.goal_width / 2 - config.goalie_post_inset)
     if bx - ax > 0.05:
         y = ay + (by - ay) * (gx - ax) / (bx - ax)
     else:  # the ball level with the goal line or behind it: stand at its side of the goal
@@ -975,10 +982,13 @@ class Goalie(_ShotAware):
         label = "goalie: shot" if shooting else "goalie"
         # sealing the post (nearer the line than the planner's margin off the goal box allows: it would move the
         # goal away), the goalie drives straight to its spot when near and the way is clear
-        post = x < -ctx.field.half_length + self.config.goalie_min_x - 1e-9
-        near = math.hypot(x - me.x, y - me.y) <= self.config.direct_distance
-        clear = near and self._straight_clear(ctx, me, x, y, clearance=2 * _ROBOT_RADIUS + 0.01)
-        direct = shooting or (post and clear)
+        direct = shooting
+        b = ctx.world.ball
+        c = self.config
+        post = c.goalie_style == "line" and not ctx.keep_away and self._ball_known(ctx)
+        if not direct and post and goalie_seals_post((b.x, b.y), ctx.field, c):
+            near = math.hypot(x - me.x, y - me.y) <= c.direct_distance
+            direct = near and self._straight_clear(ctx, me, x, y, clearance=2 * _ROBOT_RADIUS + 0.01)
         return self._request(ctx, me, x, y, label, direct=direct)
 
     def _clear(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
