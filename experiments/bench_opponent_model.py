@@ -31,10 +31,18 @@ DEFAULT_OPPONENTS = ("circle-defenders", "static-wall", "left-attack", "swarm")
 
 
 def play_series(
-    blue: str, yellow: str, games: int, minutes: float, seed: int, field: str = "cmdragons2002"
+    blue: str,
+    yellow: str,
+    games: int,
+    minutes: float,
+    seed: int,
+    field: str = "cmdragons2002",
+    keep_weights: bool = False,
 ) -> dict[str, Any]:
     """``games`` seeded games of ``blue`` against ``yellow``, both teams carried from game to game (reset
-    between games). Returns the per-game scores and the blue team's opponent-model seconds at the end."""
+    between games). A playbook team's play weights start over every game unless ``keep_weights``
+    (``PlaybookTeam.keep_weights``); its opponent model is carried. Returns the per-game scores and the blue
+    team's opponent-model seconds at the end."""
     import experiments  # noqa: F401  (registers the teams)
     from sslenv import ssl_soccer_v0
     from sslenv.policies.base import TeamContext, make_team, team_observation
@@ -48,6 +56,9 @@ def play_series(
         obs, _ = env.reset(seed=seed + g)
         if not teams:
             teams = {c: make_team(n, TeamContext.from_env(env, c)) for c, n in (("blue", blue), ("yellow", yellow))}
+            for team in teams.values():
+                if hasattr(team, "keep_weights"):
+                    team.keep_weights = keep_weights
         teams["blue"].reset(seed + g)
         teams["yellow"].reset(seed + 1000 + g)
         while env.agents:
@@ -123,6 +134,7 @@ def bench_opponent_model(
     workers: int = 1,
     update_frames: int = 3000,
     arms: tuple[str, str] = ("playbook-model", "playbook"),
+    keep_weights: bool = False,
 ) -> dict[str, Any]:
     """Run the benchmark (see the module docstring); returns the record with its ``checks``. ``arms``: the
     registered teams played with and without the model (to compare a variant of either)."""
@@ -136,10 +148,12 @@ def bench_opponent_model(
     jobs = [(arm, opp) for opp in opponents for arm in arms]
     if workers > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = [pool.submit(play_series, arm, opp, games, minutes, seed) for arm, opp in jobs]
+            futures = [
+                pool.submit(play_series, arm, opp, games, minutes, seed, keep_weights=keep_weights) for arm, opp in jobs
+            ]
             runs = [f.result() for f in futures]
     else:
-        runs = [play_series(arm, opp, games, minutes, seed) for arm, opp in jobs]
+        runs = [play_series(arm, opp, games, minutes, seed, keep_weights=keep_weights) for arm, opp in jobs]
     by = {(r["blue"], r["yellow"]): r for r in runs}
     per_opponent = {}
     better = significant = 0
@@ -168,6 +182,7 @@ def bench_opponent_model(
         "minutes": minutes,
         "seed": seed,
         "arms": list(arms),
+        "keep_weights": keep_weights,
         "update": cost,
         "opponents": per_opponent,
         "checks": checks,

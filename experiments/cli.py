@@ -60,6 +60,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--minutes", type=float, help="opponent-model: length of each game (default 2)")
     b.add_argument("--workers", type=int, help="opponent-model: worker processes (default 1)")
     b.add_argument("--opponents", help="opponent-model: comma-separated opponents (default: the four built for it)")
+    b.add_argument(
+        "--keep-weights",
+        action="store_const",
+        const=True,
+        help="opponent-model: carry the play weights from game to game (default: they start over every game)",
+    )
 
     t = sub.add_parser("tournament", help="many seeded games: win rates with Wilson 95%% intervals")
     t.add_argument("--blue", default="playbook", help="blue team: a registered name or path/to/file.py:ClassName")
@@ -177,7 +183,7 @@ _BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
     "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
     "tactics": ("trials", "seed"),
     "agent": ("seconds", "seed", "variants"),
-    "opponent-model": ("games", "minutes", "workers", "opponents", "seed"),
+    "opponent-model": ("games", "minutes", "workers", "opponents", "seed", "keep_weights"),
     "hardware": ("seconds", "seed"),
     "train": ("steps", "games", "seconds", "seed"),
 }

@@ -102,6 +102,11 @@ class PlaybookTeam:
         model_plays_first: Among the applicable plays, choose from those written for a finding of the opponent
             model (an ``opp_*`` predicate other than ``opp_model_ready`` in their APPLICABLE) when there are
             any — a response to this opponent before the general plays. Only matters with the model on.
+        keep_weights: True (default): the play weights are kept from episode to episode (what the team learned
+            about its opponent, as the opponent model is). False: every :meth:`reset` puts them back to where
+            they started (the playbook's, or the loaded ``weights``) and reseeds the selector with the
+            episode's seed, so the weights adapt within a game only, as in the paper, and a game depends on
+            its seed alone — not on the games before it. The opponent model, if any, is kept either way.
     """
 
     observation = "frames"
@@ -126,6 +131,7 @@ class PlaybookTeam:
         ball_in_own_area: bool = False,
         between_frames: str = "follow",
         model_plays_first: bool = False,
+        keep_weights: bool = True,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -153,25 +159,20 @@ class PlaybookTeam:
         self.selector = PlaySelector({p.name: w for p, w in zip(playbook.plays, playbook.weights)}, selector, seed)
         if weights is not None:
             self.selector.load(weights, opponent)
+        self.keep_weights = bool(keep_weights)
+        self._start_weights = dict(self.selector.weights)
         n = context.n_robots
         self._index = {a: i for i, a in enumerate(context.agents)}
         if tracker_config is None:
             tracker_config = default_tracker_config(context.control_dt, context.ball_decel)
         self.world_builder = WorldModelBuilder(context.team, context.field, n, n, tracker_config, context.specs)
-        self.controllers = [
-            RobotController(
-                spec,
-                context.control_dt,
-                context.field,
-                context.kick_max_speed,
-                seed=seed * 16 + i,
-                navigation=navigation,
-                motion=motion,
-                close_range=close_range,
-                between_frames=between_frames,
-            )  # fmt: skip
-            for i, spec in enumerate(context.specs)
-        ]
+        self._navigation, self._motion, self._close_range, self._between = (
+            navigation,
+            motion,
+            close_range,
+            between_frames,
+        )
+        self.controllers = self._make_controllers(seed)
         self.seed = seed
         self.rng = np.random.default_rng(seed)
         self.ball_areas = "none" if ball_in_own_area else "own"
@@ -201,20 +202,41 @@ class PlaybookTeam:
             }  # fmt: skip
         )
 
+    def _make_controllers(self, seed: int) -> list[RobotController]:
+        context = self.context
+        return [
+            RobotController(
+                spec,
+                context.control_dt,
+                context.field,
+                context.kick_max_speed,
+                seed=seed * 16 + i,
+                navigation=self._navigation,
+                motion=self._motion,
+                close_range=self._close_range,
+                between_frames=self._between,
+            )  # fmt: skip
+            for i, spec in enumerate(context.specs)
+        ]
+
     # ---------------------------------------------------------------------------------------------- episode
 
     def reset(self, seed: int | None = None) -> None:
         """A new episode: tracks, play state and planner caches are forgotten; the weights are kept (they are
-        what the team learns about its opponent)."""
+        what the team learns about its opponent) unless ``keep_weights`` is False."""
         if seed is not None:
             self.seed = seed
             self.rng = np.random.default_rng(seed)
+        if not self.keep_weights:
+            self.selector.restart(self._start_weights, seed)
         self.world_builder.reset()
         if self.opponent_model is not None:  # its data are kept, like the weights: they describe the opponent
             self.opponent_model.new_episode()
         self._summary_time = -math.inf
         self.possession.reset()
         self.predicates.reset()
+        if not self.keep_weights and seed is not None:
+            self.controllers = self._make_controllers(seed)  # planners seeded as a new team's would be
         for c in self.controllers:
             c.reset()
         self.goalie = make_tactic("goalie")

@@ -457,3 +457,52 @@ def test_no_team_comes_too_near_the_other_teams_kickoffs_and_free_kicks():
         assert "second_half" in [e for _, e in r.events], r.events
         fouls = [(t, e) for t, e in r.events if e.startswith("defender_too_close")]
         assert not fouls, (blue, yellow, fouls)
+
+
+def test_with_keep_weights_off_a_game_depends_on_its_seed_alone():
+    """A team that played (and learned) before, reset with keep_weights=False, plays an episode exactly as a
+    new team does: same weights, same selector draws, same planner seeds."""
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext, make_team
+
+    def play(team, env, seed: int) -> np.ndarray:
+        obs, _ = env.reset(seed=seed)
+        team.reset(seed)
+        opp = make_team("scripted", TeamContext.from_env(env, "yellow"))
+        opp.reset(seed)
+        trace = []
+        while env.agents:
+            actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+            trace.append(np.concatenate([actions[a] for a in sorted(actions)]))
+            actions.update(opp.act({a: o for a, o in obs.items() if a.startswith("yellow")}))
+            obs, *_ = env.step(actions)
+        return np.array(trace)
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames", "yellow": "vector"}, half_duration_s=3.0)
+    veteran = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=11, keep_weights=False)
+    play(veteran, env, 5)
+    start = dict(veteran._start_weights)
+    for name in list(veteran.selector.weights)[::2]:
+        veteran.selector.weights[name] *= 50.0  # as if it had learned
+    second = play(veteran, env, 8)
+    assert veteran.selector.weights.keys() == start.keys()
+    fresh = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=0, keep_weights=False)
+    assert np.array_equal(second, play(fresh, env, 8))
+    veteran.reset(9)
+    assert veteran.selector.weights == start
+
+
+def test_selector_restart_puts_the_weights_back_and_reseeds():
+    from playbook_agent.plays.selector import PlaySelector
+
+    sel = PlaySelector({"a": 1.0, "b": 2.0, "c": 3.0}, seed=1)
+    sel.weights["a"] = 40.0
+    sel.start("a", 0.0)
+    sel.restart(seed=4)
+    assert sel.weights == {"a": 1.0, "b": 2.0, "c": 3.0} and sel.running is None and sel.previous is None
+    draws = [sel.select(["a", "b", "c"], t) for t in range(20)]
+    sel.restart({"b": 9.0}, seed=4)
+    assert sel.weights == {"a": 1.0, "b": 9.0, "c": 3.0}
+    sel.restart(seed=4)
+    assert [sel.select(["a", "b", "c"], t) for t in range(20)] == draws

@@ -115,6 +115,16 @@ class PlaySelector:
         self.running: _Running | None = None
         self.previous: tuple[str, float, float] | None = None  # play, started, ended
 
+    def restart(self, weights: Mapping[str, float] | None = None, seed: int | None = None) -> None:
+        """Start over: every weight back to ``weights`` (default: the initial ones), no running or previous
+        play, and the choice reseeded with ``seed`` when given. Counts and history are kept."""
+        start = self.initial if weights is None else weights
+        self.weights = {k: float(start.get(k, self.initial[k])) for k in self.initial}
+        self.running = None
+        self.previous = None
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+
     # ---------------------------------------------------------------------------------------------- choice
 
     def select(self, applicable: Iterable[str], now: float) -> str | None:
