@@ -532,4 +532,5 @@ class ModelPlaybookTeam(PlaybookTeam):
 
     def __init__(self, context: TeamContext, **kwargs: Any) -> None:
         kwargs.setdefault("opponent_model", True)
+        kwargs.setdefault("model_plays_first", True)
         super().__init__(context, **kwargs)

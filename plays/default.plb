@@ -4,6 +4,7 @@ include offense/attack.play
 include offense/corners.play
 include defense/defend.play
 include defense/modelled.play
-# offense/modelled.play (the Disrupt plays) is left out: 50 games against left-attack with them scored 99 goals
+include offense/modelled.play
+# offense/disrupt.play (the Disrupt plays) is left out: 50 games against left-attack with them scored 99 goals
 # against 129 without (paired -0.84 goals per game, p = 0.03; README, issue 7)
 include set_pieces/restarts.play
