@@ -151,3 +151,39 @@ def test_model_plays_first_prefers_the_plays_written_for_a_finding_of_the_model(
     # without what the model found, the general plays as usual
     team = PlaybookTeam(ctx, playbook=book, model_plays_first=True)
     assert set(team._applicable(_ctx(world), game)) == {"general", "not statics"}
+
+
+def test_the_default_books_model_plays_answer_what_the_model_found():
+    """playbook-model (model plays first) with the default book: a swarm gets the swarm plays, statics with a
+    single chaser the overload plays, an attack side the guard — and the plain team none of them."""
+    from types import SimpleNamespace
+
+    import experiments  # noqa: F401  (registers the teams)
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext, make_team
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
+    env.reset(seed=0)
+    ctx = TeamContext.from_env(env, "blue")
+    model_team, plain = make_team("playbook-model", ctx), make_team("playbook", ctx)
+    ready = {"opp_model_ready": True}
+
+    def summary(**flags):
+        every = {k: False for k in ("opp_static_positions", "opp_circle_defense", "opp_attacks_left")}
+        every.update(ready, **flags)
+        return SimpleNamespace(predicates=lambda: every, observed_seconds=60.0, min_seconds=20.0, roles=None)
+
+    swarm = summary(opp_swarms_ball=True, opp_attacks_right=True)
+    statics = summary(opp_static_positions=True, opp_single_chaser=True, opp_attacks_right=True)
+    theirs = [(0.9, 0.35, 0.0, 0.0), (0.2, -0.6, 0.0, 0.0)]
+    cases = [
+        (swarm, (-0.6, 0.0), {"Swarm Defense"}),  # a loose ball in our half: defense
+        (swarm, (0.3, 0.0), {"Swarm Outlet"}),  # midfield, their side: offense
+        (statics, (0.8, 0.0), {"Overload Against Statics", "Loose Ball Overload"}),
+        (statics, (-0.6, 0.0), {"Guard Their Attack Side"}),
+    ]
+    for s, ball, expected in cases:
+        world = _world(30.0, theirs, ball=ball, ours=((-1.2, 0.0), (-0.9, 0.5)))
+        assert set(model_team._applicable(_ctx(world, s), GameState())) == expected, (ball, expected)
+        general = set(plain._applicable(_ctx(world), GameState()))
+        assert general and not general & expected
