@@ -527,8 +527,9 @@ class PointPlaybookTeam(PlaybookTeam):
 
 
 class ModelPlaybookTeam(PlaybookTeam):
-    """The playbook with the opponent model on (registered as ``playbook-model``): the same team as
-    ``playbook`` otherwise, for the model's with/without comparison."""
+    """The playbook with the opponent model on (registered as ``playbook-model``), the plays written for the
+    model's findings chosen first (``model_plays_first``): the same team as ``playbook`` otherwise, for the
+    model's with/without comparison."""
 
     def __init__(self, context: TeamContext, **kwargs: Any) -> None:
         kwargs.setdefault("opponent_model", True)
