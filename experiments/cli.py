@@ -200,7 +200,8 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     wrong = sorted(set(given) - set(accepted))
     if wrong:
         raise ValueError(
-            f"bench {args.name} takes {', '.join('--' + a for a in accepted)}, not {', '.join('--' + w for w in wrong)}"
+            f"bench {args.name} takes {', '.join('--' + a.replace('_', '-') for a in accepted)}, "
+            f"not {', '.join('--' + w.replace('_', '-') for w in wrong)}"
         )
     record = BENCHMARKS[args.name](**given)
     if args.json:

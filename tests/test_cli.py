@@ -89,6 +89,8 @@ def test_bench_tracker_command_prints_checks(capsys):
 def test_bench_rejects_options_of_another_benchmark(capsys):
     assert main(["bench", "env", "--moves", "3"]) == 2
     assert "takes --repeats" in capsys.readouterr().err
+    assert main(["bench", "env", "--keep-weights"]) == 2
+    assert "not --keep-weights" in capsys.readouterr().err  # the flag as typed, not its dest name
 
 
 def test_bench_errt_command_includes_the_crossing_runs(capsys):
