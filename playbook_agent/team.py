@@ -166,12 +166,12 @@ class PlaybookTeam:
         if tracker_config is None:
             tracker_config = default_tracker_config(context.control_dt, context.ball_decel)
         self.world_builder = WorldModelBuilder(context.team, context.field, n, n, tracker_config, context.specs)
-        self._navigation, self._motion, self._close_range, self._between = (
-            navigation,
-            motion,
-            close_range,
-            between_frames,
-        )
+        self._controller_options = {
+            "navigation": navigation,
+            "motion": motion,
+            "close_range": close_range,
+            "between_frames": between_frames,
+        }
         self.controllers = self._make_controllers(seed)
         self.seed = seed
         self.rng = np.random.default_rng(seed)
@@ -211,11 +211,8 @@ class PlaybookTeam:
                 context.field,
                 context.kick_max_speed,
                 seed=seed * 16 + i,
-                navigation=self._navigation,
-                motion=self._motion,
-                close_range=self._close_range,
-                between_frames=self._between,
-            )  # fmt: skip
+                **self._controller_options,
+            )
             for i, spec in enumerate(context.specs)
         ]
 
