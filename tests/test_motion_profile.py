@@ -83,6 +83,17 @@ def test_1d_limits_order_final_state_and_closed_form(x0, v0, x1, v1f, a, vm):
 
 
 @SETTINGS
+@given(d=positions, v0=speeds, v1f=fractions, a=accels, vm=bounds)
+def test_1d_fast_time_is_the_sum_of_the_phases_bit_for_bit(d, v0, v1f, a, vm):
+    # the searches use `_time`, written out for speed; `_build` (the profile itself) uses `_phases`: they
+    # must agree exactly, or Go2Point's split would be searched on a different profile than it builds
+    from playbook_agent.motion.trapezoid import _phases, _time
+
+    t_pre, _, t_ramp, _, t_coast, t_brake = _phases(d, v0, v1f * vm, a, vm)
+    assert _time(d, v0, v1f * vm, a, vm) == t_pre + t_ramp + t_coast + t_brake
+
+
+@SETTINGS
 @given(d=st.floats(0.0, 10.0), a=accels, vm=bounds)
 def test_1d_rest_to_rest_time_is_the_textbook_trapezoid(d, a, vm):
     expected = 2.0 * math.sqrt(d / a) if d <= vm * vm / a else d / vm + vm / a

@@ -138,24 +138,8 @@ class Profile2D:
         return self._to_world_array(self.x_axis.acceleration(t), self.y_axis.acceleration(t))
 
 
-def _axis_time(d: float, v0: float, v1: float, a: float, vm: float) -> float:
-    if a <= 0.0 or vm <= 0.0 or abs(v1) > vm * (1.0 + 1e-12):
-        return math.inf
-    return _time(d, v0, v1, a, vm)
-
-
 def _clamp(alpha: float, lo: float, hi: float) -> float:
     return lo if alpha < lo else (hi if alpha > hi else alpha)
-
-
-def _split_times(
-    alpha: float, dist: float, v0x: float, v0y: float, v1x: float, v1y: float, a: float, vm: float, lo: float, hi: float
-) -> tuple[float, float]:
-    """Axis times (s) for the acceleration split ``alpha`` and the speed split clamped into [lo, hi]."""
-    beta = _clamp(alpha, lo, hi)
-    tx = _axis_time(dist, v0x, v1x, a * math.cos(alpha), vm * math.cos(beta))
-    ty = _axis_time(0.0, v0y, v1y, a * math.sin(alpha), vm * math.sin(beta))
-    return tx, ty
 
 
 def _exact_split(
@@ -172,12 +156,20 @@ def _exact_split(
     max_iterations: int,
 ) -> float:
     """The acceleration split by binary search on (0, π/2): the first guess π/4, then halving steps,
-    until the axis times agree within ``tolerance`` (the best split seen after ``max_iterations``)."""
+    until the axis times agree within ``tolerance`` (the best split seen after ``max_iterations``).
+    (The axis times written out inline: this loop is Go2Point's hottest.)"""
     low, high = 0.0, _HALF_PI
     alpha = 0.5 * _HALF_PI
     best_alpha, best_time = alpha, math.inf
+    cos, sin, time_1d, inf = math.cos, math.sin, _time, math.inf
+    slack = 1.0 + 1e-12
+    s1x, s1y = abs(v1x), abs(v1y)
     for _ in range(max_iterations):
-        tx, ty = _split_times(alpha, dist, v0x, v0y, v1x, v1y, a, vm, lo, hi)
+        beta = lo if alpha < lo else (hi if alpha > hi else alpha)
+        ax, vx = a * cos(alpha), vm * cos(beta)
+        ay, vy = a * sin(alpha), vm * sin(beta)
+        tx = inf if ax <= 0.0 or vx <= 0.0 or s1x > vx * slack else time_1d(dist, v0x, v1x, ax, vx)
+        ty = inf if ay <= 0.0 or vy <= 0.0 or s1y > vy * slack else time_1d(0.0, v0y, v1y, ay, vy)
         later = tx if tx > ty else ty
         if later < best_time:
             best_alpha, best_time = alpha, later
@@ -310,10 +302,6 @@ def _plan_2d(
     return Profile2D((x0, y0), frame_angle, px, py, alpha, beta, method, duration, synchronised)
 
 
-def _rotation_time(delta: float, omega0: float, alpha: float, omega_max: float) -> float:
-    return _time(delta, omega0, 0.0, alpha, omega_max)
-
-
 def plan_rotation(
     theta0: float,
     omega0: float,
@@ -362,9 +350,9 @@ def _plan_rotation(
     """Unvalidated :func:`plan_rotation`."""
     delta = wrap_angle(theta1 - theta0)
     other = delta - _TWO_PI if delta > 0 else delta + _TWO_PI
-    t_best = _rotation_time(delta, omega0, alpha_max, omega_max)
+    t_best = _time(delta, omega0, 0.0, alpha_max, omega_max)
     if omega0 != 0.0:  # spinning the other way round may be quicker than stopping and turning back
-        t_other = _rotation_time(other, omega0, alpha_max, omega_max)
+        t_other = _time(other, omega0, 0.0, alpha_max, omega_max)
         if t_other < t_best:
             delta, t_best = other, t_other
     if t_best <= _TINY:
@@ -376,7 +364,7 @@ def _plan_rotation(
     lo = alpha_max
     for _ in range(60):
         lo *= 0.25
-        if _rotation_time(delta, omega0, lo, omega_max) > duration:
+        if _time(delta, omega0, 0.0, lo, omega_max) > duration:
             break
     else:  # pragma: no cover - the time grows without bound as the acceleration shrinks
         lo = 0.0
@@ -384,7 +372,7 @@ def _plan_rotation(
         # geometric bisection: the acceleration wanted spans orders of magnitude (a tiny turn over a long
         # translation needs ~1e-16 rad/s²), and halving [lo, hi] linearly would not resolve it
         mid = math.sqrt(lo * hi) if lo > 0.0 else 0.5 * (lo + hi)
-        t_mid = _rotation_time(delta, omega0, mid, omega_max)
+        t_mid = _time(delta, omega0, 0.0, mid, omega_max)
         if t_mid > duration:
             lo = mid
         else:

@@ -89,9 +89,28 @@ def _phases(d: float, v0: float, v1: float, a: float, vm: float) -> tuple[float,
 
 
 def _time(d: float, v0: float, v1: float, a: float, vm: float) -> float:
-    """Unvalidated :func:`time_1d` for a displacement ``d`` (s)."""
-    t_pre, _, t_ramp, _, t_coast, t_brake = _phases(d, v0, v1, a, vm)
-    return t_pre + t_ramp + t_coast + t_brake
+    """Unvalidated :func:`time_1d` for a displacement ``d`` (s): :func:`_phases` summed, the same arithmetic
+    written out without building its tuple (the searches of Go2Point call this hundreds of times a frame)."""
+    t_pre = 0.0
+    if v0 > vm:
+        t_pre = (v0 - vm) / a
+        d -= 0.5 * (v0 + vm) * t_pre
+        v0 = vm
+    elif v0 < -vm:
+        t_pre = (-vm - v0) / a
+        d -= 0.5 * (v0 - vm) * t_pre
+        v0 = -vm
+    d_direct = (v0 + v1) * abs(v1 - v0) / (2.0 * a)
+    s = 1.0 if d > d_direct else -1.0
+    sv0, sv1 = s * v0, s * v1
+    q = s * a * d + 0.5 * (v0 * v0 + v1 * v1)
+    root = math.sqrt(q) if q > 0.0 else 0.0
+    lowest = sv0 if sv0 > sv1 else sv1
+    peak = -root if -root >= lowest - _ROOT_SLACK * (abs(v0) + abs(v1)) else root
+    if peak > vm:
+        coast = s * d - (2.0 * vm * vm - v0 * v0 - v1 * v1) / (2.0 * a)
+        return t_pre + (vm - sv0) / a + (coast / vm if coast > 0.0 else 0.0) + (vm - sv1) / a
+    return t_pre + ((peak - sv0) / a if peak > sv0 else 0.0) + 0.0 + ((peak - sv1) / a if peak > sv1 else 0.0)
 
 
 def time_1d(x0: float, v0: float, x1: float, v1: float, a_max: float, v_max: float) -> float:
