@@ -217,11 +217,30 @@ def _bench_agent(**kwargs: Any) -> dict[str, Any]:
 
 
 def _bench_opponent_model(**kwargs: Any) -> dict[str, Any]:
-    from experiments.bench_opponent_model import bench_opponent_model
+    from experiments.bench_opponent_model import bench_opponent_model, pool_opponent_model
 
+    if "pool" in kwargs:
+        paths = kwargs.pop("pool")
+        if kwargs:
+            given = ", ".join("--" + k.replace("_", "-") for k in sorted(kwargs))
+            raise ValueError(f"--pool recomputes stored records and plays no games: it takes no {given}")
+        return pool_opponent_model([_load_record(p) for p in paths])
     if "opponents" in kwargs:
         kwargs["opponents"] = tuple(o.strip() for o in str(kwargs["opponents"]).split(",") if o.strip())
     return bench_opponent_model(**kwargs)
+
+
+def _load_record(path: str) -> dict[str, Any]:
+    """A benchmark's JSON record from a file, with an error that names the file."""
+    import json
+    from pathlib import Path
+
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise ValueError(f"no benchmark record at {path!r}") from None
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{path!r} is not a JSON benchmark record: {e}") from None
 
 
 def _bench_hardware(**kwargs: Any) -> dict[str, Any]:

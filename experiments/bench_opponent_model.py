@@ -8,12 +8,16 @@ In one run:
   ``static-wall``, ``left-attack``, ``swarm``), the same seeded series of games twice: the playbook with the
   model (``playbook-model``: predicates, the model's tactics, its speed estimate in intercepts) and without it
   (``playbook``). Each series is played by one team carried from game to game, as in a tournament against a
-  known opponent: the model keeps what it learned (and so do the play weights, in both arms). Reported per
+  known opponent: the model keeps what it learned, while the play weights start over every game in both arms
+  (``keep_weights=True`` carries them too), so that a game depends on its seed alone. Reported per
   opponent: wins, draws, losses, the win rate with its Wilson 95 % interval, goals, the mean goal difference
   with a 95 % interval, and the paired difference of goal differences (same seeds) with its interval and a
   paired t-test p-value; the per-game scores of both arms and each arm's play statistics (runs, outcomes,
   goals while running, final weights) over the series, and in how many games each of the model's ``opp_*``
   predicates was true at the end.
+
+:func:`pool_opponent_model` (``--pool A.json B.json``) pools the records of runs on disjoint seeds (e.g.
+``--seed 0`` and ``--seed 50``) into one record over all their games.
 
 Targets (issue 7): better against each opponent (mean paired difference > 0), significantly (p < 0.05)
 against at least two.
@@ -25,7 +29,7 @@ import statistics
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
-__all__ = ["bench_opponent_model", "play_series", "DEFAULT_OPPONENTS"]
+__all__ = ["bench_opponent_model", "pool_opponent_model", "play_series", "DEFAULT_OPPONENTS"]
 
 DEFAULT_OPPONENTS = ("circle-defenders", "static-wall", "left-attack", "swarm")
 
@@ -138,7 +142,6 @@ def bench_opponent_model(
 ) -> dict[str, Any]:
     """Run the benchmark (see the module docstring); returns the record with its ``checks``. ``arms``: the
     registered teams played with and without the model (to compare a variant of either)."""
-    from experiments.bench import check
     from playbook_agent.opponent_model import bench_update
 
     if games < 2:
@@ -156,26 +159,17 @@ def bench_opponent_model(
         runs = [play_series(arm, opp, games, minutes, seed, keep_weights=keep_weights) for arm, opp in jobs]
     by = {(r["blue"], r["yellow"]): r for r in runs}
     per_opponent = {}
-    better = significant = 0
     for opp in opponents:
         w, wo = by[(with_arm, opp)], by[(without_arm, opp)]
-        paired = _paired(w["scores"], wo["scores"])
-        better += paired["difference_mean"] > 0
-        significant += paired["difference_mean"] > 0 and paired["p_value"] < 0.05
         per_opponent[opp] = {
             "with_model": _record(w["scores"]),
             "without_model": _record(wo["scores"]),
-            "paired": paired,
+            "paired": _paired(w["scores"], wo["scores"]),
             "model_seconds": w["model_seconds"],
             "scores": {"with_model": w["scores"], "without_model": wo["scores"]},
             "plays": {"with_model": w["plays"], "without_model": wo["plays"]},
             "model_predicates": _predicate_counts(w["model_predicates"]),
         }
-    checks = [
-        check("OpponentModel.update, 5 opponents (median)", cost["median_ms"], "ms", "<= 0.2"),
-        check("opponents where the model improves the goal difference", better, "opponents", f">= {len(opponents)}"),
-        check("opponents where it does so significantly (paired t, p < 0.05)", significant, "opponents", ">= 2"),
-    ]
     return {
         "benchmark": "opponent-model",
         "games": games,
@@ -185,5 +179,101 @@ def bench_opponent_model(
         "keep_weights": keep_weights,
         "update": cost,
         "opponents": per_opponent,
-        "checks": checks,
+        "checks": _checks(cost["median_ms"], per_opponent),
+    }
+
+
+def _checks(update_median_ms: float, per_opponent: dict[str, Any]) -> list[dict[str, Any]]:
+    from experiments.bench import check
+
+    better = sum(r["paired"]["difference_mean"] > 0 for r in per_opponent.values())
+    significant = sum(
+        r["paired"]["difference_mean"] > 0 and r["paired"]["p_value"] < 0.05 for r in per_opponent.values()
+    )
+    n = len(per_opponent)
+    return [
+        check("OpponentModel.update, 5 opponents (median)", update_median_ms, "ms", "<= 0.2"),
+        check("opponents where the model improves the goal difference", better, "opponents", f">= {n}"),
+        check("opponents where it does so significantly (paired t, p < 0.05)", significant, "opponents", ">= 2"),
+    ]
+
+
+def _sum_plays(tables: list[list[dict[str, Any]] | None]) -> list[dict[str, Any]] | None:
+    """Per-play statistics of several series added up (counts and seconds; the adapted weights of separate
+    series do not add, so they are left out)."""
+    if any(t is None for t in tables):
+        return None
+    total: dict[str, dict[str, Any]] = {}
+    for table in tables:
+        for row in table or []:
+            into = total.setdefault(row["play"], {"play": row["play"]})
+            for key, value in row.items():
+                if key not in ("play", "weight", "success_rate") and isinstance(value, (int, float)):
+                    into[key] = into.get(key, 0) + value
+    return list(total.values())
+
+
+def pool_opponent_model(records: list[dict[str, Any]]) -> dict[str, Any]:
+    """Several ``bench opponent-model`` records of the same protocol on disjoint seeds, pooled into one: every
+    statistic and check recomputed over all their games (each series still started with an empty model and,
+    unless ``keep_weights``, fresh weights every game — so pooling two 50-game series is not the same as one
+    100-game series, in which the model of the later games has seen more).
+
+    Raises:
+        ValueError: for fewer than two records, records that are not opponent-model benchmarks, that differ in
+            arms, game length, weight carrying or opponents, or whose seeds overlap.
+    """
+    if len(records) < 2:
+        raise ValueError(f"pooling needs at least two benchmark records, got {len(records)}")
+    for i, r in enumerate(records):
+        if not isinstance(r, dict) or r.get("benchmark") != "opponent-model" or "opponents" not in r:
+            raise ValueError(
+                f"record {i} is not an opponent-model benchmark record (ssl-soccer bench opponent-model --json)"
+            )
+    first = records[0]
+    for key in ("arms", "minutes", "keep_weights"):
+        values = [r.get(key) for r in records]
+        if any(v != values[0] for v in values):
+            raise ValueError(f"the records differ in {key!r} ({values}): only runs of the same protocol pool")
+    names = [sorted(r["opponents"]) for r in records]
+    if any(n != names[0] for n in names):
+        raise ValueError(f"the records played different opponents ({names}): only runs of the same protocol pool")
+    spans = sorted((int(r["seed"]), int(r["seed"]) + int(r["games"])) for r in records)
+    for (a0, a1), (b0, b1) in zip(spans, spans[1:]):
+        if b0 < a1:
+            raise ValueError(
+                f"the records' seeds overlap ({a0}..{a1 - 1} and {b0}..{b1 - 1}): pooled games must be distinct"
+            )
+    ordered = sorted(records, key=lambda r: int(r["seed"]))
+    per_opponent = {}
+    for opp in first["opponents"]:
+        parts = [r["opponents"][opp] for r in ordered]
+        w = [tuple(g) for p in parts for g in p["scores"]["with_model"]]
+        wo = [tuple(g) for p in parts for g in p["scores"]["without_model"]]
+        counts: dict[str, int] = {}
+        for p in parts:
+            for name, n in p.get("model_predicates", {}).items():
+                counts[name] = counts.get(name, 0) + n
+        per_opponent[opp] = {
+            "with_model": _record(w),
+            "without_model": _record(wo),
+            "paired": _paired(w, wo),
+            "model_seconds": [p["model_seconds"] for p in parts],
+            "scores": {"with_model": [list(g) for g in w], "without_model": [list(g) for g in wo]},
+            "plays": {arm: _sum_plays([p["plays"][arm] for p in parts]) for arm in ("with_model", "without_model")},
+            "model_predicates": dict(sorted(counts.items())),
+            "per_series_paired": [p["paired"] for p in parts],
+        }
+    update = max(r["update"]["median_ms"] for r in records)
+    return {
+        "benchmark": "opponent-model",
+        "pooled_from": [{"seed": r["seed"], "games": r["games"]} for r in ordered],
+        "games": sum(int(r["games"]) for r in records),
+        "minutes": first["minutes"],
+        "seed": ordered[0]["seed"],
+        "arms": first["arms"],
+        "keep_weights": first["keep_weights"],
+        "update": {"median_ms": update, "per_series_median_ms": [r["update"]["median_ms"] for r in ordered]},
+        "opponents": per_opponent,
+        "checks": _checks(update, per_opponent),
     }

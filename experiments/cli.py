@@ -66,6 +66,12 @@ def build_parser() -> argparse.ArgumentParser:
         const=True,
         help="opponent-model: carry the play weights from game to game (default: they start over every game)",
     )
+    b.add_argument(
+        "--pool",
+        nargs="+",
+        metavar="RECORD.json",
+        help="opponent-model: pool the stored records of runs on disjoint seeds (no games are played)",
+    )
 
     t = sub.add_parser("tournament", help="many seeded games: win rates with Wilson 95%% intervals")
     t.add_argument("--blue", default="playbook", help="blue team: a registered name or path/to/file.py:ClassName")
@@ -183,7 +189,7 @@ _BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
     "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
     "tactics": ("trials", "seed"),
     "agent": ("seconds", "seed", "variants"),
-    "opponent-model": ("games", "minutes", "workers", "opponents", "seed", "keep_weights"),
+    "opponent-model": ("games", "minutes", "workers", "opponents", "seed", "keep_weights", "pool"),
     "hardware": ("seconds", "seed"),
     "train": ("steps", "games", "seconds", "seed"),
 }

@@ -28,3 +28,76 @@ def test_tiny_opponent_model_bench_pairs_both_arms_game_by_game() -> None:
     assert all(set(c) >= {"name", "value", "unit", "target", "met"} for c in r["checks"])
     with pytest.raises(ValueError, match="games must be >= 2"):
         bench_opponent_model(games=1, opponents=("static-wall",))
+
+
+def _stored(seed: int, with_model: list[list[int]], without: list[list[int]], **changes) -> dict:
+    """A record as ``bench opponent-model --json`` stores it (built from scores; no games played)."""
+    from experiments.bench_opponent_model import _paired, _record
+
+    plays = [{"play": "P", "runs": 2, "seconds": 10.0, "goals_for": 1, "weight": 3.0}]
+    entry = {
+        "with_model": _record([tuple(g) for g in with_model]),
+        "without_model": _record([tuple(g) for g in without]),
+        "paired": _paired([tuple(g) for g in with_model], [tuple(g) for g in without]),
+        "model_seconds": 100.0,
+        "scores": {"with_model": with_model, "without_model": without},
+        "plays": {"with_model": plays, "without_model": plays},
+        "model_predicates": {"opp_swarms_ball": 1},
+    }
+    record = {
+        "benchmark": "opponent-model", "games": len(with_model), "minutes": 2.0, "seed": seed,
+        "arms": ["playbook-model", "playbook"], "keep_weights": False, "update": {"median_ms": 0.07 + seed / 1000},
+        "opponents": {"swarm": entry}, "checks": [],
+    }  # fmt: skip
+    record.update(changes)
+    return record
+
+
+def test_pooling_two_series_recomputes_every_figure_over_all_their_games() -> None:
+    from experiments.bench_opponent_model import _paired, pool_opponent_model
+
+    a = _stored(0, [[2, 0], [1, 1], [0, 1]], [[1, 0], [0, 2], [0, 1]])
+    b = _stored(3, [[3, 0], [1, 0]], [[1, 1], [1, 0]])
+    pooled = pool_opponent_model([b, a])  # any order: games are put in seed order
+    entry = pooled["opponents"]["swarm"]
+    assert pooled["games"] == 5 and pooled["seed"] == 0
+    assert entry["scores"]["with_model"] == [[2, 0], [1, 1], [0, 1], [3, 0], [1, 0]]
+    expected = _paired([(2, 0), (1, 1), (0, 1), (3, 0), (1, 0)], [(1, 0), (0, 2), (0, 1), (1, 1), (1, 0)])
+    assert entry["paired"] == pytest.approx(expected)
+    assert entry["with_model"]["goals_for"] == 7 and entry["without_model"]["goals_against"] == 4
+    assert entry["plays"]["with_model"] == [{"play": "P", "runs": 4, "seconds": 20.0, "goals_for": 2}]
+    assert entry["model_predicates"] == {"opp_swarms_ball": 2}
+    assert pooled["update"]["median_ms"] == pytest.approx(0.073)  # the slower series' median
+    better = next(c for c in pooled["checks"] if "improves" in c["name"])
+    assert better["value"] == (expected["difference_mean"] > 0)
+
+
+def test_pooling_refuses_overlapping_seeds_and_different_protocols() -> None:
+    from experiments.bench_opponent_model import pool_opponent_model
+
+    a = _stored(0, [[1, 0], [0, 0]], [[0, 0], [0, 1]])
+    with pytest.raises(ValueError, match="seeds overlap"):
+        pool_opponent_model([a, _stored(1, [[1, 0], [0, 0]], [[0, 0], [0, 1]])])
+    with pytest.raises(ValueError, match="differ in 'minutes'"):
+        pool_opponent_model([a, _stored(2, [[1, 0], [0, 0]], [[0, 0], [0, 1]], minutes=1.0)])
+    with pytest.raises(ValueError, match="at least two"):
+        pool_opponent_model([a])
+    with pytest.raises(ValueError, match="not an opponent-model benchmark"):
+        pool_opponent_model([a, {"benchmark": "agent"}])
+
+
+def test_cli_pools_stored_records_and_refuses_options_that_would_play(tmp_path, capsys) -> None:
+    from experiments.cli import main
+
+    paths = []
+    for seed in (0, 2):
+        path = tmp_path / f"r{seed}.json"
+        path.write_text(json.dumps(_stored(seed, [[1, 0], [2, 0]], [[0, 0], [1, 1]])))
+        paths.append(str(path))
+    assert main(["bench", "opponent-model", "--pool", *paths, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["games"] == 4 and out["pooled_from"] == [{"seed": 0, "games": 2}, {"seed": 2, "games": 2}]
+    assert main(["bench", "opponent-model", "--pool", *paths, "--games", "5"]) != 0
+    assert "plays no games: it takes no --games" in capsys.readouterr().err
+    assert main(["bench", "opponent-model", "--pool", paths[0], str(tmp_path / "missing.json")]) != 0
+    assert "no benchmark record at" in capsys.readouterr().err
