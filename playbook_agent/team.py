@@ -107,6 +107,11 @@ class PlaybookTeam:
             they started (the playbook's, or the loaded ``weights``) and reseeds the selector with the
             episode's seed, so the weights adapt within a game only, as in the paper, and a game depends on
             its seed alone — not on the games before it. The opponent model, if any, is kept either way.
+        give_way_to_teammates: Our robots plan round each other and the velocity check keeps them apart (the 2002
+            behaviour). False (the default): they give way to opponents only — ERRT, the velocity check and the
+            close-range test leave our other robots out, and teammates that meet push each other (legal; the
+            league's crash foul concerns opponents). Measured in the README (issue 6). The real-robot backend
+            turns it on.
     """
 
     observation = "frames"
@@ -132,6 +137,7 @@ class PlaybookTeam:
         between_frames: str = "follow",
         model_plays_first: bool = False,
         keep_weights: bool = True,
+        give_way_to_teammates: bool = False,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -171,6 +177,7 @@ class PlaybookTeam:
             "motion": motion,
             "close_range": close_range,
             "between_frames": between_frames,
+            "teammates": give_way_to_teammates,
         }
         self.controllers = self._make_controllers(seed)
         self.seed = seed

@@ -88,6 +88,9 @@ class RobotController:
             docstring).
         close_range: Within this distance of its target (m) a request goes straight, without robot avoidance
             (module docstring); None: always plan.
+        teammates: Our other robots count in ERRT, the velocity check and the close-range test for requests
+            that ask for it (``MotionRequest.mind_teammates``); False (``PlaybookTeam``'s default): they never do
+            — a robot gives way to opponents only (module docstring).
 
     Raises:
         ValueError: for an unknown ``motion`` or a ``close_range`` that is not a distance >= 0.
@@ -104,6 +107,7 @@ class RobotController:
         motion: str = "paper",
         close_range: float | None = DEFAULT_CLOSE_RANGE,
         between_frames: str = "follow",
+        teammates: bool = True,
     ):
         if motion not in ("paper", "point"):
             raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
@@ -114,6 +118,7 @@ class RobotController:
         if between_frames not in _BETWEEN_FRAMES:
             raise ValueError(f"between_frames must be one of {_BETWEEN_FRAMES}, got {between_frames!r}")
         self.between_frames = between_frames
+        self.teammates = bool(teammates)
         self.close_range = None if close_range is None else float(close_range)
         self.motion = motion
         self.spec = spec
@@ -173,16 +178,15 @@ class RobotController:
         # a direct request into a defense area it must keep out of (the ball just inside ours) is planned:
         # the planner moves the goal to the area's edge, where the robot waits for the ball to come out
         direct = request.direct and not self._in_forbidden_area(request)
-        if direct or self._close(world, robot_id, me, request, nav.margin):
+        mates = request.mind_teammates and self.teammates
+        if direct or self._close(world, robot_id, me, request, nav.margin, mates):
             # straight at the target: within the close range nothing gives way; otherwise (no close range, the
             # 2002 behaviour, or a request that gives way) a direct request keeps a contact-only check
             yields = self.close_range is None or request.give_way
             check = "contact" if direct and request.avoid_robots and yields else None
             motion = go(request.target, (me.x, me.y, me.theta, me.vx, me.vy, me.omega))
             if check is not None:
-                motion, _ = nav.check_velocity(
-                    world, robot_id, motion, self._contact_check, teammates=request.mind_teammates
-                )
+                motion, _ = nav.check_velocity(world, robot_id, motion, self._contact_check, teammates=mates)
             # the end of a move (often at the ball or contesting a spot) plans again on the next step
             self._last = (request, request.target, True, check, world.time, None)
         else:
@@ -193,7 +197,7 @@ class RobotController:
                 avoid_ball=request.avoid_ball,
                 defense_areas=request.defense_areas,
                 avoid_robots=request.avoid_robots,
-                teammates=request.mind_teammates,
+                teammates=mates,
             )
             motion, final = cmd.motion, cmd.final
             # a command the velocity check replaced is not Go2Point's, and a robot playing the ball needs the
@@ -217,7 +221,9 @@ class RobotController:
         x, y = request.target.x, request.target.y
         return any(x0 < x < x1 and y0 < y < y1 for x0, y0, x1, y1 in boxes)
 
-    def _close(self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float) -> bool:
+    def _close(
+        self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float, mates: bool
+    ) -> bool:
         """The close-range shortcut applies: near the target, and the straight line to it is clear of the ball's
         keep-out, the forbidden defense areas and the bodies of robots standing on it (those at the target,
         contesting it, do not count)."""
@@ -228,7 +234,7 @@ class RobotController:
             return False
         # a robot standing on the way (not at the target: that one is the contest) is driven round, not into
         contact = 2.0 * self.spec.radius
-        for r in (*(world.ours if request.mind_teammates else ()), *world.theirs):
+        for r in (*(world.ours if mates else ()), *world.theirs):
             if r is me or math.hypot(r.x - t.x, r.y - t.y) < contact + _CONTEST_SLACK:
                 continue
             if distance_to_segment(r.x, r.y, me.x, me.y, t.x, t.y) < contact:
@@ -265,7 +271,8 @@ class RobotController:
             motion = go(waypoint, state)
         if check is not None:
             safety = self._contact_check if check == "contact" else None
-            motion, _ = nav.check_velocity(world, robot_id, motion, safety, teammates=request.mind_teammates)
+            mates = request.mind_teammates and self.teammates
+            motion, _ = nav.check_velocity(world, robot_id, motion, safety, teammates=mates)
         return self._output(motion, request, final)
 
     def _point(self, me: RobotState, request: MotionRequest) -> ControlOutput:
