@@ -97,8 +97,8 @@ def run(
         grsim_port: grSim's command port (``grsim``).
         progress: Show a progress bar.
         close_range: The playbook team's close range (m; None: plan every move round the robots, teammates
-            included, see :mod:`playbook_agent.tactics.controller`). ``"auto"``: None on real robots, where contact is a foul
-            and damages robots, the team's default elsewhere.
+            included, see :mod:`playbook_agent.tactics.controller`). ``"auto"``: None on real robots, where
+            contact is a foul and damages robots, the team's default elsewhere.
 
     Raises:
         ValueError: for an unknown backend, or ``real`` without a serial port.

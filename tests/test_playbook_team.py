@@ -227,7 +227,11 @@ def _corner_out_and_cross(seed: int) -> list[tuple[int, str]]:
         **{f"yellow_{k}": (1.3, -1.05 + 0.22 * k, math.pi) for k in range(5)},
     }
     obs, _ = env.reset(seed=seed, options={"command": "FORCE_START", "robots": robots, "ball": (1.08, 0.8)})
-    team = PlaybookTeam(TeamContext.from_env(env, "blue"), Playbook((play,), (1.0,)), seed=seed)
+    # the 2002 team's motion: robots give way to teammates too (the shipped default gives way to opponents
+    # only; with it the first three steps complete in 5 of these 8 starts instead of 7, README issue 6)
+    team = PlaybookTeam(
+        TeamContext.from_env(env, "blue"), Playbook((play,), (1.0,)), seed=seed, give_way_to_teammates=True
+    )
     seen: list[tuple[int, str]] = []
     for _ in range(int(12 / env.physics_config.dt)):
         actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
@@ -376,6 +380,37 @@ def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robo
     for bad in (-0.1, float("nan"), "1"):
         with pytest.raises(ValueError, match="close_range"):
             controller(close_range=bad)
+
+
+def test_robots_give_way_to_opponents_only_unless_told_to_mind_teammates():
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics.controller import RobotController
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    def straight(out):  # heading for the far target along +x, no waypoint round anything
+        return out.waypoint_final and out.command[0] > 0.05 and abs(out.command[1]) < 1e-3
+
+    ball = BallState(1.0, 1.0, 0.0, 0.0, True, 0.0)
+    request = MotionRequest(MotionTarget(0.9, 0.0, 0.0), label="go")  # 1.8 m: beyond the close range
+    mate = WorldModel(1.0, (robot(1, -0.9, 0.0), robot(2, 0.0, 0.0)), (), ball, Team.BLUE, FIELD)
+    foe = WorldModel(1.0, (robot(1, -0.9, 0.0),), (RobotState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),), ball,
+                     Team.BLUE, FIELD)  # fmt: skip
+    for teammates in (True, False):
+        controller = RobotController(omnibot(), 1 / 60, FIELD, 4.0, teammates=teammates)
+        assert straight(controller(mate, 1, request)) is not teammates  # a teammate on the way: round it or not
+        assert not straight(RobotController(omnibot(), 1 / 60, FIELD, 4.0, teammates=teammates)(foe, 1, request))
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
+    env.reset(seed=0)
+    ctx = TeamContext.from_env(env, "blue")
+    assert not any(c.teammates for c in PlaybookTeam(ctx).controllers)
+    assert all(c.teammates for c in PlaybookTeam(ctx, give_way_to_teammates=True).controllers)
+    from experiments.run_backend import _team_spec
+
+    assert all(c.teammates for c in _team_spec("playbook", None, None)(ctx).controllers)  # real robots
+    assert not any(c.teammates for c in _team_spec("playbook", None, 1.0)(ctx).controllers)
 
 
 def test_a_direct_request_into_a_defense_area_it_must_keep_out_of_stops_at_the_edge():
