@@ -35,10 +35,7 @@ def _team_spec(team: str, playbook: str | None, close_range: float | None | str 
         return team
     from playbook_agent.team import PlaybookTeam
 
-    options: dict[str, Any] = {}
-    if close_range != "default":
-        # planning every move round the robots (real robots) includes our own: no pushing between teammates either
-        options = {"close_range": close_range, "give_way_to_teammates": close_range is None}
+    options: dict[str, Any] = {} if close_range == "default" else {"close_range": close_range}
 
     def factory(context: Any) -> Any:
         return PlaybookTeam(context, playbook=playbook, **options)
@@ -96,9 +93,9 @@ def run(
         sim_ports: The simulator's control, blue and yellow ports (``simproto``).
         grsim_port: grSim's command port (``grsim``).
         progress: Show a progress bar.
-        close_range: The playbook team's close range (m; None: plan every move round the robots, teammates
-            included, see :mod:`playbook_agent.tactics.controller`). ``"auto"``: None on real robots, where
-            contact is a foul and damages robots, the team's default elsewhere.
+        close_range: The playbook team's close range (m; None: plan every move round the robots, see
+            :mod:`playbook_agent.tactics.controller`). ``"auto"``: None on real robots, where contact is a foul
+            and damages robots, the team's default elsewhere.
 
     Raises:
         ValueError: for an unknown backend, or ``real`` without a serial port.

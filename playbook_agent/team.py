@@ -107,11 +107,12 @@ class PlaybookTeam:
             they started (the playbook's, or the loaded ``weights``) and reseeds the selector with the
             episode's seed, so the weights adapt within a game only, as in the paper, and a game depends on
             its seed alone — not on the games before it. The opponent model, if any, is kept either way.
-        give_way_to_teammates: Our robots plan round each other and the velocity check keeps them apart (the 2002
-            behaviour). False (the default): they give way to opponents only — ERRT, the velocity check and the
-            close-range test leave our other robots out, and teammates that meet push each other (legal; the
-            league's crash foul concerns opponents). Measured in the README (issue 6). The real-robot backend
-            turns it on.
+        give_way_to_teammates: True (the default, the 2002 behaviour): our robots plan round each other and
+            the velocity check keeps them apart. False: they give way to opponents only — ERRT, the velocity
+            check and the close-range test leave our other robots out, and teammates that meet push each other.
+            Measured (README, issue 6; 50 games of 2 min, seeds 0–49): against scripted 10 / 19 / 21, 32 : 49
+            against 14 / 13 / 23, 43 : 59 (paired −0.02 goals per game, −0.52 to +0.48): no gain, so not the
+            default.
     """
 
     observation = "frames"
@@ -137,7 +138,7 @@ class PlaybookTeam:
         between_frames: str = "follow",
         model_plays_first: bool = False,
         keep_weights: bool = True,
-        give_way_to_teammates: bool = False,
+        give_way_to_teammates: bool = True,
     ) -> None:
         from playbook_agent.plays import load_playbook
 

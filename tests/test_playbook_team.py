@@ -227,11 +227,7 @@ def _corner_out_and_cross(seed: int) -> list[tuple[int, str]]:
         **{f"yellow_{k}": (1.3, -1.05 + 0.22 * k, math.pi) for k in range(5)},
     }
     obs, _ = env.reset(seed=seed, options={"command": "FORCE_START", "robots": robots, "ball": (1.08, 0.8)})
-    # the 2002 team's motion: robots give way to teammates too (the shipped default gives way to opponents
-    # only; with it the first three steps complete in 5 of these 8 starts instead of 7, README issue 6)
-    team = PlaybookTeam(
-        TeamContext.from_env(env, "blue"), Playbook((play,), (1.0,)), seed=seed, give_way_to_teammates=True
-    )
+    team = PlaybookTeam(TeamContext.from_env(env, "blue"), Playbook((play,), (1.0,)), seed=seed)
     seen: list[tuple[int, str]] = []
     for _ in range(int(12 / env.physics_config.dt)):
         actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
@@ -382,7 +378,7 @@ def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robo
             controller(close_range=bad)
 
 
-def test_robots_give_way_to_opponents_only_unless_told_to_mind_teammates():
+def test_robots_can_be_told_to_give_way_to_opponents_only():
     from playbook_agent import PlaybookTeam
     from playbook_agent.motion import MotionTarget
     from playbook_agent.skills.base import MotionRequest
@@ -405,12 +401,8 @@ def test_robots_give_way_to_opponents_only_unless_told_to_mind_teammates():
     env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
     env.reset(seed=0)
     ctx = TeamContext.from_env(env, "blue")
-    assert not any(c.teammates for c in PlaybookTeam(ctx).controllers)
-    assert all(c.teammates for c in PlaybookTeam(ctx, give_way_to_teammates=True).controllers)
-    from experiments.run_backend import _team_spec
-
-    assert all(c.teammates for c in _team_spec("playbook", None, None)(ctx).controllers)  # real robots
-    assert not any(c.teammates for c in _team_spec("playbook", None, 1.0)(ctx).controllers)
+    assert all(c.teammates for c in PlaybookTeam(ctx).controllers)  # the default: the 2002 behaviour
+    assert not any(c.teammates for c in PlaybookTeam(ctx, give_way_to_teammates=False).controllers)
 
 
 def test_a_direct_request_into_a_defense_area_it_must_keep_out_of_stops_at_the_edge():

@@ -89,8 +89,8 @@ class RobotController:
         close_range: Within this distance of its target (m) a request goes straight, without robot avoidance
             (module docstring); None: always plan.
         teammates: Our other robots count in ERRT, the velocity check and the close-range test for requests
-            that ask for it (``MotionRequest.mind_teammates``); False (``PlaybookTeam``'s default): they never do
-            — a robot gives way to opponents only (module docstring).
+            that ask for it (``MotionRequest.mind_teammates``, the default); False: they never do — a robot gives
+            way to opponents only (``PlaybookTeam(give_way_to_teammates=False)``).
 
     Raises:
         ValueError: for an unknown ``motion`` or a ``close_range`` that is not a distance >= 0.
