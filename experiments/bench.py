@@ -224,23 +224,23 @@ def _bench_opponent_model(**kwargs: Any) -> dict[str, Any]:
         if kwargs:
             given = ", ".join("--" + k.replace("_", "-") for k in sorted(kwargs))
             raise ValueError(f"--pool recomputes stored records and plays no games: it takes no {given}")
-        return pool_opponent_model([_load_record(p) for p in paths])
+        return pool_opponent_model([load_record(p) for p in paths])
     if "opponents" in kwargs:
         kwargs["opponents"] = tuple(o.strip() for o in str(kwargs["opponents"]).split(",") if o.strip())
     return bench_opponent_model(**kwargs)
 
 
-def _load_record(path: str) -> dict[str, Any]:
-    """A benchmark's JSON record from a file, with an error that names the file."""
+def load_record(path: str, what: str = "benchmark record") -> dict[str, Any]:
+    """A JSON record (a benchmark's or a tournament's) from a file, with an error that names the file."""
     import json
     from pathlib import Path
 
     try:
         return json.loads(Path(path).read_text())
     except FileNotFoundError:
-        raise ValueError(f"no benchmark record at {path!r}") from None
+        raise ValueError(f"no {what} at {path!r}") from None
     except json.JSONDecodeError as e:
-        raise ValueError(f"{path!r} is not a JSON benchmark record: {e}") from None
+        raise ValueError(f"{path!r} is not a JSON {what}: {e}") from None
 
 
 def _bench_hardware(**kwargs: Any) -> dict[str, Any]:

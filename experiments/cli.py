@@ -334,15 +334,10 @@ def _cmd_model(args: argparse.Namespace) -> int:
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
+    from experiments.bench import load_record
     from experiments.tournament import paired_comparison
 
-    summaries = []
-    for path in (args.before, args.after):
-        try:
-            summaries.append(json.loads(Path(path).read_text()))
-        except json.JSONDecodeError as e:
-            raise ValueError(f"{path}: not a JSON tournament summary ({e})") from None
-    r = paired_comparison(*summaries)
+    r = paired_comparison(*(load_record(p, "tournament summary") for p in (args.before, args.after)))
     for name in ("before", "after"):
         x = r[name]
         record = f"{x['won']}/{x['drawn']}/{x['lost']}"
