@@ -187,3 +187,28 @@ def test_the_default_books_model_plays_answer_what_the_model_found():
         assert set(model_team._applicable(_ctx(world, s), GameState())) == expected, (ball, expected)
         general = set(plain._applicable(_ctx(world), GameState()))
         assert general and not general & expected
+
+
+def test_guard_attack_side_stands_on_the_lane_the_model_saw_their_ball_use():
+    """A wing attack: their robot carries the ball down our right at y = -0.7 for 30 s. The guard then stands
+    on that lane in front of our goal (not at the fixed 0.45 x half-width of the ball's side)."""
+    model = OpponentModel(FIELD, name="wing")
+    dt = 1 / 60
+    lane = -0.7
+    for k in range(int(30.0 / dt)):
+        t = k * dt
+        x = -0.1 - (t % 5.0) * 0.2  # from midfield toward our goal, again and again
+        world = _world(t, [(x - 0.1, lane, -1.0, 0.0), (0.9, 0.3, 0.0, 0.0)], ball=(x - 0.2, lane), ours=((0.5, 0.5),))
+        model.update(world)
+    summary = summarize(model)
+    assert summary.predicates()["opp_attacks_right"]
+    ball = (-0.3, lane)
+    world = _world(30.0, [(-0.2, lane, -1.0, 0.0)], ball=ball, ours=((-0.9, -0.2),))
+    guard = make_tactic("guard_attack_side")
+    assert guard.side(_ctx(world, summary)) == -1.0
+    x, y = guard.target_point(_ctx(world, summary), 0)
+    assert abs(y - lane) < 0.12  # on their lane
+    assert -FIELD.half_length + 0.7 <= x <= -FIELD.half_length + 1.05  # in front of our goal, toward the ball
+    # without the model: the old spot, 0.45 of the half-width out on the ball's side
+    x0, y0 = guard.target_point(_ctx(world), 0)
+    assert abs(y0 - lane) > abs(y - lane) + 0.05

@@ -11,8 +11,10 @@ using them still does something sensible — and the difference the model makes 
   it would block a pass or a shot from. Fallback: their field robot nearest their goal now.
 * ``block_lane`` — stand on the busiest cell of the opponents' movement lanes in our half, facing the ball
   (the model's ``lane_our_half``). Fallback: between the ball and our goal, 1 m out.
-* ``guard_attack_side`` — hold a defensive spot 0.9 m in front of our goal line, on the side (our team frame)
-  their attacks come from, toward the ball. Fallback: the ball's side.
+* ``guard_attack_side`` — hold a defensive spot on the side (our team frame) their attacks come from, toward
+  the ball: with the model on their lane, 0.75 m in front of our goal line at the mean y of their ball in our
+  half (kept 0.3–0.8 of the half-width out on that side), where a wing attack carries the ball to; without
+  it 0.9 m out at 0.45 of the half-width on the ball's side.
 """
 
 from __future__ import annotations
@@ -106,7 +108,7 @@ class GuardAttackSide(_DefenseTactic):
 
     name = "guard_attack_side"
     params = (Param("r", "number", 0.25, doc="how far from the guard spot toward the ball it may step (m)"),)
-    doc = "hold a spot 0.9 m out from our goal line on the side their attacks come from (opponent model)"
+    doc = "hold a spot on their attack lane in front of our goal, on their attack side (opponent model)"
 
     def side(self, ctx: TacticContext) -> float:
         """+1 (our left, y > 0), −1 (right) or 0 (centre)."""
@@ -118,6 +120,12 @@ class GuardAttackSide(_DefenseTactic):
 
     def _spot(self, ctx: TacticContext, me: RobotState) -> Point | None:
         f = ctx.field
-        c = (-f.half_length + 0.9, self.side(ctx) * 0.45 * f.half_width)
+        side = self.side(ctx)
+        c = (-f.half_length + 0.9, side * 0.45 * f.half_width)
+        summary = model_ready(ctx)
+        if summary is not None and side != 0.0 and math.isfinite(summary.attacks.mean_y):
+            # on their lane: the mean y of their ball in our half, kept on the attack side
+            y = side * min(max(side * summary.attacks.mean_y, 0.3 * f.half_width), 0.8 * f.half_width)
+            c = (-f.half_length + 0.75, y)
         b = ctx.world.ball
         return defend_point_spot(c, (b.x, b.y), 0.0, self.r, 0.14)
