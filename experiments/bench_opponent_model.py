@@ -213,11 +213,23 @@ def _sum_plays(tables: list[list[dict[str, Any]] | None]) -> list[dict[str, Any]
     return list(total.values())
 
 
+def _same_commit(records: list[dict[str, Any]]) -> bool | None:
+    """True when every record names the same clean commit, False when two name different ones (or one was
+    made from a dirty tree), None when some record does not say (records written before provenance)."""
+    marks = [(r.get("provenance") or {}).get("commit") for r in records]
+    if any(m is None for m in marks):
+        return None
+    dirty = any((r.get("provenance") or {}).get("dirty") for r in records)
+    return len(set(marks)) == 1 and not dirty
+
+
 def pool_opponent_model(records: list[dict[str, Any]]) -> dict[str, Any]:
     """Several ``bench opponent-model`` records of the same protocol on disjoint seeds, pooled into one: every
     statistic and check recomputed over all their games (each series still started with an empty model and,
     unless ``keep_weights``, fresh weights every game — so pooling two 50-game series is not the same as one
-    100-game series, in which the model of the later games has seen more).
+    100-game series, in which the model of the later games has seen more). Each part's ``provenance`` is kept in
+    ``pooled_from``; ``same_commit`` says whether they all came from one clean commit (records of different
+    commits pool only if the teams played the same — check that before trusting the pooled figure).
 
     Raises:
         ValueError: for fewer than two records, records that are not opponent-model benchmarks, that differ in
@@ -267,7 +279,8 @@ def pool_opponent_model(records: list[dict[str, Any]]) -> dict[str, Any]:
     update = max(r["update"]["median_ms"] for r in records)
     return {
         "benchmark": "opponent-model",
-        "pooled_from": [{"seed": r["seed"], "games": r["games"]} for r in ordered],
+        "pooled_from": [{"seed": r["seed"], "games": r["games"], "provenance": r.get("provenance")} for r in ordered],
+        "same_commit": _same_commit(ordered),
         "games": sum(int(r["games"]) for r in records),
         "minutes": first["minutes"],
         "seed": ordered[0]["seed"],

@@ -14,6 +14,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from experiments.provenance import provenance
+
 __all__ = ["main", "build_parser"]
 
 
@@ -210,6 +212,7 @@ def _cmd_bench(args: argparse.Namespace) -> int:
             f"not {', '.join('--' + w.replace('_', '-') for w in wrong)}"
         )
     record = BENCHMARKS[args.name](**given)
+    record["provenance"] = provenance()
     if args.json:
         print(json.dumps(record, indent=2))
         return 0
@@ -226,6 +229,7 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
     summary = run_tournament(
         args.blue, args.yellow, args.games, args.minutes, args.field, args.realism, args.seed, args.workers
     )
+    summary["provenance"] = provenance()
     if args.json == "-":
         print(json.dumps(summary, indent=2))
         return 0
@@ -354,6 +358,7 @@ def _cmd_adapt(args: argparse.Namespace) -> int:
     if args.games < 2:
         raise ValueError(f"--games must be >= 2 (an interval needs two games), got {args.games}")
     result = run_adaptation(games=args.games, seconds=args.seconds, seed=args.seed)
+    result["provenance"] = provenance()
     for name in ("adaptive", "frozen"):
         r = result[name]
         lo, hi = r["goal_difference_95"]

@@ -73,7 +73,9 @@ class MatchResult:
         """Write the result as JSON."""
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(self.to_dict(), indent=2))
+        from experiments.provenance import provenance
+
+        path.write_text(json.dumps({**self.to_dict(), "provenance": provenance()}, indent=2))
         return path
 
 

@@ -70,6 +70,24 @@ def test_pooling_two_series_recomputes_every_figure_over_all_their_games() -> No
     assert pooled["update"]["median_ms"] == pytest.approx(0.073)  # the slower series' median
     better = next(c for c in pooled["checks"] if "improves" in c["name"])
     assert better["value"] == (expected["difference_mean"] > 0)
+    assert pooled["same_commit"] is None  # these records do not say where they came from
+
+
+def test_pooling_keeps_each_parts_provenance_and_says_whether_one_commit_made_them() -> None:
+    from experiments.bench_opponent_model import pool_opponent_model
+
+    def made(commit: str, dirty: bool = False) -> dict:
+        return {"commit": commit, "dirty": dirty, "time_utc": "2026-12-14T19:00:00+00:00"}
+
+    a = _stored(0, [[1, 0], [0, 0]], [[0, 0], [0, 1]], provenance=made("a" * 40))
+    b = _stored(2, [[1, 0], [2, 0]], [[0, 0], [1, 1]], provenance=made("a" * 40))
+    pooled = pool_opponent_model([a, b])
+    assert pooled["same_commit"] is True
+    assert [p["provenance"]["commit"] for p in pooled["pooled_from"]] == ["a" * 40, "a" * 40]
+    other = _stored(2, [[1, 0], [2, 0]], [[0, 0], [1, 1]], provenance=made("b" * 40))
+    assert pool_opponent_model([a, other])["same_commit"] is False
+    dirty = _stored(2, [[1, 0], [2, 0]], [[0, 0], [1, 1]], provenance=made("a" * 40, dirty=True))
+    assert pool_opponent_model([a, dirty])["same_commit"] is False
 
 
 def test_pooling_refuses_overlapping_seeds_and_different_protocols() -> None:
@@ -96,7 +114,7 @@ def test_cli_pools_stored_records_and_refuses_options_that_would_play(tmp_path, 
         paths.append(str(path))
     assert main(["bench", "opponent-model", "--pool", *paths, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["games"] == 4 and out["pooled_from"] == [{"seed": 0, "games": 2}, {"seed": 2, "games": 2}]
+    assert out["games"] == 4 and [(p["seed"], p["games"]) for p in out["pooled_from"]] == [(0, 2), (2, 2)]
     assert main(["bench", "opponent-model", "--pool", *paths, "--games", "5"]) != 0
     assert "plays no games: it takes no --games" in capsys.readouterr().err
     assert main(["bench", "opponent-model", "--pool", paths[0], str(tmp_path / "missing.json")]) != 0

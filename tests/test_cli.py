@@ -41,6 +41,7 @@ def test_match_command_writes_video_and_json(tmp_path, capsys):
     record = json.loads(result.read_text())
     assert record["steps"] == pytest.approx(0.2 * 60 * 60, abs=2)
     assert record["winner"] in ("blue", "yellow", "draw")
+    assert set(record["provenance"]) >= {"commit", "dirty", "time_utc"}
     import imageio.v3 as iio
 
     frames = iio.imread(video, index=None)
@@ -84,6 +85,28 @@ def test_bench_tracker_command_prints_checks(capsys):
     names = [c["name"] for c in record["checks"]]
     assert any("their robots" in n for n in names) and any("ball" in n for n in names)
     assert all(isinstance(c["met"], bool) for c in record["checks"])
+    # where the figures came from: this checkout's commit (or None outside git), the machine and when
+    p = record["provenance"]
+    assert p["commit"] is None or (len(p["commit"]) == 40 and int(p["commit"], 16) >= 0)
+    assert p["dirty"] in (True, False, None) and p["cpus"] >= 1 and p["time_utc"].endswith("+00:00")
+
+
+def test_provenance_names_the_commit_of_the_code_that_was_imported(tmp_path, monkeypatch):
+    import subprocess
+
+    from experiments import provenance as prov
+
+    monkeypatch.chdir(tmp_path)  # the working directory does not matter, the package's checkout does
+    p = prov.provenance()
+    head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=prov.code_root(), capture_output=True, text=True)
+    if head.returncode == 0:
+        assert p["commit"] == head.stdout.strip()
+        assert isinstance(p["dirty"], bool)
+    else:
+        assert p["commit"] is None and p["dirty"] is None
+    # no git at all: no commit, no crash
+    monkeypatch.setattr(prov, "_git", lambda *args: None)
+    assert prov.provenance()["commit"] is None and prov.provenance()["dirty"] is None
 
 
 def test_bench_rejects_options_of_another_benchmark(capsys):
