@@ -29,7 +29,7 @@ import statistics
 from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
-__all__ = ["bench_opponent_model", "pool_opponent_model", "play_series", "DEFAULT_OPPONENTS"]
+__all__ = ["bench_opponent_model", "pool_opponent_model", "play_series", "arm_games", "DEFAULT_OPPONENTS"]
 
 DEFAULT_OPPONENTS = ("circle-defenders", "static-wall", "left-attack", "swarm")
 
@@ -289,4 +289,45 @@ def pool_opponent_model(records: list[dict[str, Any]]) -> dict[str, Any]:
         "update": {"median_ms": update, "per_series_median_ms": [r["update"]["median_ms"] for r in ordered]},
         "opponents": per_opponent,
         "checks": _checks(update, per_opponent),
+    }
+
+
+ARMS = ("with_model", "without_model")
+
+
+def arm_games(record: dict[str, Any], opponent: str | None = None, arm: str = "with_model") -> dict[str, Any]:
+    """One arm's games against one opponent of a ``bench opponent-model`` record (plain or pooled), as a
+    tournament summary's ``results`` (seed, score_blue, score_yellow), for
+    :func:`~experiments.tournament.paired_comparison` — e.g. the model arm before and after a change of the
+    model's plays, over the seeds both runs played.
+
+    Args:
+        record: The benchmark record.
+        opponent: The opponent; may be omitted when the record played only one.
+        arm: ``"with_model"`` (the ``playbook-model`` team) or ``"without_model"``.
+
+    Raises:
+        ValueError: for a record that is not an opponent-model benchmark, an unknown arm, or an opponent the
+            record did not play (or none named when it played several).
+    """
+    if not isinstance(record, dict) or record.get("benchmark") != "opponent-model" or "opponents" not in record:
+        raise ValueError("not an opponent-model benchmark record (ssl-soccer bench opponent-model --json)")
+    if arm not in ARMS:
+        raise ValueError(f"arm must be one of {ARMS}, got {arm!r}")
+    played = sorted(record["opponents"])
+    if opponent is None:
+        if len(played) != 1:
+            raise ValueError(f"the record played {played}: name the opponent to compare (--opponent)")
+        opponent = played[0]
+    if opponent not in record["opponents"]:
+        raise ValueError(f"the record did not play {opponent!r}; it played {played}")
+    parts = record.get("pooled_from") or [{"seed": record["seed"], "games": record["games"]}]
+    seeds = [int(p["seed"]) + g for p in sorted(parts, key=lambda p: int(p["seed"])) for g in range(int(p["games"]))]
+    scores = record["opponents"][opponent]["scores"][arm]
+    if len(scores) != len(seeds):
+        raise ValueError(f"the record has {len(scores)} games of {opponent!r} for {len(seeds)} seeds")
+    return {
+        "blue": record.get("arms", ["playbook-model", "playbook"])[ARMS.index(arm)],
+        "yellow": opponent,
+        "results": [{"seed": s, "score_blue": int(b), "score_yellow": int(y)} for s, (b, y) in zip(seeds, scores)],
     }

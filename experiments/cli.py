@@ -85,9 +85,17 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--seed", type=int, default=0, help="seed of the first game")
     t.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     t.add_argument("--json", nargs="?", const="-", help="print the summary as JSON (or write it to a file)")
-    co = sub.add_parser("compare", help="two tournament JSONs game by game over their shared seeds (an A/B)")
-    co.add_argument("before", help="tournament summary JSON (ssl-soccer tournament --json FILE)")
-    co.add_argument("after", help="the same tournament after a change")
+    co = sub.add_parser(
+        "compare", help="two tournament (or opponent-model benchmark) JSONs game by game over their shared seeds"
+    )
+    co.add_argument("before", help="tournament summary JSON (ssl-soccer tournament --json FILE), or a bench "
+                    "opponent-model record")  # fmt: skip
+    co.add_argument("after", help="the same after a change")
+    co.add_argument("--opponent", help="opponent-model records: the opponent whose games to compare")
+    co.add_argument("--before-arm", default="with_model", choices=("with_model", "without_model"),
+                    help="opponent-model records: the arm of BEFORE (default with_model)")  # fmt: skip
+    co.add_argument("--after-arm", default="with_model", choices=("with_model", "without_model"),
+                    help="opponent-model records: the arm of AFTER (default with_model)")  # fmt: skip
     ad = sub.add_parser("adapt", help="play-selection adaptation: adaptive vs frozen weights (issue 6)")
     ad.add_argument("--games", type=int, default=50, help="games per side of the comparison (default 50)")
     ad.add_argument("--seconds", type=float, default=120.0, help="length of each game (default 120)")
@@ -339,9 +347,16 @@ def _cmd_model(args: argparse.Namespace) -> int:
 
 def _cmd_compare(args: argparse.Namespace) -> int:
     from experiments.bench import load_record
+    from experiments.bench_opponent_model import arm_games
     from experiments.tournament import paired_comparison
 
-    r = paired_comparison(*(load_record(p, "tournament summary") for p in (args.before, args.after)))
+    def games(path: str, arm: str) -> dict:
+        record = load_record(path, "tournament summary or opponent-model record")
+        if isinstance(record, dict) and record.get("benchmark") == "opponent-model":
+            return arm_games(record, args.opponent, arm)
+        return record
+
+    r = paired_comparison(games(args.before, args.before_arm), games(args.after, args.after_arm))
     for name in ("before", "after"):
         x = r[name]
         record = f"{x['won']}/{x['drawn']}/{x['lost']}"

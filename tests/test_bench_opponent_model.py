@@ -119,3 +119,37 @@ def test_cli_pools_stored_records_and_refuses_options_that_would_play(tmp_path, 
     assert "plays no games: it takes no --games" in capsys.readouterr().err
     assert main(["bench", "opponent-model", "--pool", paths[0], str(tmp_path / "missing.json")]) != 0
     assert "no benchmark record at" in capsys.readouterr().err
+
+
+def test_compare_takes_one_arm_of_opponent_model_records_over_their_shared_seeds(tmp_path, capsys) -> None:
+    from experiments.bench_opponent_model import arm_games, pool_opponent_model
+    from experiments.cli import main
+
+    old = _stored(0, [[1, 0], [0, 0], [2, 1]], [[0, 0], [0, 1], [1, 1]])
+    new = _stored(1, [[3, 0], [1, 0], [0, 2]], [[1, 0], [0, 2], [0, 0]])  # seeds 1-3: shares 1 and 2
+    games = arm_games(old, arm="with_model")
+    assert games["blue"] == "playbook-model" and games["yellow"] == "swarm"
+    assert [(g["seed"], g["score_blue"], g["score_yellow"]) for g in games["results"]] == [
+        (0, 1, 0),
+        (1, 0, 0),
+        (2, 2, 1),
+    ]
+    # a pooled record numbers its games by the seeds of its parts
+    pooled = pool_opponent_model([old, _stored(5, [[0, 1], [1, 1]], [[0, 0], [0, 0]])])
+    assert [g["seed"] for g in arm_games(pooled, "swarm")["results"]] == [0, 1, 2, 5, 6]
+    with pytest.raises(ValueError, match="did not play 'static-wall'"):
+        arm_games(old, "static-wall")
+    with pytest.raises(ValueError, match="arm must be"):
+        arm_games(old, arm="both")
+    with pytest.raises(ValueError, match="not an opponent-model"):
+        arm_games({"benchmark": "agent"})
+    (tmp_path / "old.json").write_text(json.dumps(old))
+    (tmp_path / "new.json").write_text(json.dumps(new))
+    assert main(["compare", str(tmp_path / "old.json"), str(tmp_path / "new.json")]) == 0
+    out = capsys.readouterr().out
+    # shared seeds 1 and 2: model arm (0 : 0, 2 : 1) before, (3 : 0, 1 : 0) after: +3 and +0 → +1.50
+    assert "over 2 shared seeds" in out and "+1.50" in out
+    args = ["compare", str(tmp_path / "old.json"), str(tmp_path / "old.json"), "--before-arm", "without_model"]
+    assert main(args) == 0
+    # the record's own paired figure: with − without over its three games
+    assert f"{old['opponents']['swarm']['paired']['difference_mean']:+.2f}" in capsys.readouterr().out
