@@ -9,7 +9,8 @@ traced to the code that made it without anyone having to remember which worktree
 True
 
 ``commit`` is the ``git`` commit of the code that was imported (the checkout holding this package, not the
-working directory), None when the package is not in a git checkout or ``git`` is missing; ``dirty`` is True
+working directory), None when the package is not the root of a git checkout (an installed copy) or ``git``
+is missing; ``dirty`` is True
 when tracked files differ from that commit (None when unknown) — a dirty record is not reproducible from the
 commit alone.
 """
@@ -53,7 +54,9 @@ def _git(*args: str) -> str | None:
 
 def provenance() -> dict[str, Any]:
     """The commit, dirty flag, Python, machine, CPU count and UTC time of this run (see the module docstring)."""
-    commit = _git("rev-parse", "HEAD")
+    # only the package's own checkout counts (.git is a directory, or a file in a worktree): an installed copy
+    # inside some other repository (a virtualenv in a project) must not report that project's commit
+    commit = _git("rev-parse", "HEAD") if (code_root() / ".git").exists() else None
     if commit is not None and not (len(commit) == 40 and all(c in "0123456789abcdef" for c in commit)):
         commit = None
     dirty = None
