@@ -99,7 +99,7 @@ def test_provenance_names_the_commit_of_the_code_that_was_imported(tmp_path, mon
     monkeypatch.chdir(tmp_path)  # the working directory does not matter, the package's checkout does
     p = prov.provenance()
     head = subprocess.run(["git", "rev-parse", "HEAD"], cwd=prov.code_root(), capture_output=True, text=True)
-    if head.returncode == 0:
+    if head.returncode == 0 and (prov.code_root() / ".git").exists():
         assert p["commit"] == head.stdout.strip()
         assert isinstance(p["dirty"], bool)
     else:
