@@ -32,6 +32,8 @@ from typing import Any
 __all__ = ["bench_opponent_model", "pool_opponent_model", "play_series", "arm_games", "DEFAULT_OPPONENTS"]
 
 DEFAULT_OPPONENTS = ("circle-defenders", "static-wall", "left-attack", "swarm")
+ARMS = ("with_model", "without_model")
+"""The two arms of a record, in the order of its ``arms`` (``playbook-model``, ``playbook``)."""
 
 
 def play_series(
@@ -272,7 +274,7 @@ def pool_opponent_model(records: list[dict[str, Any]]) -> dict[str, Any]:
             "paired": _paired(w, wo),
             "model_seconds": [p["model_seconds"] for p in parts],
             "scores": {"with_model": [list(g) for g in w], "without_model": [list(g) for g in wo]},
-            "plays": {arm: _sum_plays([p["plays"][arm] for p in parts]) for arm in ("with_model", "without_model")},
+            "plays": {arm: _sum_plays([p["plays"][arm] for p in parts]) for arm in ARMS},
             "model_predicates": dict(sorted(counts.items())),
             "per_series_paired": [p["paired"] for p in parts],
         }
@@ -290,9 +292,6 @@ def pool_opponent_model(records: list[dict[str, Any]]) -> dict[str, Any]:
         "opponents": per_opponent,
         "checks": _checks(update, per_opponent),
     }
-
-
-ARMS = ("with_model", "without_model")
 
 
 def arm_games(record: dict[str, Any], opponent: str | None = None, arm: str = "with_model") -> dict[str, Any]:

@@ -14,6 +14,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from experiments.bench_opponent_model import ARMS
 from experiments.provenance import provenance
 
 __all__ = ["main", "build_parser"]
@@ -92,9 +93,9 @@ def build_parser() -> argparse.ArgumentParser:
                     "opponent-model record")  # fmt: skip
     co.add_argument("after", help="the same after a change")
     co.add_argument("--opponent", help="opponent-model records: the opponent whose games to compare")
-    co.add_argument("--before-arm", default="with_model", choices=("with_model", "without_model"),
+    co.add_argument("--before-arm", default="with_model", choices=ARMS,
                     help="opponent-model records: the arm of BEFORE (default with_model)")  # fmt: skip
-    co.add_argument("--after-arm", default="with_model", choices=("with_model", "without_model"),
+    co.add_argument("--after-arm", default="with_model", choices=ARMS,
                     help="opponent-model records: the arm of AFTER (default with_model)")  # fmt: skip
     ad = sub.add_parser("adapt", help="play-selection adaptation: adaptive vs frozen weights (issue 6)")
     ad.add_argument("--games", type=int, default=50, help="games per side of the comparison (default 50)")
