@@ -334,6 +334,21 @@ def _role_world():
     return world(ours, theirs, ball=(0.25, 0.0))
 
 
+def test_best_shot_ignores_our_field_robots_but_not_our_goalie():
+    """A marker in front of the best shooter must not hand the role to another opponent (that feedback made
+    the role flip every second and the markers swap across the field); our goalie still blocks."""
+    theirs = [robot(0, 1.3, 0.0), robot(1, -0.6, 0.1), robot(2, -0.2, -0.6)]
+    open_world = world([robot(0, -1.3, 0.0)], theirs, ball=(0.5, 0.0))
+    ctx = context(open_world, their_goalie_id=0)
+    assert resolve_opponent_role(ctx, "best_shot").id == 1  # closer and more central
+    # our field robot stands right in front of robot 1, closing its shot: it stays the best shot
+    marked = world([robot(0, -1.3, 0.0), robot(1, -0.85, 0.07)], theirs, ball=(0.5, 0.0))
+    assert resolve_opponent_role(context(marked, their_goalie_id=0), "best_shot").id == 1
+    # the same robot as our goalie (id 1 here) does block: robot 2's shot is now the wider one
+    as_goalie = context(marked, their_goalie_id=0, goalie_id=1)
+    assert resolve_opponent_role(as_goalie, "best_shot").id == 2
+
+
 def test_opponent_roles_by_name():
     ctx = context(_role_world(), their_goalie_id=0)
     assert resolve_opponent_role(ctx, "most_downfield").id == 1

@@ -9,7 +9,10 @@ plays too.
 Role names (team frame: our goal at −x; every role but ``goalie`` leaves their goalie out when it is known):
 
 * ``best_shot`` — the widest open shot at *our* goal mouth from the opponent's position (the open-angle
-  sweep, every other tracked robot blocking); ties go to the one nearer our goal.
+  sweep; their other robots and our goalie block, our field robots do not); ties go to the one nearer our
+  goal. Our field robots are left out because they are the response: counting them, a marked opponent's shot
+  closes, the role jumps to an unmarked one, the marker follows, and the role jumps back (measured against
+  ``scripted``: the role flipped between two opponents every 0.6–1 s and two markers swapped across the field).
 * ``most_downfield`` — the smallest x (deepest in our half); ``most_upfield`` — the largest x.
 * ``closest_to_ball`` — the smallest distance to the ball.
 * ``closest_to_shot`` — the smallest distance to the segment from the ball to our goal centre.
@@ -123,7 +126,11 @@ def distance_to_segment(px: float, py: float, ax: float, ay: float, bx: float, b
 
 
 def _shot_width(ctx: TacticContext, r: RobotState) -> float:
-    aim = our_goal_threat(ctx.world, (r.x, r.y), ctx.field, exclude_theirs=(r.id,))
+    """The open width of ``r``'s shot at our goal, our field robots left out (only our goalie blocks)."""
+    field_ids = ctx.cache.get(("our_field_ids",))
+    if field_ids is None:
+        field_ids = ctx.cache[("our_field_ids",)] = tuple(o.id for o in ctx.world.ours if o.id != ctx.goalie_id)
+    aim = our_goal_threat(ctx.world, (r.x, r.y), ctx.field, exclude_ours=field_ids, exclude_theirs=(r.id,))
     return aim.width
 
 
