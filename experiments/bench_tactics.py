@@ -110,6 +110,18 @@ def bench_tactics(trials: int = 30, seed: int = 0) -> dict[str, Any]:
         value = _rate(fn, trials, key, seed=seed, **kw)
         record[name] = value
         checks.append(check(name, value, "rate", target))
+    # a ball pinned in their corner (no lining-up point on the field aims at the goal): our own targets
+    corner = [sb.corner_shot_trial(seed + k) for k in range(trials)]
+    out_rate = sum(c["out_at"] is not None for c in corner) / trials
+    wall_kicks = sum(c["wall_kicks"] for c in corner) / trials
+    record["corner_shot"] = {
+        "goals": sum(c["goal"] for c in corner) / trials,
+        "out_of_the_corner": out_rate,
+        "wall_kicks_per_trial": wall_kicks,
+        "kicks_per_trial": sum(c["kicks"] for c in corner) / trials,
+    }
+    checks.append(check("ball pinned in their corner: out of the corner within 6 s", out_rate, "rate", ">= 0.9"))
+    checks.append(check("ball pinned in their corner: kicks into a wall", wall_kicks, "per trial", "<= 0.1"))
     from experiments import scenarios_defense as sd
     from experiments import scenarios_positioning as sp
 

@@ -20,6 +20,7 @@ from sslenv.policies.control import go_to
 __all__ = [
     "active_def_trial",
     "clear_trial",
+    "corner_shot_trial",
     "deflection_trial",
     "dribble_trial",
     "pass_trial",
@@ -82,6 +83,62 @@ def shoot_trial(
         **kwargs,
     )
     return {"outcome": r.outcome, "goal": r.outcome == "goal", "time": r.time, "contacts": r.contacts}
+
+
+def corner_shot_trial(seed: int, realism: str = "cmdragons2002") -> dict:
+    """A shot at a ball pinned in a corner of their end (its centre within 0.06 m of both walls), the shooter
+    0.3–0.7 m away on the field side, the scripted goalie alone in its goal; 6 s.
+
+    No lining-up point on the field lets the robot kick the ball toward the goal from there: it must take the
+    ball on its dribbler, pull it out and turn. Returns the outcome, the kicks and how many of them met a wall
+    within 0.3 m (not in the goal mouth), and when the ball first left the 0.2 m corner square (None: never).
+    """
+    rng = np.random.default_rng(seed)
+    side = float(rng.choice([-1.0, 1.0]))
+    r_ball = 0.0215
+    bx = HX - r_ball - rng.uniform(0.0, 0.06)
+    by = side * (HY - r_ball - rng.uniform(0.0, 0.06))
+    a = rng.uniform(-math.pi, -math.pi / 2) if side > 0 else rng.uniform(math.pi / 2, math.pi)
+    d = rng.uniform(0.3, 0.7)
+    rx, ry = _inside(bx + d * math.cos(a), by + d * math.sin(a))
+    robots = {"blue_1": (rx, ry, float(rng.uniform(-math.pi, math.pi))), "yellow_0": (HX - 0.12, 0.0, math.pi)}
+    # the other yellow robots stand in our half, not parked in their corners next to the ball
+    robots.update({f"yellow_{i}": (-0.4 - 0.2 * i, 0.5 * (-1) ** i, 0.0) for i in range(1, 5)})
+    state: dict[str, Any] = {"kicks": 0, "wall_kicks": 0, "out_at": None}
+
+    def until(env: Any, info: dict) -> str | None:
+        w = env.match.world
+        events = info.get("events", ())
+        if "goal_blue" in events:
+            return "goal"
+        if "ball_out" in events:
+            return "out"
+        x, y, vx, vy = (float(v) for v in w.ball[:4])
+        if w.kicks > state["kicks"]:
+            state["kicks"] = w.kicks
+            speed = math.hypot(vx, vy) or 1.0
+            ux, uy = vx / speed, vy / speed
+            to_x = ((HX if ux > 0 else -HX) - x) / ux if abs(ux) > 1e-6 else math.inf
+            to_y = ((HY if uy > 0 else -HY) - y) / uy if abs(uy) > 1e-6 else math.inf
+            into_goal = to_x <= to_y and abs(y + uy * to_x) < FIELD.goal_width / 2
+            if min(to_x, to_y) < 0.3 and not into_goal:
+                state["wall_kicks"] += 1
+        if state["out_at"] is None and not (x > HX - 0.2 and abs(y) > HY - 0.2):
+            state["out_at"] = env.match.time
+        return None
+
+    r = run_scenario(
+        {1: make_tactic("shoot")},
+        robots,
+        (bx, by),
+        until=until,
+        seconds=6.0,
+        seed=seed,
+        realism=realism,
+        yellow="scripted",
+        yellow_agents={"yellow_0"},
+    )
+    return {"outcome": r.outcome, "goal": r.outcome == "goal", **state}
 
 
 def pass_trial(seed: int, drive: str = "omni", realism: str = "cmdragons2002") -> dict:

@@ -183,6 +183,60 @@ def test_shoot_scores_on_an_empty_goal():
     assert all(r["contacts"] == 0 for r in results)
 
 
+def test_a_ball_in_a_corner_is_pulled_out_and_shot_not_kicked_into_the_walls():
+    # every lining-up point on the field is between the ball and the corner: before, the kick skill turned
+    # its direction until it found one and kicked the ball into the walls (1 goal, 63 of 65 kicks into a
+    # wall in 12 trials); now it takes the ball on its dribbler, pulls it out and turns
+    trials = [sb.corner_shot_trial(seed) for seed in range(4)]
+    assert sum(t["wall_kicks"] for t in trials) == 0
+    assert all(t["out_at"] is not None for t in trials)
+    assert sum(t["goal"] for t in trials) >= 1
+
+
+def test_kick_skill_in_a_corner_takes_the_ball_on_the_dribbler_then_backs_out_before_turning():
+    from playbook_agent.skills.ball import KickSkill
+
+    spec = omnibot()
+    ball = (FIELD.half_length - 0.025, FIELD.half_width - 0.025)
+    aim = (FIELD.half_length, 0.0)
+    skill = KickSkill(spec, FIELD)
+    far = robot(1, 0.9, 0.6)
+    q = skill(world([far], ball=ball), far, aim, 4.0)
+    assert q.kick == 0.0 and q.dribble and q.label == "come to the wall"
+    # on the field side of the ball, facing the corner
+    assert q.target.x < ball[0] and q.target.y < ball[1]
+    assert abs(q.target.theta - math.pi / 4) < 0.05
+    near = robot(1, ball[0] - 0.2, ball[1] - 0.2, math.pi / 4)
+    q = skill(world([near], ball=ball), near, aim, 4.0)
+    assert q.kick == 0.0 and q.dribble and q.label == "dribble in"
+    # the ball on the front, facing the corner: back out with it (no kick, no turn yet)
+    d = spec.radius + 0.0215
+    holding = robot(1, ball[0] - d * math.cos(math.pi / 4), ball[1] - d * math.sin(math.pi / 4), math.pi / 4)
+    q = skill(world([holding], ball=ball), holding, aim, 4.0)
+    assert q.label == "pull out" and q.kick == 0.0 and q.dribble
+    assert q.target.x < holding.x and q.target.y < holding.y and q.target.theta == pytest.approx(math.pi / 4)
+    # out in the open with the ball: turn toward the goal itself, and kick once facing it
+    bx, by = 0.9, 0.6
+    open_ball = robot(1, bx - d * math.cos(math.pi / 4), by - d * math.sin(math.pi / 4), math.pi / 4)
+    q = skill(world([open_ball], ball=(bx, by)), open_ball, aim, 4.0)
+    assert q.label == "turn with the ball" and q.kick == 0.0
+    assert q.target.theta == pytest.approx(math.atan2(aim[1] - by, aim[0] - bx), abs=0.01)
+    # in our half a quick touch away counts more than control: no pull-out unless configured
+    from playbook_agent.skills.ball import KickConfig
+
+    ours = (-ball[0], ball[1])
+    clear_to = (0.0, 0.0)
+    back = robot(1, -0.9, 0.6)
+    q = KickSkill(spec, FIELD)(world([back], ball=ours), back, clear_to, 4.0)
+    assert q.label not in ("come to the wall", "dribble in")
+    q = KickSkill(spec, FIELD, KickConfig(wall_control_own_half=True))(world([back], ball=ours), back, clear_to, 4.0)
+    assert q.label == "come to the wall"
+    # pressed by an opponent at the ball: kick as before rather than hold it
+    rival = robot(7, ball[0] - 0.15, ball[1] - 0.12)
+    q = KickSkill(spec, FIELD)(world([far], [rival], ball=ball), far, aim, 4.0)
+    assert q.label not in ("come to the wall", "dribble in")
+
+
 def test_a_diffbot_shoots_too():
     rate, results = _rate(sb.shoot_trial, range(4), "goal", drive="diff")
     assert rate >= 3 / 4, results
