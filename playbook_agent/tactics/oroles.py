@@ -127,9 +127,7 @@ def distance_to_segment(px: float, py: float, ax: float, ay: float, bx: float, b
 
 def _shot_width(ctx: TacticContext, r: RobotState) -> float:
     """The open width of ``r``'s shot at our goal, our field robots left out (only our goalie blocks)."""
-    field_ids = ctx.cache.get(("our_field_ids",))
-    if field_ids is None:
-        field_ids = ctx.cache[("our_field_ids",)] = tuple(o.id for o in ctx.world.ours if o.id != ctx.goalie_id)
+    field_ids = ctx.memo(("our_field_ids",), lambda: tuple(o.id for o in ctx.world.ours if o.id != ctx.goalie_id))
     aim = our_goal_threat(ctx.world, (r.x, r.y), ctx.field, exclude_ours=field_ids, exclude_theirs=(r.id,))
     return aim.width
 
