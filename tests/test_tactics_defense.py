@@ -266,6 +266,24 @@ def test_goalie_line_arc_and_shot_and_clear():
     assert make_tactic("block", 0.3, 0.7, 1).tick(context(world([robot(1, -0.5, 0.3)])), 1).mind_teammates
 
 
+def test_goalie_reach_scales_with_the_goal():
+    """The goalie's lateral limit is 5 cm inside the posts of the field in use: 0.25 m on the 2002 field and
+    0.45 m on division B, whose 1 m goal a goalie held to 0.25 m left open at its corners (a goalie alone
+    saved about half of the shots from 1.5-5 m there)."""
+    from playbook_agent.tactics.defense import DEFAULT_CONFIG, goalie_line_spot, goalie_max_y
+
+    big = get_field("division_b")
+    assert goalie_max_y(DEFAULT_CONFIG, FIELD) == pytest.approx(0.25)
+    assert goalie_max_y(DEFAULT_CONFIG, big) == pytest.approx(0.45)
+    assert goalie_max_y(replace(DEFAULT_CONFIG, goalie_max_y=0.2), big) == 0.2
+    # a ball wide of the goal and far out: the goalie goes past 0.25 m toward its near post
+    gl = -big.half_length
+    x, y = goalie_line_spot((gl + 1.5, 2.0), (gl, 0.4), big)  # the open part of the mouth is at the near post
+    assert y == pytest.approx(0.45) and x == pytest.approx(gl + 0.12)
+    x, y = goalie_line_spot((-HL + 0.8, 1.0), (-HL, 0.25), FIELD)
+    assert y == pytest.approx(0.25)
+
+
 def test_goalie_covers_the_kick_line_of_an_opponent_at_the_ball():
     ball = (-0.5, 0.1)
     aim_y = -0.2  # the kicker behind the ball faces a point low in our mouth, not its centre

@@ -144,7 +144,8 @@ class DefenseConfig:
         direct_clearance: ... when the straight way passes every robot's centre at least this far (m).
         goalie_arc_back: The goalie's arc centre is this far behind our goal line (m).
         goalie_arc_radius: Radius of the goalie's arc (m).
-        goalie_max_y: Largest ``|y|`` of the goalie's arc position (m).
+        goalie_max_y: Largest ``|y|`` of the goalie's position (m); None (the default): 5 cm inside the posts
+            (half the goal width less 0.05 m: 0.25 m on the 2002 field, 0.45 m on division B).
         goalie_min_x: The goalie stays at least this far in front of the goal line (m), but when sealing the post.
         goalie_post_depth: The line goalie seals the near post when the ball is beside the goal (``|y|`` beyond
             the post) and less than this in front of the goal line (m; 0: off). Against ``scripted`` a shot from
@@ -182,7 +183,7 @@ class DefenseConfig:
     direct_clearance: float = 0.21
     goalie_arc_back: float = 0.36
     goalie_arc_radius: float = 0.55
-    goalie_max_y: float = 0.25
+    goalie_max_y: float | None = None
     goalie_min_x: float = 0.12
     goalie_post_depth: float = 0.3
     goalie_post_x: float = 0.105
@@ -427,6 +428,13 @@ def block_spot(
     return spot, aim
 
 
+def goalie_max_y(config: DefenseConfig, field: FieldGeometry) -> float:
+    """The largest ``|y|`` of the goalie's spot: ``config.goalie_max_y``, or 5 cm inside the posts of ``field``."""
+    if config.goalie_max_y is not None:
+        return config.goalie_max_y
+    return max(round(0.5 * field.goal_width - 0.05, 6), 0.0)
+
+
 def goalie_arc_spot(ball: Point, aim: Point, field: FieldGeometry, config: DefenseConfig = DEFAULT_CONFIG) -> Point:
     """The goalie's spot on its arc, on the line ``ball → aim`` (see the module docstring)."""
     gx = -field.half_length
@@ -435,7 +443,8 @@ def goalie_arc_spot(ball: Point, aim: Point, field: FieldGeometry, config: Defen
     if spot is None:  # the ball is inside the arc: between the ball and the aim point
         spot = (0.5 * (ball[0] + aim[0]), 0.5 * (ball[1] + aim[1]))
     x, y = spot
-    y = _clamp(y, -config.goalie_max_y, config.goalie_max_y)
+    max_y = goalie_max_y(config, field)
+    y = _clamp(y, -max_y, max_y)
     x = _clamp(x, gx + config.goalie_min_x, gx + field.defense_depth)
     return x, y
 
@@ -455,7 +464,7 @@ def goalie_line_spot(ball: Point, aim: Point, field: FieldGeometry, config: Defe
     gl = -field.half_length
     bx, by = ball
     ax, ay = aim
-    max_y = config.goalie_max_y
+    max_y = goalie_max_y(config, field)
     gx = gl + config.goalie_min_x
     if goalie_seals_post(ball, field, config):
         gx = gl + config.goalie_post_x
