@@ -89,7 +89,7 @@ class FormationTeam:
         self.world = world
         command = referee.command
         halted = command is RefereeCommand.HALT
-        keep_away = keeps_away(command, ctx.team)
+        keep_away = keeps_away(command, ctx.team, referee.ball_in_play)
         targets = self.targets(world, keep_away)
         sent = np.zeros((ctx.n_robots, 3))
         actions: dict[str, np.ndarray] = {}

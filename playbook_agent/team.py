@@ -378,7 +378,7 @@ class PlaybookTeam:
         now = world.time
         command = referee.command
         self.game = GameState.from_referee(referee, tc.team, self.game)
-        keep_away = keeps_away(command, tc.team)
+        keep_away = keeps_away(command, tc.team, referee.ball_in_play)
         self._credit_events(referee, now)
         if command is RefereeCommand.HALT:
             self._sent = np.zeros((tc.n_robots, 3))

@@ -314,11 +314,16 @@ def default_tracker_config(control_dt: float, ball_decel: float) -> TrackerConfi
     )
 
 
-def keeps_away(command: RefereeCommand, team: Team) -> bool:
+def keeps_away(command: RefereeCommand, team: Team, ball_in_play: bool = False) -> bool:
     """The rules make ``team`` keep its distance from the ball: STOP, and the opponents' free kicks,
-    kickoffs and penalties."""
-    return command is RefereeCommand.STOP or (
-        command.team is team.opponent and command.kind in ("DIRECT_FREE", "PREPARE_KICKOFF", "PREPARE_PENALTY")
+    kickoffs and penalties until they are taken (``ball_in_play``, as ``RefereeState.ball_in_play``: the
+    command of a free kick stays on after the kick, while the ball is in play)."""
+    if command is RefereeCommand.STOP:
+        return True
+    return (
+        not ball_in_play
+        and command.team is team.opponent
+        and command.kind in ("DIRECT_FREE", "PREPARE_KICKOFF", "PREPARE_PENALTY")
     )
 
 

@@ -189,6 +189,39 @@ def test_during_stop_every_request_keeps_away_from_the_ball_and_kicks_nothing():
     assert len(team.requests) == 5
 
 
+def test_their_free_kick_keeps_us_away_only_until_it_is_taken():
+    """The command of a free kick stays on after the kick; from then on the ball is in play and the team goes
+    for it (it used to keep 0.6 m from the ball until the next stoppage: on division B, where the ball goes
+    out and free kicks are frequent, for much of a game)."""
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.world import keeps_away
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+    from sslenv.types import RefereeCommand, Team
+
+    free = RefereeCommand.DIRECT_FREE_YELLOW
+    assert keeps_away(free, Team.BLUE) and not keeps_away(free, Team.BLUE, ball_in_play=True)
+    assert keeps_away(RefereeCommand.STOP, Team.BLUE, ball_in_play=True)
+    assert not keeps_away(free, Team.YELLOW)
+    env = ssl_soccer_v0.parallel_env(field="division_b", observe={"blue": "frames"})
+    obs, _ = env.reset(seed=2, options={"command": "DIRECT_FREE_YELLOW", "ball": (-1.0, 0.5, -0.6, 0.0)})
+    team = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=2)
+    seen_away, nearest = [], []
+    for _ in range(150):
+        if env.match.referee.state.command is not free:  # the ball went out: a new restart
+            break
+        actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        seen_away.append((env.match.referee.state.ball_in_play, team.ctx.keep_away))
+        ball = team.ctx.world.ball
+        reqs = team.requests.values()
+        nearest.append(min((math.hypot(q.target.x - ball.x, q.target.y - ball.y) for q in reqs), default=9.0))
+        obs, *_ = env.step(actions)
+    in_play = [i for i, (p, _) in enumerate(seen_away) if p]
+    assert seen_away[0] == (False, True) and len(in_play) >= 30
+    assert not any(away for p, away in seen_away[in_play[0] + 1 :])
+    assert min(nearest[in_play[0] :]) < 0.3  # someone goes to the ball
+
+
 def test_the_plays_readme_examples_parse_and_name_every_tactic_and_predicate():
     import re
     from pathlib import Path

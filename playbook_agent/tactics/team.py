@@ -96,7 +96,7 @@ class TacticTeam:
         world = self.world_builder.update_from_view(view, self._sent)
         self.world = world
         command = referee.command
-        keep_away = keeps_away(command, tc.team)
+        keep_away = keeps_away(command, tc.team, referee.ball_in_play)
         goalie, their_goalie = goalie_ids(referee, tc.team)
         ctx = TacticContext(
             world=world,
