@@ -137,17 +137,19 @@ def save_rate(
     after_kick_s: float = 3.0,
     realism: str = "cmdragons2002",
     goalie: bool = True,
+    field: str = "cmdragons2002",
 ) -> dict:
     """Goalie (blue 0, unless ``goalie`` is False) and a blocker (blue 1, ``block`` its tactic, None for the
     goalie alone) against a shooter (yellow 0) from random places ``min_distance``–``max_distance`` m from
-    blue's goal centre, within ±65°.
+    blue's goal centre, within ±65°, on the field preset ``field``.
 
     Returns:
         ``{"shots", "kicked", "on_target", "goals", "goals_on_target", "saves_on_target", "save_rate"
         (over on-target shots), "save_rate_all" (over all kicks), "contacts", "results"}``.
     """
     rng = np.random.default_rng(seed)
-    field = get_field("cmdragons2002")
+    field_name = field
+    field = get_field(field_name)
     gx = -field.half_length
     goals = goals_on = on_target = kicked = contacts = 0
     results = []
@@ -191,6 +193,7 @@ def save_rate(
             seconds=shooter.give_up_s + 1.5 + after_kick_s,
             seed=seed * 1000 + shot,
             realism=realism,
+            field_name=field_name,
             yellow=shooter,
             yellow_agents={"yellow_0"},
         )

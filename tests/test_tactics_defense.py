@@ -580,6 +580,27 @@ def test_save_rate_places_long_shots_on_the_field():
         assert abs(shot["ball"][0]) <= 1.4 - 0.3 + 1e-9
 
 
+def test_save_rate_on_division_b_places_shots_on_that_field():
+    from experiments.scenarios_defense import save_rate
+
+    r = save_rate(n_shots=2, seed=5, block=None, min_distance=3.0, max_distance=4.0, field="division_b")
+    assert r["kicked"] == 2
+    big = get_field("division_b")
+    for shot in r["results"]:
+        d = math.hypot(shot["ball"][0] + big.half_length, shot["ball"][1])
+        assert 3.0 <= d <= 4.0 and abs(shot["ball"][0]) <= big.half_length - 0.3 + 1e-9
+
+
+@pytest.mark.slow
+def test_division_b_goalie_saves_most_shots_from_1_5_to_5_m():
+    """The goalie alone on division B (measured 2026-12-15: 9 goals of 30 with its reach scaled to the goal,
+    17 with the old 0.25 m)."""
+    from experiments.scenarios_defense import save_rate
+
+    r = save_rate(n_shots=30, block=None, min_distance=1.5, max_distance=5.0, field="division_b")
+    assert r["kicked"] >= 28 and r["save_rate_all"] >= 0.6
+
+
 @pytest.mark.slow
 def test_scenario_goalie_and_block_save_rate_30_shots():
     from experiments.scenarios_defense import save_rate
