@@ -129,6 +129,10 @@ def bench_tactics(trials: int = 30, seed: int = 0) -> dict[str, Any]:
     record["goalie_and_block"] = {k: v for k, v in saves.items() if k != "results"}
     name = "block + goalie vs a shooter from 1-1.9 m: saves of shots on target"
     checks.append(check(name, saves["save_rate"], "rate", ">= 0.7"))
+    line = sd.line_ball_goals(n_cases=trials, seed=seed + 1)
+    record["line_ball"] = {k: v for k, v in line.items() if k != "results"}
+    name = "goalie vs a ball pushed along our goal line from beside the goal: goals"
+    checks.append(check(name, line["goals"] / line["cases"], "rate", "<= 0.25"))
     seeds = range(seed, seed + 4)
     marks = [sd.mark_screen_distances(seed=s) for s in seeds]
     record["mark_screen"] = marks

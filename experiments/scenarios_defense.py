@@ -8,6 +8,9 @@ of measured figures:
   blue's goal mouth from random places more than 1 m from blue's goal centre. A shot is *saved* when no goal
   follows within ``after_kick_s`` seconds of the kick; shots whose kick line misses the mouth are counted
   apart (``on_target``), and the save rate is over on-target shots (also given over all kicks).
+* :func:`line_ball_goals` — a ball lying by blue's goal-line wall beside its goal (where no robot gets behind
+  it), the goalie alone, and a yellow robot that drives through the ball along the line toward the goal
+  centre (as a dribbling attacker does from the corner): how often the ball ends in the goal.
 * :func:`mark_screen_distances` — a yellow robot drives around blue's half; a blue robot marks or screens it;
   the worst and mean distance from the tactic's ideal spot (computed from the true positions) after a
   settling time.
@@ -41,6 +44,7 @@ __all__ = [
     "MovingOpponent",
     "Shooter",
     "defend_geometry_errors",
+    "line_ball_goals",
     "mark_screen_distances",
     "save_rate",
 ]
@@ -247,6 +251,71 @@ class MovingOpponent:
         spec = env.specs[env.n_blue + self.index]
         motion = go_to(ego, spec, (tx, ty), math.atan2(ty - ego.y, tx - ego.x), speed_limit=self.speed)
         return {self.agent: _action(motion)}
+
+
+def line_ball_goals(
+    n_cases: int = 24,
+    seed: int = 1,
+    push: bool = True,
+    config: Any = None,
+    seconds: float = 5.0,
+    realism: str = "cmdragons2002",
+) -> dict:
+    """The goalie (blue 0, alone) against a ball by our goal-line wall beside the goal: ``n_cases`` places
+    0.03–0.12 m in front of the line and 0.33–0.55 m out (alternating sides, drawn from ``seed``), with a yellow
+    robot 0.25 m further out along the line that drives through the ball toward our goal centre at 0.8 m/s
+    (``push``; without it the ball lies still). ``config`` replaces the goalie's
+    :class:`~playbook_agent.tactics.defense.DefenseConfig`.
+
+    Returns:
+        ``{"cases", "goals", "safe" (no goal and the ball more than 0.5 m out along the line or 0.3 m off
+        it at the end), "results"}``.
+    """
+    field = get_field("cmdragons2002")
+    gx = -field.half_length
+    rng = np.random.default_rng(seed)
+    goals = safe = 0
+    results = []
+    for k in range(n_cases):
+        side = 1.0 if k % 2 else -1.0
+        y = side * rng.uniform(0.33, 0.55)
+        x = gx + rng.uniform(0.03, 0.12)
+        robots = {"blue_0": (gx + 0.15, 0.0, 0.0)}
+        yellow = None
+        if push:
+            robots["yellow_0"] = (max(x + 0.05, gx + 0.1), y + side * 0.25, math.atan2(-side, 0.0))
+            yellow = MovingOpponent([(x, 0.0), (x, 0.0)], 0, speed=0.8)
+        goalie = make_tactic("goalie")
+        if config is not None:
+            goalie.config = config
+
+        def until(env: Any, info: dict) -> str | None:
+            events = info.get("events", ())
+            if "goal_yellow" in events:
+                return "goal"
+            if "goal_blue" in events:
+                return "other"
+            return None
+
+        r = run_scenario(
+            {0: goalie},
+            robots,
+            (x, y),
+            until=until,
+            seconds=seconds,
+            seed=seed * 1000 + k,
+            realism=realism,
+            yellow=yellow,
+            yellow_agents={"yellow_0"} if push else None,
+            sample=lambda env, team: (float(env.match.world.ball[0]), float(env.match.world.ball[1])),
+        )
+        bx, by = r.samples[-1] if r.samples else (math.nan, math.nan)
+        goal = r.outcome == "goal"
+        goals += goal
+        out = not goal and (abs(by) > 0.5 or bx > gx + 0.3)
+        safe += out
+        results.append({"ball": (x, y), "outcome": r.outcome, "time": r.time, "end": (bx, by)})
+    return {"cases": n_cases, "goals": goals, "safe": safe, "results": results}
 
 
 _LOOP = ((-0.35, 0.65), (-0.6, 0.0), (-0.35, -0.65), (-0.1, 0.0))

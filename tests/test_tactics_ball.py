@@ -300,6 +300,7 @@ def test_bench_tactics_prints_every_check():
     record = bench_tactics(trials=3)
     names = [c["name"] for c in record["checks"]]
     assert any("empty goal" in n for n in names) and any("saves" in n for n in names)
+    assert any("along our goal line" in n for n in names)
     assert all(set(c) == {"name", "value", "unit", "target", "met"} for c in record["checks"])
 
 

@@ -665,3 +665,49 @@ def test_with_the_opponent_model_marks_leave_robots_at_their_posts_alone():
     mark.tick(ctx2, 1)
     screen.tick(ctx2, 2)
     assert mark.target_id == 4 and screen.target_id == 1
+
+
+def test_goalie_line_ball_spot_is_the_inner_side_with_its_back_on_the_line():
+    """A ball by the goal-line wall beside the goal with an opponent at it: the goalie goes to the post side of it
+    (not behind it, where no robot fits), and sweeps the ball out along the line once it is there; alone at the
+    ball, the goalie clears it as any other."""
+    from playbook_agent.tactics.defense import DEFAULT_CONFIG
+
+    ball = (-HL + 0.05, -0.42)
+    pusher = [robot(0, -HL + 0.1, -0.62)]
+    g = make_tactic("goalie")
+    ctx = context(world([robot(0, -HL + 0.2, 0.0)], pusher, ball=ball))
+    req = g.tick(ctx, 0)
+    assert g.mode == "line" and req.label == "goalie: line ball"
+    assert req.target.x == pytest.approx(-HL + 0.093)
+    assert req.target.y == pytest.approx(-(FIELD.goal_width / 2 - DEFAULT_CONFIG.goalie_post_inset))
+    assert req.avoid_ball is False  # on the inner half: the contact is wanted
+    ctx = context(world([robot(0, -HL + 0.093, -0.27)], pusher, ball=ball))
+    req = g.tick(ctx, 0)
+    assert req.label == "goalie: sweep line ball"
+    # toward the corner, to the edge of our defense area (beyond it the field players can take the ball)
+    want = max(ball[1] - DEFAULT_CONFIG.line_ball_sweep, -FIELD.defense_width / 2)
+    assert req.target.y == pytest.approx(want) and req.direct
+    # from the outer side it goes around the ball, not through it into the goal
+    ctx = context(world([robot(0, -HL + 0.093, -0.55)], pusher, ball=ball))
+    req = g.tick(ctx, 0)
+    assert req.label == "goalie: line ball" and req.avoid_ball is True
+    # no opponent near the ball, or a ball 0.2 m out: an ordinary clear
+    for theirs, b in (((), ball), (pusher, (-HL + 0.2, -0.42))):
+        g = make_tactic("goalie")
+        g.tick(context(world([robot(0, -HL + 0.15, 0.0)], theirs, ball=b)), 0)
+        assert g.mode == "clear"
+
+
+def test_goalie_keeps_a_ball_pushed_along_the_goal_line_out():
+    """A yellow robot drives a ball lying by our goal-line wall toward our goal centre; the goalie alone. Measured
+    2026-12-15 over 24 cases: 4 goals with the line-ball rule, 12 without it (the goalie's kick approach, which
+    needs a place behind the ball, left the goal)."""
+    from experiments.scenarios_defense import line_ball_goals
+    from playbook_agent.tactics.defense import DEFAULT_CONFIG
+
+    on = line_ball_goals(n_cases=12)
+    off = line_ball_goals(n_cases=12, config=replace(DEFAULT_CONFIG, line_ball_depth=None))
+    print(on["goals"], off["goals"])
+    assert on["goals"] <= 3
+    assert on["goals"] < off["goals"]

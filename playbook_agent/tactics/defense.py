@@ -152,6 +152,15 @@ class DefenseConfig:
             there squeezed between a goalie 0.12 m out at ``|y|`` 0.25 m and the post.
         goalie_post_x: Its distance from the goal line then (m): 1.5 cm of gap behind a 0.09 m robot.
         goalie_post_inset: Its ``|y|`` then: this far inside the post (m).
+        line_ball_depth: A ball less than this in front of our goal line (m; default 0.13: a robot's radius plus
+            the ball's plus 2 cm) and in front of our defense area is a *line ball*: no robot gets behind it to
+            kick it out, so the goalie does not try (its kick approach would leave the goal while the ball is
+            pushed along the line into it). It gets to the ball's goal-centre side with its back on the line
+            (sealing the post when the ball is beside the goal) and sweeps the ball out along the line toward
+            the corner. None: off.
+        line_ball_sweep: The sweep drives for a point this far past the ball along the line (m).
+        line_ball_press: The rule holds only while an opponent is within this of the ball (m; 0.15 m more once
+            on), pushing it along the line; an unpressed line ball is cleared as any other. None: always.
         clear_speed: The goalie clears balls slower than this inside our defense area (m/s).
         clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
         goalie_settled_speed: The goalie leaves to teammates only the parts of the goal they block while moving
@@ -188,6 +197,9 @@ class DefenseConfig:
     goalie_post_depth: float = 0.3
     goalie_post_x: float = 0.105
     goalie_post_inset: float = 0.03
+    line_ball_depth: float | None = 0.13
+    line_ball_sweep: float = 0.25
+    line_ball_press: float | None = 0.3
     clear_speed: float = 0.4
     clear_y_fraction: float = 0.6
     goalie_settled_speed: float = 0.3
@@ -200,7 +212,11 @@ class DefenseConfig:
             raise ValueError(f"goalie_style must be 'line' or 'arc', got {self.goalie_style!r}")
         if self.goalie_aim not in ("centre", "threat"):
             raise ValueError(f"goalie_aim must be 'centre' or 'threat', got {self.goalie_aim!r}")
-        for name in ("goalie_post_depth", "goalie_post_x", "goalie_post_inset"):
+        for name in ("line_ball_depth", "line_ball_press"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"{name} must be None or a finite distance >= 0 m, got {value!r}")
+        for name in ("goalie_post_depth", "goalie_post_x", "goalie_post_inset", "line_ball_sweep"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} must be a finite distance >= 0 m, got {value!r}")
@@ -974,7 +990,59 @@ class Goalie(_ShotAware):
         y = _clamp(y, -f.goal_width / 2 - 0.05, f.goal_width / 2 + 0.05)
         return x, y
 
+    def _line_ball(self, ctx: TacticContext) -> bool:
+        """The ball lies (or rolls) along our goal line where no robot gets behind it (``line_ball_depth``),
+        in front of our defense area, and is not flying into the goal."""
+        depth = self.config.line_ball_depth
+        if depth is None or ctx.keep_away or not self._ball_known(ctx):
+            return False
+        b = ctx.world.ball
+        f = ctx.field
+        grow = 0.03 if self.mode == "line" else 0.0
+        near_line = b.x + f.half_length < depth + grow
+        if not (near_line and abs(b.y) < f.defense_width / 2 + 0.05 + grow and b.vx > -0.5):
+            return False
+        press = self.config.line_ball_press
+        if press is None:
+            return True
+        reach = press + (0.15 if self.mode == "line" else 0.0)
+        return any(math.hypot(r.x - b.x, r.y - b.y) < reach for r in ctx.world.theirs if r.visible or r.age < 0.3)
+
+    def _line_ball_request(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        """Get to the ball's goal-centre side with the back on the line, then sweep it out toward the corner."""
+        b = ctx.world.ball
+        f = ctx.field
+        c = self.config
+        if abs(b.y) > 0.1:
+            side = 1.0 if b.y > 0 else -1.0
+        else:  # near the centre: out on the side the goalie is not on
+            side = 1.0 if b.y >= me.y else -1.0
+        contact = _ROBOT_RADIUS + _BALL_RADIUS + 0.005
+        x = -f.half_length + _ROBOT_RADIUS + 0.003  # its back on the line (the nearest a robot gets)
+        on_inner_side = side * (me.y - b.y) < -0.5 * contact and abs(me.x - x) < 0.06
+        if on_inner_side:
+            # drive through the ball's place: the body pushes it out along the line, also against an opponent
+            # pushing it in (holding still instead, the goalie is shoved off the line and the ball squeezes by)
+            y = b.y + side * c.line_ball_sweep
+            label = "goalie: sweep line ball"
+        else:  # the ball's goal-centre side (with the ball beside the goal: sealing the post)
+            y = side * min(side * b.y - contact, f.goal_width / 2 - c.goalie_post_inset)
+            label = "goalie: line ball"
+        y = _clamp(y, -f.defense_width / 2, f.defense_width / 2)
+        self.spot = (x, y)
+        self.status = TacticStatus.RUNNING
+        # straight when on the inner side (the way runs along the line); else the planner, around the ball
+        direct = on_inner_side or self._straight_clear(ctx, me, x, y, clearance=2 * _ROBOT_RADIUS + 0.01)
+        request = self._request(ctx, me, x, y, label, direct=direct)
+        # on the ball's inner side the goalie wants the contact (the planner's ball margin would step it off the
+        # line and open the gap the ball is pushed through); from the outer side it goes around the ball
+        inner_half = side * (me.y - b.y) < 0.0
+        return replace(request, avoid_ball=not inner_half, mind_teammates=False)
+
     def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        if self._line_ball(ctx):
+            self.mode = "line"
+            return self._line_ball_request(ctx, me)
         if self._clear_wanted(ctx):
             if self.mode != "clear" and self._skill is not None:
                 self._skill.reset()
