@@ -268,13 +268,18 @@ def line_ball_goals(
     :class:`~playbook_agent.tactics.defense.DefenseConfig`.
 
     Returns:
-        ``{"cases", "goals", "safe" (no goal and the ball more than 0.5 m out along the line or 0.3 m off
-        it at the end), "results"}``.
+        ``{"cases", "goals", "safe" (no goal, and at the end the ball beyond |y| 0.5 m or more than 0.3 m in
+        front of the line), "results"}``.
     """
     field = get_field("cmdragons2002")
     gx = -field.half_length
     rng = np.random.default_rng(seed)
     goals = safe = 0
+
+    def until(env: Any, info: dict) -> str | None:
+        events = info.get("events", ())
+        return "goal" if "goal_yellow" in events else "other" if "goal_blue" in events else None
+
     results = []
     for k in range(n_cases):
         side = 1.0 if k % 2 else -1.0
@@ -288,15 +293,6 @@ def line_ball_goals(
         goalie = make_tactic("goalie")
         if config is not None:
             goalie.config = config
-
-        def until(env: Any, info: dict) -> str | None:
-            events = info.get("events", ())
-            if "goal_yellow" in events:
-                return "goal"
-            if "goal_blue" in events:
-                return "other"
-            return None
-
         r = run_scenario(
             {0: goalie},
             robots,

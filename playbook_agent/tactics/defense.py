@@ -153,9 +153,9 @@ class DefenseConfig:
         goalie_post_x: Its distance from the goal line then (m): 1.5 cm of gap behind a 0.09 m robot.
         goalie_post_inset: Its ``|y|`` then: this far inside the post (m).
         line_ball_depth: A ball less than this in front of our goal line (m; default 0.13: a robot's radius plus
-            the ball's plus 2 cm) and in front of our defense area is a *line ball*: no robot gets behind it to
-            kick it out, so the goalie does not try (its kick approach would leave the goal while the ball is
-            pushed along the line into it). It gets to the ball's goal-centre side with its back on the line
+            the ball's plus 2 cm) and within our defense area's width (+5 cm) is a *line ball*: no robot gets
+            behind it to kick it out, so the goalie does not try (its kick approach would leave the goal while the
+            ball is pushed along the line into it). It gets to the ball's goal-centre side with its back on the line
             (sealing the post when the ball is beside the goal) and sweeps the ball out along the line toward
             the corner. None: off.
         line_ball_sweep: The sweep drives for a point this far past the ball along the line (m).
@@ -992,7 +992,8 @@ class Goalie(_ShotAware):
 
     def _line_ball(self, ctx: TacticContext) -> bool:
         """The ball lies (or rolls) along our goal line where no robot gets behind it (``line_ball_depth``),
-        in front of our defense area, and is not flying into the goal."""
+        within our defense area's width, and is not flying into the goal; with ``line_ball_press``, only while an
+        opponent is at it."""
         depth = self.config.line_ball_depth
         if depth is None or ctx.keep_away or not self._ball_known(ctx):
             return False
