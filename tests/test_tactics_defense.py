@@ -245,6 +245,9 @@ def test_goalie_line_arc_and_shot_and_clear():
         replace(arc.config, goalie_style="post")
     with pytest.raises(ValueError, match="goalie_post_x must be a finite distance"):
         replace(arc.config, goalie_post_x=-0.1)
+    for bad in (0, 1.5, True):
+        with pytest.raises(ValueError, match="line_ball_max_pressers must be None or an int >= 1"):
+            replace(arc.config, line_ball_max_pressers=bad)
     # a shot at the far post: to the ball's path
     ball, v = (-0.4, 0.0), (-3.0, -0.8)
     cross = shot_crossing(world(ball=ball, ball_v=v).ball, FIELD, 0.3)
@@ -670,7 +673,7 @@ def test_with_the_opponent_model_marks_leave_robots_at_their_posts_alone():
 def test_goalie_line_ball_spot_is_the_inner_side_with_its_back_on_the_line():
     """A ball by the goal-line wall beside the goal with an opponent at it: the goalie goes to the post side of it
     (not behind it, where no robot fits), and sweeps the ball out along the line once it is there; alone at the
-    ball, the goalie clears it as any other."""
+    ball, or with two opponents at it, the goalie clears it as any other."""
     from playbook_agent.tactics.defense import DEFAULT_CONFIG
 
     ball = (-HL + 0.05, -0.42)
@@ -692,8 +695,9 @@ def test_goalie_line_ball_spot_is_the_inner_side_with_its_back_on_the_line():
     ctx = context(world([robot(0, -HL + 0.093, -0.55)], pusher, ball=ball))
     req = g.tick(ctx, 0)
     assert req.label == "goalie: line ball" and req.avoid_ball is True
-    # no opponent near the ball, or a ball 0.2 m out: an ordinary clear
-    for theirs, b in (((), ball), (pusher, (-HL + 0.2, -0.42))):
+    # no opponent near the ball, a ball 0.2 m out, or two opponents cramming it in: an ordinary clear
+    crowd = [*pusher, robot(1, -HL + 0.12, -0.22)]
+    for theirs, b in (((), ball), (pusher, (-HL + 0.2, -0.42)), (crowd, ball)):
         g = make_tactic("goalie")
         g.tick(context(world([robot(0, -HL + 0.15, 0.0)], theirs, ball=b)), 0)
         assert g.mode == "clear"

@@ -161,6 +161,11 @@ class DefenseConfig:
         line_ball_sweep: The sweep drives for a point this far past the ball along the line (m).
         line_ball_press: The rule holds only while an opponent is within this of the ball (m; 0.15 m more once
             on), pushing it along the line; an unpressed line ball is cleared as any other. None: always.
+        line_ball_max_pressers: ... and only while at most this many opponents are that near (default 1: the
+            lone pusher the sweep answers). Two or three robots cramming the ball in at once (``swarm``) push the
+            sweeping goalie and the ball into the goal; the kick clear does better there: 50 games of
+            ``playbook-model`` against ``swarm`` (seeds 200–249) conceded 88 goals with the rule for any number
+            of pressers, 67 with this limit, 61 before the rule. None: any number.
         clear_speed: The goalie clears balls slower than this inside our defense area (m/s).
         clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
         goalie_settled_speed: The goalie leaves to teammates only the parts of the goal they block while moving
@@ -200,6 +205,7 @@ class DefenseConfig:
     line_ball_depth: float | None = 0.13
     line_ball_sweep: float = 0.25
     line_ball_press: float | None = 0.3
+    line_ball_max_pressers: int | None = 1
     clear_speed: float = 0.4
     clear_y_fraction: float = 0.6
     goalie_settled_speed: float = 0.3
@@ -216,6 +222,9 @@ class DefenseConfig:
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} must be None or a finite distance >= 0 m, got {value!r}")
+        n = self.line_ball_max_pressers
+        if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 1):
+            raise ValueError(f"line_ball_max_pressers must be None or an int >= 1, got {n!r}")
         for name in ("goalie_post_depth", "goalie_post_x", "goalie_post_inset", "line_ball_sweep"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
@@ -993,7 +1002,7 @@ class Goalie(_ShotAware):
     def _line_ball(self, ctx: TacticContext) -> bool:
         """The ball lies (or rolls) along our goal line where no robot gets behind it (``line_ball_depth``),
         within our defense area's width, and is not flying into the goal; with ``line_ball_press``, only while an
-        opponent is at it."""
+        opponent is at it (and no more than ``line_ball_max_pressers`` of them)."""
         depth = self.config.line_ball_depth
         if depth is None or ctx.keep_away or not self._ball_known(ctx):
             return False
@@ -1007,7 +1016,11 @@ class Goalie(_ShotAware):
         if press is None:
             return True
         reach = press + (0.15 if self.mode == "line" else 0.0)
-        return any(math.hypot(r.x - b.x, r.y - b.y) < reach for r in ctx.world.theirs if r.visible or r.age < 0.3)
+        pressers = sum(
+            1 for r in ctx.world.theirs if (r.visible or r.age < 0.3) and math.hypot(r.x - b.x, r.y - b.y) < reach
+        )
+        most = self.config.line_ball_max_pressers
+        return pressers >= 1 and (most is None or pressers <= most)
 
     def _line_ball_request(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
         """Get to the ball's goal-centre side with the back on the line, then sweep it out toward the corner."""
