@@ -129,9 +129,19 @@ def bench_tactics(trials: int = 30, seed: int = 0) -> dict[str, Any]:
     record["goalie_and_block"] = {k: v for k, v in saves.items() if k != "results"}
     name = "block + goalie vs a shooter from 1-1.9 m: saves of shots on target"
     checks.append(check(name, saves["save_rate"], "rate", ">= 0.7"))
-    line = sd.line_ball_goals(n_cases=trials, seed=seed + 1)
+    from dataclasses import replace
+
+    from playbook_agent.tactics.defense import DEFAULT_CONFIG
+
+    # the line-ball rule is an option, off by default (it wins this scenario, not games: DefenseConfig)
+    line = sd.line_ball_goals(n_cases=trials, seed=seed + 1, config=replace(DEFAULT_CONFIG, line_ball_depth=0.13))
     record["line_ball"] = {k: v for k, v in line.items() if k != "results"}
-    name = "goalie vs a ball pushed along our goal line from beside the goal: goals"
+    default = sd.line_ball_goals(n_cases=trials, seed=seed + 1)
+    record["line_ball_default_goalie"] = {k: v for k, v in default.items() if k != "results"}
+    name = (
+        "goalie with the line-ball option (line_ball_depth 0.13; off by default) vs a ball pushed along our "
+        "goal line from beside the goal: goals"
+    )
     checks.append(check(name, line["goals"] / line["cases"], "rate", "<= 0.25"))
     seeds = range(seed, seed + 4)
     marks = [sd.mark_screen_distances(seed=s) for s in seeds]

@@ -673,12 +673,19 @@ def test_with_the_opponent_model_marks_leave_robots_at_their_posts_alone():
 def test_goalie_line_ball_spot_is_the_inner_side_with_its_back_on_the_line():
     """A ball by the goal-line wall beside the goal with an opponent at it: the goalie goes to the post side of it
     (not behind it, where no robot fits), and sweeps the ball out along the line once it is there; alone at the
-    ball, or with two opponents at it, the goalie clears it as any other."""
+    ball, or with two opponents at it, the goalie clears it as any other. The rule is an option
+    (``line_ball_depth``), off by default: the default goalie clears a pressed line ball too."""
     from playbook_agent.tactics.defense import DEFAULT_CONFIG
 
+    assert DEFAULT_CONFIG.line_ball_depth is None
+    rule = replace(DEFAULT_CONFIG, line_ball_depth=0.13)
     ball = (-HL + 0.05, -0.42)
     pusher = [robot(0, -HL + 0.1, -0.62)]
     g = make_tactic("goalie")
+    g.tick(context(world([robot(0, -HL + 0.2, 0.0)], pusher, ball=ball)), 0)
+    assert g.mode == "clear"
+    g = make_tactic("goalie")
+    g.config = rule
     ctx = context(world([robot(0, -HL + 0.2, 0.0)], pusher, ball=ball))
     req = g.tick(ctx, 0)
     assert g.mode == "line" and req.label == "goalie: line ball"
@@ -699,19 +706,21 @@ def test_goalie_line_ball_spot_is_the_inner_side_with_its_back_on_the_line():
     crowd = [*pusher, robot(1, -HL + 0.12, -0.22)]
     for theirs, b in (((), ball), (pusher, (-HL + 0.2, -0.42)), (crowd, ball)):
         g = make_tactic("goalie")
+        g.config = rule
         g.tick(context(world([robot(0, -HL + 0.15, 0.0)], theirs, ball=b)), 0)
         assert g.mode == "clear"
 
 
 def test_goalie_keeps_a_ball_pushed_along_the_goal_line_out():
     """A yellow robot drives a ball lying by our goal-line wall toward our goal centre; the goalie alone. Measured
-    2026-12-15 over 24 cases: 4 goals with the line-ball rule, 12 without it (the goalie's kick approach, which
-    needs a place behind the ball, left the goal)."""
+    2026-12-15 over 24 cases: 4 goals with the line-ball rule (``line_ball_depth`` 0.13), 12 without it (the
+    goalie's kick approach, which needs a place behind the ball, left the goal). Off by default: it does not win
+    games (``DefenseConfig``)."""
     from experiments.scenarios_defense import line_ball_goals
     from playbook_agent.tactics.defense import DEFAULT_CONFIG
 
-    on = line_ball_goals(n_cases=12)
-    off = line_ball_goals(n_cases=12, config=replace(DEFAULT_CONFIG, line_ball_depth=None))
+    on = line_ball_goals(n_cases=12, config=replace(DEFAULT_CONFIG, line_ball_depth=0.13))
+    off = line_ball_goals(n_cases=12)
     print(on["goals"], off["goals"])
     assert on["goals"] <= 3
     assert on["goals"] < off["goals"]

@@ -152,12 +152,17 @@ class DefenseConfig:
             there squeezed between a goalie 0.12 m out at ``|y|`` 0.25 m and the post.
         goalie_post_x: Its distance from the goal line then (m): 1.5 cm of gap behind a 0.09 m robot.
         goalie_post_inset: Its ``|y|`` then: this far inside the post (m).
-        line_ball_depth: A ball less than this in front of our goal line (m; default 0.13: a robot's radius plus
-            the ball's plus 2 cm) and within our defense area's width (+5 cm) is a *line ball*: no robot gets
-            behind it to kick it out, so the goalie does not try (its kick approach would leave the goal while the
-            ball is pushed along the line into it). It gets to the ball's goal-centre side with its back on the line
+        line_ball_depth: A ball less than this in front of our goal line (m; 0.13 is a robot's radius plus the
+            ball's plus 2 cm) and within our defense area's width (+5 cm) is a *line ball*: no robot gets behind it
+            to kick it out, so the goalie does not try (its kick approach would leave the goal while the ball is
+            pushed along the line into it). It gets to the ball's goal-centre side with its back on the line
             (sealing the post when the ball is beside the goal) and sweeps the ball out along the line toward
-            the corner. None: off.
+            the corner. None (the default): off. The rule wins its scenario (``line_ball_goals``: 4 goals of 24 at
+            0.13 against 12 without) but not games: 50 games each of ``playbook-model`` (seeds 200–249) with it at
+            0.13 against without, paired goals per game: against ``left-attack`` −0.72 (−1.36 to −0.08; the
+            sweep leaves the ball in our corner where the clear started counter-attacks: 140 goals for against
+            176), against ``swarm`` −0.64 (−1.17 to −0.11) for any number of pressers and −0.08 with one;
+            ``playbook`` against ``scripted`` −0.04 and the ball-chaser +0.30 (seeds 0–49, both ±0.4–0.6).
         line_ball_sweep: The sweep drives for a point this far past the ball along the line (m).
         line_ball_press: The rule holds only while an opponent is within this of the ball (m; 0.15 m more once
             on), pushing it along the line; an unpressed line ball is cleared as any other. None: always.
@@ -165,7 +170,7 @@ class DefenseConfig:
             lone pusher the sweep answers). Two or three robots cramming the ball in at once (``swarm``) push the
             sweeping goalie and the ball into the goal; the kick clear does better there: 50 games of
             ``playbook-model`` against ``swarm`` (seeds 200–249) conceded 88 goals with the rule for any number
-            of pressers, 67 with this limit, 61 before the rule. None: any number.
+            of pressers, 67 with this limit, 61 without the rule. None: any number.
         clear_speed: The goalie clears balls slower than this inside our defense area (m/s).
         clear_y_fraction: The clearing kick goes to ``(0, ±clear_y_fraction · half_width)`` (ball side).
         goalie_settled_speed: The goalie leaves to teammates only the parts of the goal they block while moving
@@ -202,7 +207,7 @@ class DefenseConfig:
     goalie_post_depth: float = 0.3
     goalie_post_x: float = 0.105
     goalie_post_inset: float = 0.03
-    line_ball_depth: float | None = 0.13
+    line_ball_depth: float | None = None
     line_ball_sweep: float = 0.25
     line_ball_press: float | None = 0.3
     line_ball_max_pressers: int | None = 1
