@@ -43,6 +43,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="write a picture of the last 3 s before every goal into DIR (paths, plays and tactic labels)",
     )  # fmt: skip
     m.add_argument("--json", help="write the result as JSON here")
+    m.add_argument(
+        "--fouls", action="store_true",
+        help="the league's optional fouls on (defense areas, dribbling, ball speed, crashes; penalty kicks)",
+    )  # fmt: skip
     m.add_argument("--no-progress", action="store_true", help="no progress bar")
 
     b = sub.add_parser("bench", help="run a benchmark")
@@ -86,6 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--seed", type=int, default=0, help="seed of the first game")
     t.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     t.add_argument("--json", nargs="?", const="-", help="print the summary as JSON (or write it to a file)")
+    t.add_argument("--fouls", action="store_true", help="the league's optional fouls on (see match --fouls)")
     co = sub.add_parser(
         "compare", help="two tournament (or opponent-model benchmark) JSONs game by game over their shared seeds"
     )
@@ -165,6 +170,7 @@ def _cmd_match(args: argparse.Namespace) -> int:
         video_fps=args.video_fps,
         progress=not args.no_progress,
         goal_frames=args.goal_frames,
+        **({"referee": _league_fouls()} if args.fouls else {}),
     )
     print(
         f"final score: {args.blue} (blue) {result.score_blue} : {result.score_yellow} {args.yellow} (yellow)"
@@ -184,6 +190,11 @@ def _cmd_match(args: argparse.Namespace) -> int:
                 f"{r.get('failure', 0):5d} {r.get('completed', 0):5d} {r.get('aborted', 0):5d} "
                 f"{r.get('goals_for', 0):6d} {r.get('goals_against', 0):6d} {r['weight']:8.3f}"
             )
+    if args.fouls:
+        from sslenv.referee import FOUL_EVENTS
+
+        fouls = [(t, e) for t, e in result.events if e.startswith(FOUL_EVENTS)]
+        print(f"fouls: {len(fouls)}" + "".join(f"\n  {t:7.2f} s  {e}" for t, e in fouls))
     if result.video:
         print(f"video: {result.video}")
     for path in result.goal_frames:
@@ -236,7 +247,15 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
     from experiments.tournament import run_tournament, save
 
     summary = run_tournament(
-        args.blue, args.yellow, args.games, args.minutes, args.field, args.realism, args.seed, args.workers
+        args.blue,
+        args.yellow,
+        args.games,
+        args.minutes,
+        args.field,
+        args.realism,
+        args.seed,
+        args.workers,
+        fouls=args.fouls,
     )
     summary["provenance"] = provenance()
     if args.json == "-":
@@ -252,9 +271,17 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
     for row in summary["blue_plays"][:12]:
         rate = "-" if row["success_rate"] is None else f"{row['success_rate']:.2f}"
         print(f"  {row['play'][:32]:32s} runs {int(row.get('runs', 0)):5d}  success rate {rate}")
+    if args.fouls:
+        print("fouls: " + (", ".join(f"{e} {n}" for e, n in summary["fouls"].items()) or "none"))
     if args.json:
         print(f"summary: {save(summary, args.json)}")
     return 0
+
+
+def _league_fouls():
+    from sslenv.config import RefereeConfig
+
+    return RefereeConfig.with_league_fouls()
 
 
 def _close_range(text: str) -> float | None | str:

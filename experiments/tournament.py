@@ -36,13 +36,17 @@ def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tup
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
-def _game(args: tuple[str, str, str, str, float, int]) -> dict[str, Any]:
+def _game(args: tuple[str, str, str, str, float, int] | tuple[str, str, str, str, float, int, bool]) -> dict[str, Any]:
     import experiments  # noqa: F401  (registers the teams of the layers above sslenv)
     from experiments.match import play_match
+    from sslenv.config import RefereeConfig
+    from sslenv.referee import FOUL_EVENTS
 
-    blue, yellow, field, realism, minutes, seed = args
-    r = play_match(blue, yellow, field=field, realism=realism, minutes=minutes, seed=seed, progress=False)
-    return {
+    blue, yellow, field, realism, minutes, seed = args[:6]
+    fouls = bool(args[6]) if len(args) > 6 else False
+    extra = {"referee": RefereeConfig.with_league_fouls()} if fouls else {}
+    r = play_match(blue, yellow, field=field, realism=realism, minutes=minutes, seed=seed, progress=False, **extra)
+    out = {
         "seed": seed,
         "score_blue": r.score_blue,
         "score_yellow": r.score_yellow,
@@ -50,6 +54,13 @@ def _game(args: tuple[str, str, str, str, float, int]) -> dict[str, Any]:
         "wall_s": r.wall_time_s,
         "play_statistics": r.play_statistics,
     }
+    if fouls:
+        counts: dict[str, int] = {}
+        for _, event in r.events:
+            if event.startswith(FOUL_EVENTS):
+                counts[event] = counts.get(event, 0) + 1
+        out["fouls"] = counts
+    return out
 
 
 def _merge_plays(games: Sequence[dict[str, Any]], colour: str) -> list[dict[str, Any]]:
@@ -77,6 +88,7 @@ def run_tournament(
     realism: str = "cmdragons2002",
     seed: int = 0,
     workers: int = 1,
+    fouls: bool = False,
 ) -> dict[str, Any]:
     """Play ``games`` seeded games; returns the summary (see the module docstring).
 
@@ -89,12 +101,14 @@ def run_tournament(
         realism: Realism preset.
         seed: Seed of the first game.
         workers: Worker processes (1: in this process).
+        fouls: Play with the league's optional fouls on (:meth:`RefereeConfig.with_league_fouls`); the
+            summary then counts them (``fouls``, by event, over all games; per game in ``results``).
     """
     if games <= 0:
         raise ValueError(f"games must be > 0, got {games}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
-    jobs = [(blue, yellow, field, realism, minutes, seed + k) for k in range(games)]
+    jobs = [(blue, yellow, field, realism, minutes, seed + k, fouls) for k in range(games)]
     if workers == 1:
         results = [_game(j) for j in jobs]
     else:
@@ -123,7 +137,16 @@ def run_tournament(
         "blue_plays": _merge_plays(results, "blue"),
         "yellow_plays": _merge_plays(results, "yellow"),
         "results": [{k: v for k, v in r.items() if k != "play_statistics"} for r in results],
+        **({"fouls": _total_fouls(results)} if fouls else {}),
     }
+
+
+def _total_fouls(results: Sequence[dict[str, Any]]) -> dict[str, int]:
+    total: dict[str, int] = {}
+    for r in results:
+        for event, n in r.get("fouls", {}).items():
+            total[event] = total.get(event, 0) + n
+    return dict(sorted(total.items()))
 
 
 def save(summary: dict[str, Any], path: str | Path) -> Path:

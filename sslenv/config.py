@@ -217,6 +217,32 @@ class RefereeConfig:
         placement_line_margin: Restart positions are at least this far inside the field lines (m).
         placement_defense_margin: ... and this far from either defense area (m).
         enforce_stop: Cap robot speed during STOP and halt them during HALT.
+        prepare_penalty_s: PREPARE_PENALTY before NORMAL_START (s).
+        penalty_mark_distance: Distance of the penalty mark from the goal centre (m); ``None``: the defense
+            area's depth plus 0.25 m (0.475 m on the 2002 field, 1.25 m on division B).
+        penalty_behind: At a penalty the referee's placement puts every robot but the kicker and the
+            defending goalie at least this far behind the ball (m, along the field's length).
+
+    Optional fouls (SPEC §5), all off by default; :meth:`with_league_fouls` switches them all on with the
+    league's numbers. A foul stops play (STOP) and restarts it after ``stop_before_restart_s``:
+
+        foul_defender_in_area: A robot other than its team's goalie touches the ball while partly or wholly
+            inside its own defense area → penalty kick for the other team (event
+            ``defender_in_defense_area_<offender>``).
+        foul_attacker_in_area: A robot touches the ball while partly or wholly inside the other team's defense
+            area → free kick for the defending team (``attacker_in_defense_area_<offender>``).
+        max_dribble_distance: A robot keeps contact with the ball while it moves farther than this from where
+            the contact began (m; league 1.0) → free kick for the other team where the contact began
+            (``dribbled_too_far_<offender>``). ``None``: off.
+        max_ball_speed: A kick faster than this (m/s; league 6.5) → free kick for the other team where it was
+            kicked (``kicked_too_fast_<offender>``). ``None``: off.
+        crash_speed: Two robots of different teams collide with their velocity difference, projected on the
+            line between them, above this (m/s; league 1.5) → the faster robot fouls, free kick for the other
+            team at the collision (``crash_<offender>``); when their speeds differ by less than 0.3 m/s both
+            foul and play goes on (``crash_drawn``). ``None``: off.
+
+    The league's attacker-in-defense-area offence gives an indirect free kick; the referee protocol here has
+    direct free kicks only, so it is a direct one.
     """
 
     half_duration_s: float = 300.0
@@ -235,6 +261,39 @@ class RefereeConfig:
     placement_line_margin: float = 0.2
     placement_defense_margin: float = 1.0
     enforce_stop: bool = True
+    prepare_penalty_s: float = 0.5
+    penalty_mark_distance: float | None = None
+    penalty_behind: float = 1.0
+    foul_defender_in_area: bool = False
+    foul_attacker_in_area: bool = False
+    max_dribble_distance: float | None = None
+    max_ball_speed: float | None = None
+    crash_speed: float | None = None
+
+    @classmethod
+    def with_league_fouls(cls, **changes: object) -> RefereeConfig:
+        """This config with every optional foul on at the league's numbers (dribbling 1 m, ball speed
+        6.5 m/s, crashes 1.5 m/s); keyword arguments override any field."""
+        league: dict[str, object] = {
+            "foul_defender_in_area": True,
+            "foul_attacker_in_area": True,
+            "max_dribble_distance": 1.0,
+            "max_ball_speed": 6.5,
+            "crash_speed": 1.5,
+        }
+        league.update(changes)
+        return cls(**league)  # type: ignore[arg-type]
+
+    @property
+    def fouls_enabled(self) -> bool:
+        """True when any optional foul is on."""
+        return (
+            self.foul_defender_in_area
+            or self.foul_attacker_in_area
+            or self.max_dribble_distance is not None
+            or self.max_ball_speed is not None
+            or self.crash_speed is not None
+        )
 
     def __post_init__(self) -> None:
         if not (self.half_duration_s > 0 and math.isfinite(self.half_duration_s)):
@@ -243,3 +302,11 @@ class RefereeConfig:
         _check_non_negative(self, *names)
         if self.no_progress_s is not None:
             _check_non_negative(self, "no_progress_s")
+        _check_non_negative(self, "penalty_behind")
+        for name in ("penalty_mark_distance", "max_dribble_distance", "max_ball_speed", "crash_speed"):
+            value = getattr(self, name)
+            if value is not None and not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise ValueError(f"RefereeConfig.{name} must be None (off) or a finite number > 0, got {value!r}")
+        for name in ("foul_defender_in_area", "foul_attacker_in_area"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"RefereeConfig.{name} must be True or False, got {getattr(self, name)!r}")

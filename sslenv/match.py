@@ -120,6 +120,7 @@ class Match:
         if ball is not None:
             self._check_ball(ball)
             self.world.place_ball(*ball)
+        if ball is not None or robots:
             self.referee.note_ball_placed(self.world)
         self._draw_loss_block()
         self._received = np.zeros((self.n_robots, 5))

@@ -1,6 +1,9 @@
 """The automatic referee (SPEC §5): goals and score, kickoffs, ball out → STOP → free kick, no-progress
 restarts, halves and time; a robot that comes too near a kickoff or free kick before it is in play is
-reported (``defender_too_close_<team>`` events, the league's DEFENDER_TOO_CLOSE_TO_KICK_POINT foul).
+reported (``defender_too_close_<team>`` events, the league's DEFENDER_TOO_CLOSE_TO_KICK_POINT foul). The
+optional fouls of :class:`~sslenv.config.RefereeConfig` (off by default) stop play for a free kick or, for a
+defender touching the ball in its own defense area, a penalty kick (PREPARE_PENALTY → NORMAL_START, the ball on
+the penalty mark).
 
 It reads the physics world after every control step and may move the ball (and, with
 ``RefereeConfig.place_robots``, the robots) for restarts. Everything it decides is in :attr:`Referee.state`,
@@ -19,7 +22,11 @@ from sslenv.field import FieldGeometry
 from sslenv.physics.world import PhysicsWorld
 from sslenv.types import RefereeCommand, RefereeState, Stage, Team
 
-__all__ = ["Referee", "kickoff_formation"]
+__all__ = ["FOUL_EVENTS", "Referee", "kickoff_formation"]
+
+FOUL_EVENTS = ("defender_in_defense_area", "attacker_in_defense_area", "dribbled_too_far", "kicked_too_fast", "crash")
+"""Event-name prefixes of the optional fouls (each event ends in ``_<offending team>``; ``crash_drawn`` is
+the crash both teams committed, which does not stop play)."""
 
 _RUNNING = (
     RefereeCommand.NORMAL_START,
@@ -90,6 +97,12 @@ class Referee:
         # reported too close to it (one report per robot and restart)
         self._kicking: Team | None = None
         self._too_close: set[int] = set()
+        # optional fouls: where each robot's current contact with the ball began (NaN: no contact), the
+        # kicks already judged, which pairs of robots were in contact, and last step's robot velocities
+        self._contact_from = np.full((0, 2), np.nan)
+        self._kicks_seen = 0
+        self._pairs_touching = np.zeros((0, 0), dtype=bool)  # blue × yellow
+        self._velocity_before = np.zeros((0, 2))
 
     @property
     def state(self) -> RefereeState:
@@ -156,6 +169,7 @@ class Referee:
         self._break_until = None
         self._first_kickoff = kickoff_team
         self._kicking, self._too_close = None, set()
+        self._reset_foul_state(world)
         self._state = RefereeState(
             command=RefereeCommand.HALT,
             stage=Stage.NORMAL_FIRST_HALF,
@@ -179,9 +193,11 @@ class Referee:
         self._anchor_time = time
 
     def note_ball_placed(self, world: PhysicsWorld) -> None:
-        """Tell the referee the ball was moved by hand (scenario starts): restart spot and progress anchor."""
+        """Tell the referee the ball or robots were moved by hand (scenario starts): restart spot, progress
+        anchor and the contacts the optional fouls follow."""
         self._restart_spot = (float(world.ball[0]), float(world.ball[1]))
         self._anchor, self._anchor_time = self._restart_spot, world.time
+        self._reset_foul_state(world)
 
     def _place_kickoff(self, world: PhysicsWorld, kicking_team: Team) -> None:
         world.place_ball(0.0, 0.0)
@@ -289,8 +305,9 @@ class Referee:
         command = s.command
 
         # ---- kickoff preparation → normal start
-        if command.kind == "PREPARE_KICKOFF":
-            if time - self._command_start + 1e-9 >= cfg.prepare_kickoff_s:
+        if command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY"):
+            wait = cfg.prepare_kickoff_s if command.kind == "PREPARE_KICKOFF" else cfg.prepare_penalty_s
+            if time - self._command_start + 1e-9 >= wait:
                 self._set_command(RefereeCommand.NORMAL_START, time, ball_in_play=False)
                 self._restart_spot = (bx, by)
             return events
@@ -341,6 +358,14 @@ class Referee:
             self._stop_for_restart(events, "ball_out", "free_kick", free_team, bx, by, time)
             return events
 
+        # ---- optional fouls
+        if self._fouls_on:
+            foul = self._judge_fouls(world, events, s.ball_in_play)
+            if foul is not None:
+                event, kind, team, (fx, fy) = foul
+                self._stop_for_restart(events, event, kind, team, fx, fy, time)
+                return events
+
         # ---- no progress
         if cfg.no_progress_s is not None:
             if math.hypot(bx - self._anchor[0], by - self._anchor[1]) > cfg.no_progress_radius:
@@ -379,6 +404,9 @@ class Referee:
     ) -> None:
         """STOP now; after ``stop_before_restart_s`` the restart ``kind`` near where the ball is."""
         spot = self.restart_position(bx, by)
+        if kind == "penalty":
+            assert team is not None
+            spot = self.penalty_mark(team.opponent)
         self._state = replace(self._state, last_event=event)
         events.append(event)
         self._set_command(RefereeCommand.STOP, time, ball_in_play=False, designated_position=spot)
@@ -394,6 +422,16 @@ class Referee:
             else:
                 world.place_ball(0.0, 0.0)
             self._announce_kickoff(team, time)
+        elif kind == "penalty":
+            assert team is not None
+            mark = self.penalty_mark(team.opponent)
+            world.place_ball(*mark)
+            if self.config.place_robots:
+                self._place_penalty(world, team, mark)
+            self._kicking, self._too_close = None, set()
+            self._set_command(
+                RefereeCommand.for_team("PREPARE_PENALTY", team), time, ball_in_play=False, designated_position=mark
+            )
         else:
             world.place_ball(*spot)
             if self.config.place_robots:
@@ -408,6 +446,7 @@ class Referee:
                 self._set_command(RefereeCommand.FORCE_START, time, ball_in_play=True, designated_position=None)
         self._restart_spot = (float(world.ball[0]), float(world.ball[1]))
         self._anchor, self._anchor_time = self._restart_spot, time
+        self._reset_foul_state(world)
 
     def _announce_kickoff(self, team: Team, time: float) -> None:
         self._kicking, self._too_close = team, set()
@@ -420,6 +459,189 @@ class Referee:
         self._state = replace(self._state, stage=Stage.NORMAL_SECOND_HALF, stage_time_left=self._time_left)
         second = self._first_kickoff.opponent
         self._do_restart(world, "kickoff", second, (0.0, 0.0), time)
+
+    # ----------------------------------------------------------------------------------------- penalties
+    def penalty_mark(self, defending: Team) -> tuple[float, float]:
+        """The penalty mark in front of ``defending``'s goal (league frame, m)."""
+        f = self.field
+        d = self.config.penalty_mark_distance
+        d = f.defense_depth + 0.25 if d is None else d
+        d = min(d, f.length - 0.1)
+        goal_x = f.half_length if self._state.defends_positive_x(defending) else -f.half_length
+        return (goal_x - math.copysign(d, goal_x), 0.0)
+
+    def _goalie_index(self, team: Team, world: PhysicsWorld) -> int:
+        """World index of ``team``'s goalie (−1 when its id is not on the field)."""
+        s = self._state
+        if team is Team.BLUE:
+            k, lo, n = s.blue_goalie, 0, self.n_blue
+        else:
+            k, lo, n = s.yellow_goalie, self.n_blue, world.n_robots - self.n_blue
+        return lo + k if 0 <= k < n else -1
+
+    def _place_penalty(self, world: PhysicsWorld, kicking: Team, mark: tuple[float, float]) -> None:
+        """The kicker (the kicking team's robot nearest the mark, not its goalie) just behind the ball (1 cm
+        from touching it) facing the goal, the defending goalie on its goal line, everyone else
+        ``penalty_behind`` behind the ball (moved straight back, then along y until no robot overlaps)."""
+        f, rb = self.field, world.config.ball_radius
+        mx, my = mark
+        toward = math.copysign(1.0, mx)  # the direction from the field into the defended goal
+        defending = kicking.opponent
+        kick_goalie, def_goalie = self._goalie_index(kicking, world), self._goalie_index(defending, world)
+        lo, hi = (0, self.n_blue) if kicking is Team.BLUE else (self.n_blue, world.n_robots)
+        field_players = [i for i in range(lo, hi) if i != kick_goalie] or list(range(lo, hi))
+        placed: list[tuple[float, float, float]] = [(mx, my, rb)]
+        bound_x = f.half_length - 0.1
+        bound_y = f.half_width - 0.1
+
+        def put(i: int, x: float, y: float, th: float) -> None:
+            r = float(world.radius[i])
+            x = min(max(x, -bound_x), bound_x)
+            for k in range(200):  # y offsets 0, +s, -s, +2s, ... until free
+                step = (k + 1) // 2 * (2 * r + 0.03) * (1 if k % 2 else -1)
+                yy = y + step
+                if abs(yy) > bound_y:
+                    continue
+                if all(math.hypot(x - px, yy - py) >= r + pr + 0.005 for px, py, pr in placed):
+                    y = yy
+                    break
+            placed.append((x, y, r))
+            world.place_robot(i, x, y, th)
+
+        facing_goal = 0.0 if toward > 0 else math.pi
+        kicker = -1
+        if field_players:
+            kicker = min(field_players, key=lambda i: math.hypot(world.robots[i, 0] - mx, world.robots[i, 1] - my))
+            put(kicker, mx - toward * (float(world.radius[kicker]) + rb + 0.01), my, facing_goal)
+        if def_goalie >= 0:
+            put(
+                def_goalie,
+                toward * (f.half_length - float(world.radius[def_goalie]) - 0.02),
+                0.0,
+                facing_goal + math.pi,
+            )
+        limit = mx - toward * self.config.penalty_behind
+        for i in range(world.n_robots):
+            if i in (kicker, def_goalie):
+                continue
+            x, y, th = (float(v) for v in world.robots[i, 0:3])
+            if toward * (x - limit) > 0:  # nearer the goal than the line behind the ball
+                x = limit - toward * float(world.radius[i])
+            put(i, x, y, th)
+
+    # ----------------------------------------------------------------------------------------- fouls
+    @property
+    def _fouls_on(self) -> bool:
+        return self.config.fouls_enabled
+
+    def _reset_foul_state(self, world: PhysicsWorld) -> None:
+        n = world.n_robots
+        self._contact_from = np.full((n, 2), np.nan)
+        self._kicks_seen = world.kicks
+        self._pairs_touching = self._robot_contacts(world)[0]
+        self._velocity_before = world.robots[:, 3:5].copy()
+
+    def _robot_contacts(self, world: PhysicsWorld) -> tuple[np.ndarray, np.ndarray]:
+        """(blue × yellow matrix of robots in contact, their centre distances)."""
+        nb, p = self.n_blue, world.robots[:, 0:2]
+        gap = np.hypot(p[:nb, None, 0] - p[None, nb:, 0], p[:nb, None, 1] - p[None, nb:, 1])
+        reach = world.radius[:nb, None] + world.radius[None, nb:] + 0.005
+        return gap < reach, gap
+
+    def _area_overlap(self, x: float, y: float, r: float, own_team: Team) -> bool:
+        """True when a disc of radius ``r`` at (x, y) reaches into ``own_team``'s defense area."""
+        f = self.field
+        if self._state.defends_positive_x(own_team):
+            x0, x1 = f.half_length - f.defense_depth, f.half_length
+        else:
+            x0, x1 = -f.half_length, -f.half_length + f.defense_depth
+        hw = f.defense_width / 2
+        dx = max(x0 - x, 0.0, x - x1)
+        dy = max(-hw - y, 0.0, y - hw)
+        return dx * dx + dy * dy < r * r
+
+    def _judge_fouls(
+        self, world: PhysicsWorld, events: list[str], in_play: bool
+    ) -> tuple[str, str, Team, tuple[float, float]] | None:
+        """The first optional foul of this step as (event, restart kind, team to restart, spot), or None.
+        Also reports drawn crashes (no stoppage) into ``events``."""
+        cfg = self.config
+        rob, ball = world.robots, world.ball
+        bx, by = float(ball[0]), float(ball[1])
+        touching = world.touching
+        foul: tuple[str, str, Team, tuple[float, float]] | None = None
+
+        # ball contacts: defense areas and dribbling
+        if touching.any():
+            idx = np.flatnonzero(touching)
+        else:
+            idx = ()
+        contact = self._contact_from
+        if cfg.max_dribble_distance is not None:
+            lost = ~touching & ~np.isnan(contact[:, 0])
+            contact[lost] = np.nan
+        for i in idx:
+            i = int(i)
+            team = self.team_of(i)
+            x, y, r = float(rob[i, 0]), float(rob[i, 1]), float(world.radius[i])
+            if cfg.max_dribble_distance is not None:
+                if np.isnan(contact[i, 0]):
+                    contact[i] = (bx, by)
+                elif in_play and math.hypot(bx - contact[i, 0], by - contact[i, 1]) > cfg.max_dribble_distance:
+                    start = (float(contact[i, 0]), float(contact[i, 1]))
+                    contact[i] = (bx, by)
+                    foul = foul or (f"dribbled_too_far_{team.value}", "free_kick", team.opponent, start)
+            if not in_play or foul is not None:
+                continue
+            if cfg.foul_defender_in_area and i != self._goalie_index(team, world) and self._area_overlap(x, y, r, team):
+                foul = (f"defender_in_defense_area_{team.value}", "penalty", team.opponent, (bx, by))
+            elif cfg.foul_attacker_in_area and self._area_overlap(x, y, r, team.opponent):
+                foul = (f"attacker_in_defense_area_{team.value}", "free_kick", team.opponent, (bx, by))
+
+        # kick speed
+        if world.kicks != self._kicks_seen:
+            self._kicks_seen = world.kicks
+            k = world.kicker
+            if (
+                in_play
+                and foul is None
+                and cfg.max_ball_speed is not None
+                and k >= 0
+                and math.hypot(float(ball[2]), float(ball[3])) > cfg.max_ball_speed
+            ):
+                team = self.team_of(k)
+                foul = (
+                    f"kicked_too_fast_{team.value}",
+                    "free_kick",
+                    team.opponent,
+                    (float(rob[k, 0]), float(rob[k, 1])),
+                )
+
+        # crashes between robots of different teams, judged on the velocities before the contact
+        if cfg.crash_speed is not None:
+            nb, p = self.n_blue, rob[:, 0:2]
+            now, gap = self._robot_contacts(world)
+            onset = now & ~self._pairs_touching
+            self._pairs_touching = now
+            if in_play and onset.any():
+                v = self._velocity_before
+                for a, b in zip(*np.nonzero(onset)):
+                    i, j = int(a), nb + int(b)
+                    d = max(float(gap[a, b]), 1e-9)
+                    ux, uy = (p[j, 0] - p[i, 0]) / d, (p[j, 1] - p[i, 1]) / d
+                    closing = (v[i, 0] - v[j, 0]) * ux + (v[i, 1] - v[j, 1]) * uy
+                    if abs(closing) <= cfg.crash_speed:
+                        continue
+                    si, sj = math.hypot(*v[i]), math.hypot(*v[j])
+                    if abs(si - sj) < 0.3:
+                        events.append("crash_drawn")
+                        continue
+                    k = i if si > sj else j
+                    team = self.team_of(k)
+                    spot = (float(p[i, 0] + p[j, 0]) / 2, float(p[i, 1] + p[j, 1]) / 2)
+                    foul = foul or (f"crash_{team.value}", "free_kick", team.opponent, spot)
+            self._velocity_before = rob[:, 3:5].copy()
+        return foul
 
     # ----------------------------------------------------------------------------------------- motion rules
     def motion_limits(self) -> tuple[float | None, bool]:

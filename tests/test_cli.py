@@ -175,6 +175,27 @@ def test_bench_hardware_prints_checks(capsys):
     assert any("radio" in n or "path" in n for n in names)
 
 
+def test_tournament_with_the_league_fouls_counts_them(capsys):
+    import json
+
+    from experiments.cli import main
+
+    args = ["tournament", "--blue", "scripted", "--yellow", "ballchaser", "--games", "2", "--minutes", "0.5", "--json"]
+    assert main(args + ["--fouls"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    per_game = [r["fouls"] for r in summary["results"]]
+    total: dict[str, int] = {}
+    for counts in per_game:
+        for event, n in counts.items():
+            total[event] = total.get(event, 0) + n
+    assert summary["fouls"] == total and sum(total.values()) > 0  # these two teams foul within a minute
+    assert all(e.startswith(("defender_in", "attacker_in", "dribbled", "kicked", "crash")) for e in total)
+    # without the flag the referee calls none, and the summary has no foul counts
+    assert main(args) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert "fouls" not in plain and all("fouls" not in r for r in plain["results"])
+
+
 def test_compare_pairs_two_tournaments_by_seed(tmp_path, capsys):
     from experiments.cli import main
     from experiments.tournament import paired_comparison

@@ -525,3 +525,188 @@ def test_a_robot_in_the_other_half_at_their_kickoff_and_near_a_free_kick_is_repo
     match.world.place_robot(blue, bx + 0.45, by, 0.0)  # edge 0.36 m from the ball
     events = [e for _ in range(5) for e in match.step(idle(match))]
     assert events.count("defender_too_close_blue") == 1
+
+
+# ----------------------------------------------------------------------------------------- optional fouls
+def _foul_match(**referee: object) -> Match:
+    return make_match(stop_before_restart_s=0.5, **referee)
+
+
+def _push(match: Match, i: int, vx: float, vy: float = 0.0) -> np.ndarray:
+    cmd = idle(match)
+    th = float(match.world.robots[i, 2])
+    # robot-frame command for a field-frame velocity
+    cmd[i, 0] = math.cos(th) * vx + math.sin(th) * vy
+    cmd[i, 1] = -math.sin(th) * vx + math.cos(th) * vy
+    return cmd
+
+
+def test_optional_fouls_are_off_by_default() -> None:
+    cfg = RefereeConfig()
+    assert not cfg.fouls_enabled
+    league = RefereeConfig.with_league_fouls(half_duration_s=60.0)
+    assert league.fouls_enabled and league.half_duration_s == 60.0
+    assert (league.max_dribble_distance, league.max_ball_speed, league.crash_speed) == (1.0, 6.5, 1.5)
+    assert league.foul_defender_in_area and league.foul_attacker_in_area
+
+
+@pytest.mark.parametrize(
+    "changes, message",
+    [
+        ({"max_dribble_distance": 0.0}, "max_dribble_distance"),
+        ({"max_ball_speed": -1.0}, "max_ball_speed"),
+        ({"crash_speed": float("nan")}, "crash_speed"),
+        ({"penalty_mark_distance": 0}, "penalty_mark_distance"),
+        ({"penalty_behind": -0.5}, "penalty_behind"),
+        ({"foul_defender_in_area": 1}, "foul_defender_in_area"),
+        ({"prepare_penalty_s": -1.0}, "prepare_penalty_s"),
+    ],
+)
+def test_foul_settings_are_validated(changes: dict, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        RefereeConfig(**changes)
+
+
+def _defender_touch(match: Match, toucher: int) -> list[str]:
+    """Blue defends −x; ``toucher`` drives across blue's defense area into a ball lying there."""
+    f = match.field
+    bx = -f.half_length + 0.12
+    others = {i: (0.3 * (i % 5) - 0.6, 0.8 if i < match.n_blue else -0.8, 0.0) for i in range(match.n_robots)}
+    others[toucher] = (bx, 0.3, -math.pi / 2)
+    match.reset(np.random.SeedSequence(0), command=C.FORCE_START, robots=others, ball=(bx, 0.0))
+    return run_until(match, lambda m, e: bool(e), 90, _push(match, toucher, 0.0, -0.4))
+
+
+def test_defender_touching_the_ball_in_its_own_area_gives_the_other_team_a_penalty() -> None:
+    match = _foul_match(foul_defender_in_area=True, prepare_penalty_s=0.5)
+    f = match.field
+    events = _defender_touch(match, 1)  # blue 1 is not blue's goalie (robot 0)
+    assert events == ["defender_in_defense_area_blue"]
+    s = match.referee.state
+    assert s.command is C.STOP and s.last_event == "defender_in_defense_area_blue"
+    mark = (-f.half_length + f.defense_depth + 0.25, 0.0)
+    assert s.designated_position == pytest.approx(mark)
+    run_until(match, lambda m, _e: m.referee.state.command is not C.STOP, 60)
+    s = match.referee.state
+    assert s.command is C.PREPARE_PENALTY_YELLOW and not s.ball_in_play
+    w = match.world
+    assert tuple(w.ball[0:2]) == pytest.approx(mark)
+    # the yellow kicker right behind the ball facing blue's goal, blue's goalie on its goal line, the
+    # others a metre behind the ball; nobody overlaps
+    kicker = min(range(match.n_blue, match.n_robots), key=lambda i: math.hypot(*(w.robots[i, 0:2] - w.ball[0:2])))
+    kx, ky, kth = w.robots[kicker, 0:3]
+    assert kx > mark[0] and abs(ky) < 1e-9 and math.cos(kth) < -0.99
+    assert w.robots[0, 0] == pytest.approx(-f.half_length + R + 0.02) and abs(w.robots[0, 1]) < 0.05
+    for i in range(match.n_robots):
+        if i not in (0, kicker):
+            assert w.robots[i, 0] >= mark[0] + 1.0 - 1e-9, f"robot {i} is not behind the ball"
+        for j in range(i):
+            assert math.hypot(*(w.robots[i, 0:2] - w.robots[j, 0:2])) >= 2 * R, f"robots {i} and {j} overlap"
+    # kicks wait for NORMAL_START, then the kicker scores past a goalie that keeps still beside the line
+    run_until(match, command_is(C.NORMAL_START), 60)
+    assert not match.referee.state.ball_in_play
+    match.world.place_robot(0, -f.half_length + R + 0.02, 0.25, 0.0)
+    cmd = idle(match)
+    cmd[kicker, 3] = 3.0
+    events = run_until(match, lambda m, e: "goal_yellow" in e, 120, cmd)
+    assert "goal_yellow" in events
+
+
+def test_the_goalie_may_play_the_ball_in_its_area_and_the_foul_needs_its_switch() -> None:
+    match = _foul_match(foul_defender_in_area=True)
+    with pytest.raises(AssertionError, match="condition not reached"):
+        _defender_touch(match, 0)  # the goalie: no foul
+    match = _foul_match()  # the foul off (default)
+    with pytest.raises(AssertionError, match="condition not reached"):
+        _defender_touch(match, 1)
+
+
+def test_attacker_touching_the_ball_in_the_other_area_gives_a_free_kick() -> None:
+    match = _foul_match(foul_attacker_in_area=True)
+    k = match.n_blue + 1  # yellow attacks −x (blue's goal) in the first half
+    events = _defender_touch(match, k)
+    assert events == ["attacker_in_defense_area_yellow"]
+    run_until(match, lambda m, _e: m.referee.state.command is not C.STOP, 60)
+    s = match.referee.state
+    assert s.command is C.DIRECT_FREE_BLUE
+    assert distance_to_defense_areas(match.field, *match.world.ball[0:2]) >= 1.0 - 1e-9
+
+
+def _dribble(match: Match, distance: float) -> list[str]:
+    """Blue 1 pushes the ball ahead of it along +x with its dribbler on for ``distance`` m (or 3 s)."""
+    start = -0.8
+    far = {i: (0.3 * (i % 5) - 0.6, 0.9 if i < match.n_blue else -0.9, 0.0) for i in range(match.n_robots)}
+    far[1] = (start, 0.0, 0.0)
+    match.reset(np.random.SeedSequence(0), command=C.FORCE_START, robots=far, ball=(start + R + RB + 0.001, 0.0))
+    events: list[str] = []
+    for _ in range(300):
+        cmd = _push(match, 1, 0.6)
+        cmd[1, 4] = 1.0
+        events += match.step(cmd)
+        if events or match.world.robots[1, 0] - start > distance:
+            break
+    return events
+
+
+def test_dribbling_further_than_the_limit_is_a_foul_from_where_the_contact_began() -> None:
+    match = _foul_match(max_dribble_distance=0.5)
+    events = _dribble(match, 1.2)
+    assert events == ["dribbled_too_far_blue"]
+    s = match.referee.state
+    assert s.command is C.STOP
+    assert match.world.holder == 1 or match.world.touching[1]
+    run_until(match, lambda m, _e: m.referee.state.command is not C.STOP, 60)
+    assert match.referee.state.command is C.DIRECT_FREE_YELLOW
+    # placed where the dribble began (kept clear of the defense areas)
+    assert match.referee.state.designated_position == pytest.approx(
+        match.referee.restart_position(-0.8 + R + RB + 0.001, 0.0), abs=0.03
+    )
+    match = _foul_match(max_dribble_distance=0.5)
+    assert _dribble(match, 0.4) == []
+
+
+@pytest.mark.parametrize("speed, foul", [(3.0, True), (1.5, False)])
+def test_a_kick_above_the_speed_limit_is_a_foul(speed: float, foul: bool) -> None:
+    match = _foul_match(max_ball_speed=2.0)
+    d = R + RB + 0.005
+    match.reset(np.random.SeedSequence(0), command=C.FORCE_START, robots={1: (0.0, 0.0, math.pi / 2)}, ball=(0.0, d))
+    cmd = idle(match)
+    cmd[1, 3] = speed
+    events = match.step(cmd) + match.step(idle(match))
+    assert match.world.kicks == 1
+    if foul:
+        assert events == ["kicked_too_fast_blue"]
+        run_until(match, lambda m, _e: m.referee.state.command is not C.STOP, 60)
+        assert match.referee.state.command is C.DIRECT_FREE_YELLOW
+    else:
+        assert events == [] and match.referee.state.command is C.FORCE_START
+
+
+def _crash(match: Match, v_blue: float, v_yellow: float) -> list[str]:
+    """Blue 1 and yellow 1 drive at each other along y = 0 (blue from −x)."""
+    far = {i: (0.3 * (i % 5) - 0.6, 0.9 if i < match.n_blue else -0.9, 0.0) for i in range(match.n_robots)}
+    b, y = 1, match.n_blue + 1
+    far[b] = (-0.6, 0.0, 0.0)
+    far[y] = (0.6, 0.0, math.pi)
+    match.reset(np.random.SeedSequence(0), command=C.FORCE_START, robots=far, ball=(0.0, -0.6))
+    events: list[str] = []
+    for _ in range(200):
+        cmd = _push(match, b, v_blue)
+        cmd[y] = _push(match, y, -v_yellow)[y]
+        events += match.step(cmd)
+        if events or match.world.robots[y, 0] - match.world.robots[b, 0] < 2 * R - 0.01:
+            break
+    return events
+
+
+def test_crashing_into_a_robot_of_the_other_team_is_a_foul_of_the_faster_robot() -> None:
+    match = _foul_match(crash_speed=1.5)
+    events = _crash(match, 2.5, 0.0)
+    assert events == ["crash_blue"]
+    run_until(match, lambda m, _e: m.referee.state.command is not C.STOP, 60)
+    assert match.referee.state.command is C.DIRECT_FREE_YELLOW
+    # a slow bump is no foul; equally fast robots both foul and play goes on
+    assert _crash(_foul_match(crash_speed=1.5), 0.8, 0.0) == []
+    match = _foul_match(crash_speed=1.5)
+    assert _crash(match, 1.2, 1.2) == ["crash_drawn"]
+    assert match.referee.state.command is C.FORCE_START
