@@ -230,7 +230,10 @@ class RefereeConfig:
             inside its own defense area → penalty kick for the other team (event
             ``defender_in_defense_area_<offender>``).
         foul_attacker_in_area: A robot touches the ball while partly or wholly inside the other team's defense
-            area → free kick for the defending team (``attacker_in_defense_area_<offender>``).
+            area → free kick for the defending team (``attacker_in_defense_area_<offender>``). Also, during a
+            stoppage and a free kick not yet in play, a robot closer than 0.2 m to the other team's defense
+            area after 2 s is reported once per stoppage (``attacker_too_close_to_defense_area_<offender>``;
+            play goes on).
         max_dribble_distance: A robot keeps contact with the ball while it moves farther than this from where
             the contact began (m; league 1.0) → free kick for the other team where the contact began
             (``dribbled_too_far_<offender>``). ``None``: off.

@@ -24,9 +24,17 @@ from sslenv.types import RefereeCommand, RefereeState, Stage, Team
 
 __all__ = ["FOUL_EVENTS", "Referee", "kickoff_formation"]
 
-FOUL_EVENTS = ("defender_in_defense_area", "attacker_in_defense_area", "dribbled_too_far", "kicked_too_fast", "crash")
+FOUL_EVENTS = (
+    "defender_in_defense_area",
+    "attacker_in_defense_area",
+    "attacker_too_close_to_defense_area",
+    "dribbled_too_far",
+    "kicked_too_fast",
+    "crash",
+)
 """Event-name prefixes of the optional fouls (each event ends in ``_<offending team>``; ``crash_drawn`` is
-the crash both teams committed, which does not stop play)."""
+the crash both teams committed and ``attacker_too_close_to_defense_area`` a robot near the other team's
+defense area during a stoppage — neither stops play)."""
 
 _RUNNING = (
     RefereeCommand.NORMAL_START,
@@ -101,6 +109,9 @@ class Referee:
         # kicks already judged, which pairs of robots were in contact, and last step's robot velocities
         self._contact_from = np.full((0, 2), np.nan)
         self._kicks_seen = 0
+        # robots reported too close to the other team's defense area in the current stoppage
+        self._stoppage_start = 0.0
+        self._near_area: set[int] = set()
         self._pairs_touching = np.zeros((0, 0), dtype=bool)  # blue × yellow
         self._velocity_before = np.zeros((0, 2))
 
@@ -296,6 +307,8 @@ class Referee:
         # ---- pending restart after STOP
         if self._pending is not None:
             at, kind, team, spot = self._pending
+            if cfg.foul_attacker_in_area:
+                self._check_area_distance(world, events, time)
             if time + 1e-9 >= at:
                 self._pending = None
                 self._do_restart(world, kind, team, spot, time)
@@ -324,6 +337,8 @@ class Referee:
                 self._kicking = None
             elif self._kicking is not None:
                 self._check_kick_distance(world, events, bx, by, command.kind == "NORMAL_START")
+            if cfg.foul_attacker_in_area and command.kind == "DIRECT_FREE":
+                self._check_area_distance(world, events, time)
 
         # ---- goals
         f = self.field
@@ -338,6 +353,7 @@ class Referee:
                 self._state = replace(s, score_yellow=s.score_yellow + 1, last_event="goal_yellow")
             events.append(f"goal_{scorer.value}")
             self._set_command(RefereeCommand.STOP, time, ball_in_play=False)
+            self._stoppage_start, self._near_area = time, set()
             self._pending = (time + cfg.stop_after_goal_s, "kickoff", defender, (0.0, 0.0))
             return events
 
@@ -399,10 +415,27 @@ class Referee:
                 self._too_close.add(i)
                 events.append(f"defender_too_close_{other.value}")
 
+    def _check_area_distance(self, world: PhysicsWorld, events: list[str], time: float) -> None:
+        """During a stoppage and a free kick not yet in play every robot keeps 0.2 m from the other team's
+        defense area, after a grace of 2 s; a robot that does not is reported once per stoppage as
+        ``attacker_too_close_to_defense_area_<its team>`` (the league's foul of that name; play goes on, as
+        for the league's fouls of the team not taking the restart)."""
+        if time - self._stoppage_start < 2.0 - 1e-9:
+            return
+        for i in range(world.n_robots):
+            if i in self._near_area:
+                continue
+            team = self.team_of(i)
+            r = float(world.radius[i]) + 0.2
+            if self._area_overlap(float(world.robots[i, 0]), float(world.robots[i, 1]), r, team.opponent):
+                self._near_area.add(i)
+                events.append(f"attacker_too_close_to_defense_area_{team.value}")
+
     def _stop_for_restart(
         self, events: list[str], event: str, kind: str, team: Team | None, bx: float, by: float, time: float
     ) -> None:
         """STOP now; after ``stop_before_restart_s`` the restart ``kind`` near where the ball is."""
+        self._stoppage_start, self._near_area = time, set()
         spot = self.restart_position(bx, by)
         if kind == "penalty":
             assert team is not None

@@ -630,6 +630,14 @@ def test_attacker_touching_the_ball_in_the_other_area_gives_a_free_kick() -> Non
     s = match.referee.state
     assert s.command is C.DIRECT_FREE_BLUE
     assert distance_to_defense_areas(match.field, *match.world.ball[0:2]) >= 1.0 - 1e-9
+    # the attacker stays in blue's area while the free kick waits: reported once, 2 s after the stoppage
+    t_foul = match.time - 0.5
+    events = run_until(match, lambda m, e: bool(e), 200)
+    assert events == ["attacker_too_close_to_defense_area_yellow"]
+    assert match.time - t_foul == pytest.approx(2.0, abs=2 * DT)
+    for _ in range(60):
+        assert match.step(idle(match)) == []
+    assert match.referee.state.command is C.DIRECT_FREE_BLUE
 
 
 def _dribble(match: Match, distance: float) -> list[str]:
