@@ -3,8 +3,10 @@ defense and attack than whole matches.
 
 ``defend``: the ball somewhere in blue's half; ``attack``: somewhere in yellow's. Both goalies start in their
 goals, every other robot at a random spot at least 0.3 m from the ball and from each other, and the game runs
-from FORCE_START for ``seconds`` or until the first goal. A trial's outcome is −1 (blue conceded), +1 (blue
-scored) or 0. Each trial builds both teams afresh, so trials are independent (a playbook team's adapted
+from FORCE_START for ``seconds`` or until the first goal. ``penalty`` / ``their_penalty``: the same start,
+then the referee awards blue / yellow a penalty kick (:meth:`~sslenv.referee.Referee.award`: STOP, the
+referee's penalty placement, PREPARE_PENALTY, NORMAL_START) and the game runs on from the kick. A trial's
+outcome is −1 (blue conceded), +1 (blue scored) or 0. Each trial builds both teams afresh, so trials are independent (a playbook team's adapted
 weights do not carry over) and trial ``k`` is the same start whatever else is run.
 
 Why: a 2-minute match against the ``scripted`` team has about 2.5 goals, and with its chaos the difference of
@@ -30,7 +32,7 @@ import numpy as np
 
 __all__ = ["KINDS", "sample_start", "run_trial", "run_trials"]
 
-KINDS = ("defend", "attack")
+KINDS = ("defend", "attack", "penalty", "their_penalty")
 
 _SPACING = 0.3  # m between the ball and robots at the start
 
@@ -45,7 +47,7 @@ def sample_start(kind: str, seed: int, field: Any, n_robots: int) -> dict[str, A
         raise ValueError(f"unknown team scenario {kind!r}; expected one of {KINDS}")
     rng = np.random.default_rng(10_000 + int(seed))
     hl, hw = field.half_length, field.half_width
-    lo, hi = (-hl + 0.3, 0.0) if kind == "defend" else (0.0, hl - 0.3)
+    lo, hi = (-hl + 0.3, 0.0) if kind == "defend" else (0.0, hl - 0.3)  # (penalties: the referee places all)
     ball = (float(rng.uniform(lo, hi)), float(rng.uniform(-0.9 * hw, 0.9 * hw)))
     robots: dict[str, tuple[float, float, float]] = {
         "blue_0": (-hl + 0.15, 0.0, 0.0),
@@ -99,6 +101,8 @@ def run_trial(
         agents = {t: [a for a in env.possible_agents if a.startswith(t.value + "_")] for t in Team}
         options = sample_start(kind, seed, env.field, len(agents[Team.BLUE]))
         obs, _ = env.reset(seed=seed, options=options)
+        if kind in ("penalty", "their_penalty"):
+            env.match.referee.award(env.match.world, "penalty", Team.BLUE if kind == "penalty" else Team.YELLOW)
         teams[Team.BLUE].reset(seed + 1)
         teams[Team.YELLOW].reset(seed + 2)
         for _ in range(int(round(seconds / env.physics_config.dt))):

@@ -493,6 +493,24 @@ class Referee:
         second = self._first_kickoff.opponent
         self._do_restart(world, "kickoff", second, (0.0, 0.0), time)
 
+    def award(self, world: PhysicsWorld, kind: str, team: Team, spot: tuple[float, float] | None = None) -> None:
+        """Stop play now and restart it with ``kind`` for ``team`` after ``stop_before_restart_s`` of STOP, as
+        if a foul had been called: ``"penalty"`` (the ball on the mark in front of the other team's goal) or
+        ``"free_kick"`` (at ``spot``, default where the ball is, placed as for a ball out). For scenarios,
+        tests and decisions a human referee would make; the state's ``last_event`` says
+        ``awarded_<kind>_<team>`` (no step event: it happens between steps).
+
+        Raises:
+            ValueError: for another kind, or when the match is over.
+        """
+        if kind not in ("penalty", "free_kick"):
+            raise ValueError(f"kind: expected 'penalty' or 'free_kick', got {kind!r}")
+        if self.match_over:
+            raise ValueError("the match is over: nothing to award")
+        x, y = (float(world.ball[0]), float(world.ball[1])) if spot is None else (float(spot[0]), float(spot[1]))
+        self._break_until = None
+        self._stop_for_restart([], f"awarded_{kind}_{team.value}", kind, team, x, y, world.time)
+
     # ----------------------------------------------------------------------------------------- penalties
     def penalty_mark(self, defending: Team) -> tuple[float, float]:
         """The penalty mark in front of ``defending``'s goal (league frame, m)."""

@@ -43,3 +43,24 @@ def test_bad_input_is_refused():
         run_trial("defend", 0, seconds=0.0)
     with pytest.raises(ValueError, match="trials"):
         run_trials("defend", trials=0)
+
+
+def test_the_playbook_scores_most_of_its_penalties_against_the_scripted_goalie():
+    # the referee awards the penalty (STOP, placement, PREPARE_PENALTY, NORMAL_START) and *Our Penalty* runs;
+    # measured 2026-12-15: 8 of 12 on seeds 0-11 (scripted taking them: 1 of 12 against its own goalie)
+    outcomes = [run_trial("penalty", seed, "playbook", "scripted") for seed in range(5)]
+    assert outcomes.count(1) >= 3, outcomes
+    assert -1 not in outcomes[:3]
+
+
+def test_award_refuses_unknown_restarts():
+    from sslenv.soccer.env import SSLSoccerEnv
+    from sslenv.types import Team
+
+    env = SSLSoccerEnv()
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match="'penalty' or 'free_kick'"):
+        env.match.referee.award(env.match.world, "corner", Team.BLUE)
+    env.match.referee.award(env.match.world, "free_kick", Team.YELLOW, spot=(0.3, 0.2))
+    assert env.match.referee.state.last_event == "awarded_free_kick_yellow"
+    env.close()
