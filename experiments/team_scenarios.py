@@ -6,8 +6,9 @@ goals, every other robot at a random spot at least 0.3 m from the ball and from 
 from FORCE_START for ``seconds`` or until the first goal. ``penalty`` / ``their_penalty``: the same start,
 then the referee awards blue / yellow a penalty kick (:meth:`~sslenv.referee.Referee.award`: STOP, the
 referee's penalty placement, PREPARE_PENALTY, NORMAL_START) and the game runs on from the kick. A trial's
-outcome is −1 (blue conceded), +1 (blue scored) or 0. Each trial builds both teams afresh, so trials are independent (a playbook team's adapted
-weights do not carry over) and trial ``k`` is the same start whatever else is run.
+outcome is −1 (blue conceded), +1 (blue scored) or 0. Each trial builds both teams afresh, so trials are
+independent (a playbook team's adapted weights do not carry over) and trial ``k`` is the same start whatever
+else is run.
 
 Why: a 2-minute match against the ``scripted`` team has about 2.5 goals, and with its chaos the difference of
 two versions of the playbook over 12 paired games resolves only ±1 goal per game. Rates are small, so mind
