@@ -155,7 +155,8 @@ def test_model_plays_first_prefers_the_plays_written_for_a_finding_of_the_model(
 
 def test_the_default_books_model_plays_answer_what_the_model_found():
     """playbook-model (model plays first) with the default book: a swarm gets the swarm plays, statics with a
-    single chaser the overload plays, an attack side the guard — and the plain team none of them."""
+    single chaser the overload plays, an attack side the guard, circle defenders with a single chaser the
+    rebound attack — and the plain team none of them."""
     from types import SimpleNamespace
 
     import experiments  # noqa: F401  (registers the teams)
@@ -175,12 +176,14 @@ def test_the_default_books_model_plays_answer_what_the_model_found():
 
     swarm = summary(opp_swarms_ball=True, opp_attacks_right=True)
     statics = summary(opp_static_positions=True, opp_single_chaser=True, opp_attacks_right=True)
+    circles = summary(opp_circle_defense=True, opp_single_chaser=True)
     theirs = [(0.9, 0.35, 0.0, 0.0), (0.2, -0.6, 0.0, 0.0)]
     cases = [
         (swarm, (-0.6, 0.0), {"Swarm Defense"}),  # a loose ball in our half: defense
         (swarm, (0.3, 0.0), {"Swarm Outlet"}),  # midfield, their side: offense
         (statics, (0.8, 0.0), {"Overload Against Statics", "Loose Ball Overload"}),
         (statics, (-0.6, 0.0), {"Guard Their Attack Side"}),
+        (circles, (0.3, 0.0), {"Circle Rebound Attack"}),  # circle defenders, one chaser: our ball up-field
     ]
     for s, ball, expected in cases:
         world = _world(30.0, theirs, ball=ball, ours=((-1.2, 0.0), (-0.9, 0.5)))
