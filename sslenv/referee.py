@@ -623,10 +623,7 @@ class Referee:
         foul: tuple[str, str, Team, tuple[float, float]] | None = None
 
         # ball contacts: defense areas and dribbling
-        if touching.any():
-            idx = np.flatnonzero(touching)
-        else:
-            idx = ()
+        idx = np.flatnonzero(touching)
         contact = self._contact_from
         if cfg.max_dribble_distance is not None:
             lost = ~touching & ~np.isnan(contact[:, 0])
