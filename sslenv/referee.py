@@ -375,7 +375,7 @@ class Referee:
             return events
 
         # ---- optional fouls
-        if self._fouls_on:
+        if cfg.fouls_enabled:
             foul = self._judge_fouls(world, events, s.ball_in_play)
             if foul is not None:
                 event, kind, team, (fx, fy) = foul
@@ -581,10 +581,6 @@ class Referee:
             put(i, x, y, th)
 
     # ----------------------------------------------------------------------------------------- fouls
-    @property
-    def _fouls_on(self) -> bool:
-        return self.config.fouls_enabled
-
     def _reset_foul_state(self, world: PhysicsWorld) -> None:
         n = world.n_robots
         self._contact_from = np.full((n, 2), np.nan)
