@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -30,14 +31,16 @@ from playbook_agent.skills import MotionRequest
 from playbook_agent.tactics import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import DEFAULT_CLOSE_RANGE, RobotController
 from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, goalie_ids, keeps_away
+from sslenv.field import FieldGeometry
 from sslenv.policies.base import TeamContext
 from sslenv.tracking import TrackerConfig
 from sslenv.types import RefereeCommand
 
-__all__ = ["PlaybookTeam", "DEFAULT_PLAYBOOK"]
+__all__ = ["PlaybookTeam", "DEFAULT_PLAYBOOK", "LEAGUE_AREA_MARGIN", "grown_defense_areas"]
 
 DEFAULT_PLAYBOOK = Path(__file__).resolve().parent.parent / "plays" / "default.plb"
 _KEEP_AWAY = 0.6
+LEAGUE_AREA_MARGIN = 0.10  # m our field robots keep from the defense areas when the referee judges them
 _STOP_SPEED = 1.4
 
 # run when no play of the playbook applies; not part of the selection, never credited
@@ -52,6 +55,14 @@ ROLE 3 block 300 700 -1
 ROLE 4 position_for_loose_ball { C { A -500 0 } 500 }
 ROLE 5 mark 1
 """
+
+
+def grown_defense_areas(field: FieldGeometry, margin: float) -> FieldGeometry:
+    """``field`` with both defense areas ``margin`` (m) deeper and ``2 * margin`` wider — the field the team
+    plans on, so every keep-out (navigation, ball skills, positions) stays that much clear of the real areas."""
+    if margin == 0.0:
+        return field
+    return replace(field, defense_depth=field.defense_depth + margin, defense_width=field.defense_width + 2 * margin)
 
 
 class PlaybookTeam:
@@ -113,6 +124,14 @@ class PlaybookTeam:
             Measured (README, issue 6; 50 games of 2 min, seeds 0–49): against scripted 10 / 19 / 21, 32 : 49
             against 14 / 13 / 23, 43 : 59 (paired −0.02 goals per game, −0.52 to +0.48): no gain, so not the
             default.
+        area_margin: How far (m) our field robots keep from both defense areas, beyond the robot radius every
+            keep-out already allows for: the team plans on a field whose areas are this much deeper and
+            ``2 * area_margin`` wider (:func:`grown_defense_areas`; the goalie, clearing the ball from our
+            area, takes the grown one as its own). None (default): :data:`LEAGUE_AREA_MARGIN` (0.10 m) when
+            ``context.defense_area_fouls`` (the referee penalises a defender touching the ball from inside its
+            area, ``--fouls``), else 0. Measured under the league fouls against ``scripted`` (12 games, seeds
+            0–11): 19 penalty kicks given away with no margin, 9 with 0.05 m, 6 with 0.10 m; goals 26 : 16,
+            46 : 12 and 47 : 7 (README, referee).
     """
 
     observation = "frames"
@@ -139,16 +158,24 @@ class PlaybookTeam:
         model_plays_first: bool = False,
         keep_weights: bool = True,
         give_way_to_teammates: bool = True,
+        area_margin: float | None = None,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
         if context.action_mode != "velocity":
             raise ValueError(f"PlaybookTeam acts in 'velocity' action mode, not {context.action_mode!r}")
+        if area_margin is None:
+            area_margin = LEAGUE_AREA_MARGIN if context.defense_area_fouls else 0.0
+        if isinstance(area_margin, bool) or not (isinstance(area_margin, (int, float)) and 0.0 <= area_margin <= 0.5):
+            raise ValueError(f"area_margin must be a distance in metres from 0 to 0.5 (or None), got {area_margin!r}")
         if decide not in ("vision", "every_step"):
             raise ValueError(f"decide must be 'vision' or 'every_step', got {decide!r}")
         self.decide = decide
         self.model_plays_first = bool(model_plays_first)
         self.context = context
+        self.area_margin = float(area_margin)
+        # the field our robots plan on: the defense areas grown by the margin (see ``area_margin``)
+        self.plan_field = grown_defense_areas(context.field, self.area_margin)
         self.opponent_name = opponent
         self.model_dir = Path(model_dir) if model_dir is not None else None
         self.model_period_s = float(model_period_s)
@@ -216,7 +243,7 @@ class PlaybookTeam:
             RobotController(
                 spec,
                 context.control_dt,
-                context.field,
+                self.plan_field,
                 context.kick_max_speed,
                 seed=seed * 16 + i,
                 **self._controller_options,
@@ -399,7 +426,7 @@ class PlaybookTeam:
         opp_speed, opp_accel = self._opponent_dynamics()
         ctx = TacticContext(
             world=world,
-            field=tc.field,
+            field=self.plan_field,
             specs=dict(enumerate(tc.specs)),
             possession=self.possession.update(world).value,
             ball_decel=tc.ball_decel,

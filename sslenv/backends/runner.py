@@ -65,9 +65,17 @@ class TeamRunner:
         teams: Team → policy spec (registered name, ``file.py:Class``, factory taking a ``TeamContext``, or a
             policy). Teams not given are not commanded by this runner.
         latency_s: ``TeamContext.latency_s`` given to the teams (s).
+        defense_area_fouls: ``TeamContext.defense_area_fouls`` given to the teams: True where the referee
+            (the league's game controller) penalises touching the ball from inside a defense area.
     """
 
-    def __init__(self, backend: Backend, teams: Mapping[Team | str, TeamSpec], latency_s: float = 0.0) -> None:
+    def __init__(
+        self,
+        backend: Backend,
+        teams: Mapping[Team | str, TeamSpec],
+        latency_s: float = 0.0,
+        defense_area_fouls: bool = False,
+    ) -> None:
         self.backend = backend
         nb, ny = backend.n_blue, backend.n_yellow
         specs = backend.blue_specs + backend.yellow_specs
@@ -94,6 +102,7 @@ class TeamRunner:
                 kick,
                 latency_s,
                 backend.ball_decel,
+                bool(defense_area_fouls),
             )
             if isinstance(spec, str):
                 policy = make_team(spec, ctx)

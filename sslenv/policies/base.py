@@ -59,6 +59,10 @@ class TeamContext:
         latency_s: The system's total latency a controller must see through (s): vision latency plus the
             radio's command delay — the figure a real team calibrates for its own setup.
         ball_decel: The ball's rolling deceleration (m/s²), for prediction.
+        defense_area_fouls: The referee penalises a field robot that touches the ball while inside its own
+            defense area (and an attacker inside the other one) — the league's rule, optional in the embedded
+            simulator (:attr:`~sslenv.config.RefereeConfig.foul_defender_in_area`). A team that knows the rule
+            keeps its field robots clear of the areas (the playbook: ``PlaybookTeam(area_margin=...)``).
     """
 
     team: Team
@@ -71,6 +75,7 @@ class TeamContext:
     kick_max_speed: float = 4.0
     latency_s: float = 0.0
     ball_decel: float = 0.3
+    defense_area_fouls: bool = False
 
     @property
     def n_robots(self) -> int:
@@ -94,6 +99,9 @@ class TeamContext:
             base.layout(team),
             base.action_mode,
             base.match.world.kick_max_speed,
+            defense_area_fouls=bool(
+                base.referee_config.foul_defender_in_area or base.referee_config.foul_attacker_in_area
+            ),
         )
 
 
