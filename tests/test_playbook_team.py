@@ -479,6 +479,71 @@ def test_ball_in_own_area_reaches_the_tactics():
         assert team.ctx is not None and team.ctx.ball_areas == areas
 
 
+def test_the_team_knows_when_the_referee_judges_the_defense_areas_and_keeps_a_margin():
+    import experiments  # noqa: F401
+    from playbook_agent.team import LEAGUE_AREA_MARGIN, PlaybookTeam, grown_defense_areas
+    from sslenv.config import RefereeConfig
+    from sslenv.policies.base import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    plain = TeamContext.from_env(SSLSoccerEnv(), "blue")
+    league = TeamContext.from_env(SSLSoccerEnv(referee=RefereeConfig.with_league_fouls()), "yellow")
+    assert not plain.defense_area_fouls and league.defense_area_fouls
+    assert PlaybookTeam(plain).area_margin == 0.0 and PlaybookTeam(plain).plan_field is plain.field
+    team = PlaybookTeam(league)
+    assert team.area_margin == LEAGUE_AREA_MARGIN > 0
+    f, g = league.field, team.plan_field
+    assert g.defense_depth == pytest.approx(f.defense_depth + LEAGUE_AREA_MARGIN)
+    assert g.defense_width == pytest.approx(f.defense_width + 2 * LEAGUE_AREA_MARGIN)
+    assert (g.half_length, g.goal_width) == (f.half_length, f.goal_width)
+    assert team.world_builder is not None and PlaybookTeam(league, area_margin=0.0).plan_field is f
+    assert grown_defense_areas(f, 0.0) is f
+    for bad in (-0.1, 0.6, float("nan"), True, "0.1"):
+        with pytest.raises(ValueError, match="area_margin"):
+            PlaybookTeam(plain, area_margin=bad)
+
+
+def _ball_at_our_area_edge(margin, seed):
+    """Under the league fouls, the ball lies still 2–8 cm outside our defense area, the opponents idle far
+    away: (did one of our field robots touch it from inside the area, how far up-field it went in 4 s)."""
+    from playbook_agent import PlaybookTeam
+    from sslenv.config import RefereeConfig
+    from sslenv.policies.base import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    env = SSLSoccerEnv(realism="cmdragons2002", referee=RefereeConfig.with_league_fouls(), observe={"blue": "frames"})
+    f = env.field
+    rng = np.random.default_rng(seed)
+    bx, by = -f.half_length + f.defense_depth + rng.uniform(0.02, 0.08), rng.uniform(-0.45, 0.45)
+    robots = {"blue_0": (-f.half_length + 0.15, 0.0, 0.0)}
+    robots.update({f"blue_{i}": (-0.5 + 0.25 * i, rng.uniform(-0.8, 0.8), math.pi) for i in range(1, 5)})
+    robots.update({f"yellow_{i}": (0.6 + 0.15 * i, -0.8 + 0.4 * i, math.pi) for i in range(5)})
+    team = PlaybookTeam(TeamContext.from_env(env, Team.BLUE), area_margin=margin)
+    obs, _ = env.reset(seed=seed, options={"robots": robots, "ball": (bx, by), "command": "FORCE_START"})
+    team.reset(seed + 1)
+    fouled = False
+    for _ in range(int(round(4.0 / env.physics_config.dt))):
+        actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        obs, _, _, _, infos = env.step({a: actions.get(a, np.zeros(5, np.float32)) for a in env.agents})
+        if any(e.startswith("defender_in_defense_area_blue") for e in next(iter(infos.values()), {}).get("events", ())):
+            fouled = True
+            break
+    moved = float(env.match.world.ball[0]) - bx
+    env.close()
+    return fouled, moved
+
+
+def test_with_the_margin_a_ball_at_our_area_edge_is_cleared_without_a_penalty():
+    """Without a margin field robots playing a ball at the edge of our area touch it from inside (measured: 5 of
+    10 such starts give away a penalty); with the league margin the goalie clears it and nobody fouls."""
+    seeds = range(6)
+    without = [_ball_at_our_area_edge(0.0, s) for s in seeds]
+    with_margin = [_ball_at_our_area_edge(None, s) for s in seeds]  # None: the league margin (fouls on)
+    assert sum(f for f, _ in without) >= 1  # the scene does provoke the foul
+    assert not any(f for f, _ in with_margin)
+    assert sum(m > 0.1 for _, m in with_margin) >= 4  # and the ball goes up-field
+
+
 def test_between_frames_a_robot_in_transit_follows_its_plan_and_a_ball_player_plans_again():
     import dataclasses
 
