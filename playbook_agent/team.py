@@ -39,8 +39,8 @@ from sslenv.types import RefereeCommand
 __all__ = ["PlaybookTeam", "DEFAULT_PLAYBOOK", "LEAGUE_AREA_MARGIN", "grown_defense_areas"]
 
 DEFAULT_PLAYBOOK = Path(__file__).resolve().parent.parent / "plays" / "default.plb"
-_KEEP_AWAY = 0.6
 LEAGUE_AREA_MARGIN = 0.10  # m our field robots keep from the defense areas when the referee judges them
+_KEEP_AWAY = 0.6
 _STOP_SPEED = 1.4
 
 # run when no play of the playbook applies; not part of the selection, never credited
@@ -130,8 +130,8 @@ class PlaybookTeam:
             area, takes the grown one as its own). None (default): :data:`LEAGUE_AREA_MARGIN` (0.10 m) when
             ``context.defense_area_fouls`` (the referee penalises a defender touching the ball from inside its
             area, ``--fouls``), else 0. Measured under the league fouls against ``scripted`` (12 games, seeds
-            0–11): 19 penalty kicks given away with no margin, 9 with 0.05 m, 6 with 0.10 m; goals 26 : 16,
-            46 : 12 and 47 : 7 (README, referee).
+            0–11): 19 penalty kicks given away with no margin, 9 with 0.05 m, 6 with 0.10 m; over 50 games
+            (seeds 0–49) 42 / 6 / 2, 176 : 49 with 0.10 m against 37 / 6 / 7, 136 : 53 without (README, referee).
     """
 
     observation = "frames"

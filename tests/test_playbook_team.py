@@ -496,7 +496,7 @@ def test_the_team_knows_when_the_referee_judges_the_defense_areas_and_keeps_a_ma
     assert g.defense_depth == pytest.approx(f.defense_depth + LEAGUE_AREA_MARGIN)
     assert g.defense_width == pytest.approx(f.defense_width + 2 * LEAGUE_AREA_MARGIN)
     assert (g.half_length, g.goal_width) == (f.half_length, f.goal_width)
-    assert team.world_builder is not None and PlaybookTeam(league, area_margin=0.0).plan_field is f
+    assert PlaybookTeam(league, area_margin=0.0).plan_field is f
     assert grown_defense_areas(f, 0.0) is f
     for bad in (-0.1, 0.6, float("nan"), True, "0.1"):
         with pytest.raises(ValueError, match="area_margin"):

@@ -102,7 +102,7 @@ class TeamRunner:
                 kick,
                 latency_s,
                 backend.ball_decel,
-                bool(defense_area_fouls),
+                defense_area_fouls=bool(defense_area_fouls),
             )
             if isinstance(spec, str):
                 policy = make_team(spec, ctx)
