@@ -36,10 +36,18 @@ from sslenv.policies.base import TeamContext
 from sslenv.tracking import TrackerConfig
 from sslenv.types import RefereeCommand
 
-__all__ = ["PlaybookTeam", "DEFAULT_PLAYBOOK", "LEAGUE_AREA_MARGIN", "grown_defense_areas"]
+__all__ = [
+    "PlaybookTeam",
+    "DEFAULT_PLAYBOOK",
+    "LEAGUE_AREA_MARGIN",
+    "STOPPAGE_AREA_DISTANCE",
+    "grown_defense_areas",
+    "off_their_area",
+]
 
 DEFAULT_PLAYBOOK = Path(__file__).resolve().parent.parent / "plays" / "default.plb"
 LEAGUE_AREA_MARGIN = 0.10  # m our field robots keep from the defense areas when the referee judges them
+STOPPAGE_AREA_DISTANCE = 0.2  # m every robot keeps from the other team's defense area in a stoppage (league rule)
 _KEEP_AWAY = 0.6
 _STOP_SPEED = 1.4
 
@@ -63,6 +71,23 @@ def grown_defense_areas(field: FieldGeometry, margin: float) -> FieldGeometry:
     if margin == 0.0:
         return field
     return replace(field, defense_depth=field.defense_depth + margin, defense_width=field.defense_width + 2 * margin)
+
+
+def off_their_area(x: float, y: float, field: FieldGeometry, clearance: float) -> tuple[float, float]:
+    """``(x, y)`` moved to the nearest point at least ``clearance`` (m) from the opponents' defense area (the
+    rectangle at +x, team frame), or unchanged when it already is that far. A point behind their goal line goes
+    round the area's side; the result stays on the field's side of the goal line."""
+    hl = field.half_length
+    front = hl - field.defense_depth - clearance  # the area's front edge, pushed out
+    side = field.defense_width / 2 + clearance
+    if x <= front or abs(y) >= side:
+        return x, y
+    # inside the grown rectangle: leave through the nearer of its front and its side
+    to_front = x - front
+    to_side = side - abs(y)
+    if to_front <= to_side:
+        return front, y
+    return x, math.copysign(side, y) if y != 0.0 else side
 
 
 class PlaybookTeam:
@@ -467,6 +492,8 @@ class PlaybookTeam:
             requests[goalie_id] = self.goalie.tick(ctx, goalie_id)
         if keep_away or command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY"):
             requests = {r: self._obey(ctx, r, q, keep_away) for r, q in requests.items()}
+        if tc.defense_area_fouls and not referee.ball_in_play:
+            requests = {r: self._off_their_area(r, q) for r, q in requests.items()}
         self.requests = requests
         return self._drive(observations, world, requests, repeat=False)
 
@@ -490,6 +517,18 @@ class PlaybookTeam:
             actions[agent] = out.action.astype(np.float32)
         self._sent = sent
         return actions
+
+    def _off_their_area(self, robot_id: int, request: MotionRequest) -> MotionRequest:
+        """A stoppage or a free kick not yet taken under the league's defense-area rules: every robot keeps
+        0.2 m (:data:`STOPPAGE_AREA_DISTANCE`) from their defense area, beyond its radius, plus the planning margin
+        (a position for a rebound or a pass near their goal is moved out; the referee places free kicks 1 m from
+        the areas, so the kicker's spot behind the ball is never moved)."""
+        t = request.target
+        clearance = self.context.specs[robot_id].radius + STOPPAGE_AREA_DISTANCE + max(self.area_margin, 0.03)
+        x, y = off_their_area(t.x, t.y, self.context.field, clearance)
+        if (x, y) == (t.x, t.y):
+            return request
+        return replace(request, target=MotionTarget(x, y, t.theta, t.speed), label=request.label + " (off their area)")
 
     def _obey(self, ctx: TacticContext, robot_id: int, request: MotionRequest, keep_away: bool) -> MotionRequest:
         """STOP and the opponents' restarts: 0.6 m from the ball, under 1.4 m/s, no kick. Our own kickoff or

@@ -631,3 +631,57 @@ def test_selector_restart_puts_the_weights_back_and_reseeds():
     assert sel.weights == {"a": 1.0, "b": 9.0, "c": 3.0}
     sel.restart(seed=4)
     assert [sel.select(["a", "b", "c"], t) for t in range(20)] == draws
+
+
+def test_off_their_area_moves_points_out_of_the_grown_area_only():
+    from playbook_agent.team import off_their_area
+
+    hl, depth, half = FIELD.half_length, FIELD.defense_depth, FIELD.defense_width / 2
+    c = 0.3
+    front = hl - depth - c
+    for p in ((0.0, 0.0), (front - 0.01, 0.1), (hl - 0.1, half + c + 0.01), (-hl + 0.1, 0.0)):
+        assert off_their_area(*p, FIELD, c) == p  # already clear (or at our end)
+    assert off_their_area(hl - depth, 0.1, FIELD, c) == pytest.approx((front, 0.1))  # out through the front
+    x, y = off_their_area(hl - 0.05, half - 0.02, FIELD, c)  # near the side: out through the side
+    assert (x, y) == pytest.approx((hl - 0.05, half + c))
+    assert off_their_area(hl - 0.05, -(half - 0.02), FIELD, c) == pytest.approx((hl - 0.05, -(half + c)))
+
+
+def _our_free_kick_near_their_area(fix: bool, seed: int) -> int:
+    """Our free kick with the ball 1 m from their defense area under the league fouls, the opponents idle: how
+    many of our robots the referee reports within 0.2 m of their area in 4 s (the free-kick plays put a rebound
+    robot at their area's front)."""
+    from playbook_agent import PlaybookTeam
+    from sslenv.config import RefereeConfig
+    from sslenv.policies.base import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    env = SSLSoccerEnv(realism="cmdragons2002", referee=RefereeConfig.with_league_fouls(), observe={"blue": "frames"})
+    f = env.field
+    rng = np.random.default_rng(seed)
+    ball = (f.half_length - f.defense_depth - 1.0, rng.choice((-1.0, 1.0)) * rng.uniform(0.2, 0.5))
+    robots = {"blue_0": (-f.half_length + 0.15, 0.0, 0.0)}
+    robots.update({f"blue_{i}": (-0.3 + 0.3 * i, rng.uniform(-0.8, 0.8), 0.0) for i in range(1, 5)})
+    robots.update({f"yellow_{i}": (-1.0 + 0.2 * i, 1.0 - 0.5 * i, math.pi) for i in range(5)})
+    team = PlaybookTeam(TeamContext.from_env(env, Team.BLUE))
+    if not fix:
+        team._off_their_area = lambda robot_id, request: request
+    obs, _ = env.reset(seed=seed, options={"robots": robots, "ball": ball, "command": "DIRECT_FREE_BLUE"})
+    team.reset(seed + 1)
+    reports = 0
+    for _ in range(int(round(4.0 / env.physics_config.dt))):
+        actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        obs, _, _, _, infos = env.step({a: actions.get(a, np.zeros(5, np.float32)) for a in env.agents})
+        events = next(iter(infos.values()), {}).get("events", ())
+        reports += sum(e == "attacker_too_close_to_defense_area_blue" for e in events)
+    env.close()
+    return reports
+
+
+def test_in_our_free_kick_no_robot_waits_at_their_area_under_the_league_rules():
+    seeds = range(4)
+    without = [_our_free_kick_near_their_area(False, s) for s in seeds]
+    with_fix = [_our_free_kick_near_their_area(True, s) for s in seeds]
+    print(without, with_fix)
+    assert sum(without) >= 1  # the scene provokes the report
+    assert sum(with_fix) == 0

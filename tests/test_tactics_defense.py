@@ -724,3 +724,60 @@ def test_goalie_keeps_a_ball_pushed_along_the_goal_line_out():
     print(on["goals"], off["goals"])
     assert on["goals"] <= 3
     assert on["goals"] < off["goals"]
+
+
+def test_reflex_kick_is_safe_only_away_from_our_mouth():
+    from playbook_agent.tactics.defense import reflex_kick_safe
+
+    half = FIELD.goal_width / 2
+
+    def safe(me, ball=None):
+        b = ball if ball is not None else (me.x + 0.12 * math.cos(me.theta), me.y + 0.12 * math.sin(me.theta))
+        return reflex_kick_safe(context(world([me], ball=b)), me)
+
+    assert safe(robot(0, -HL + 0.12, 0.0, theta=0.0))  # up-field
+    assert safe(robot(0, -HL + 0.12, 0.1, theta=math.radians(80)))  # steeply up-field
+    assert not safe(robot(0, -HL + 0.3, 0.0, theta=math.pi))  # at our goal
+    assert not safe(robot(0, -HL + 0.3, 0.5, theta=math.radians(-135)))  # back across the mouth
+    # sealing the post, facing a ball coming along the line from the corner: out toward the corner only
+    assert safe(robot(0, -HL + 0.105, half - 0.03, theta=math.pi / 2))
+    assert not safe(robot(0, -HL + 0.105, half - 0.03, theta=-math.pi / 2))
+    # backward but crossing the goal line well outside the mouth (toward the corner)
+    assert safe(robot(0, -HL + 0.2, half + 0.1, theta=math.radians(120)))
+    assert not safe(robot(0, -HL + 0.2, half + 0.1, theta=math.radians(160)))  # 0.17 m outside the post: too near
+    assert not safe(robot(0, -HL + 0.2, 0.1, theta=math.radians(170)))
+    # a ball too far to reach the kicker
+    assert not safe(robot(0, -HL + 0.12, 0.0, theta=0.0), ball=(-HL + 0.6, 0.0))
+
+
+def test_goalie_and_field_reflex_kicks_follow_the_config():
+    from playbook_agent.tactics.defense import DEFAULT_CONFIG, DefenseConfig
+
+    me = robot(0, -HL + 0.12, 0.0, theta=0.0)
+    near_ball = (-HL + 0.25, 0.0)
+    on = replace(DEFAULT_CONFIG, goalie_reflex_kick=3.0, field_reflex_kick=2.5)
+    off = replace(DEFAULT_CONFIG, goalie_reflex_kick=None, field_reflex_kick=None)
+    for cfg, want in ((on, 3.0), (off, 0.0)):
+        g = make_tactic("goalie")
+        g.config = cfg
+        assert g.tick(context(world([me], ball=near_ball, ball_v=(-0.8, 0.0))), 0).kick == want
+    # not while the rules keep us off the ball, nor facing our own goal, nor with the ball far away
+    g = make_tactic("goalie")
+    g.config = on
+    assert g.tick(context(world([me], ball=near_ball), keep_away=True), 0).kick == 0.0
+    assert g.tick(context(world([me], ball=(0.5, 0.0))), 0).kick == 0.0
+    # a blocker between the ball and our goal, facing the ball up-field
+    blocker = robot(1, -0.6, 0.0, theta=0.0)
+    for cfg, want in ((on, 2.5), (off, 0.0)):
+        b = make_tactic("block", 0.3, 0.7, 1)
+        b.config = cfg
+        assert b.tick(context(world([blocker], ball=(-0.45, 0.0))), 1).kick == want
+    # a kick speed above the rules' cap is capped
+    g = make_tactic("goalie")
+    g.config = replace(on, goalie_reflex_kick=9.0)
+    assert g.tick(context(world([me], ball=near_ball), kick_max_speed=4.0), 0).kick == 4.0
+    for bad in (0.0, -1.0, float("nan")):
+        with pytest.raises(ValueError, match="goalie_reflex_kick"):
+            DefenseConfig(goalie_reflex_kick=bad)
+        with pytest.raises(ValueError, match="field_reflex_kick"):
+            DefenseConfig(field_reflex_kick=bad)

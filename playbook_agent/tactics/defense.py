@@ -114,6 +114,7 @@ __all__ = [
     "kick_line_crossing",
     "legal_field_point",
     "mark_spot",
+    "reflex_kick_safe",
     "screen_spot",
     "shot_crossing",
 ]
@@ -184,6 +185,18 @@ class DefenseConfig:
             crossing our goal line within the mouth plus this, m), the goalie's line runs along that heading
             instead: the ball it sees leaves 0.1 s (the latency) plus a frame after the kick, too late to move
             across the goal. None: off.
+        goalie_reflex_kick: The goalie's kicker is armed at this speed (m/s) while the ball is within 0.35 m and
+            a kick along its heading would go away from our goal mouth (:func:`reflex_kick_safe`): a shot or a
+            ball pushed at it is kicked back out the moment it touches the kicker, instead of stopping at the
+            goalie for the pushers behind it. None (the default): off — it wins its scenarios but not games.
+            At 3 m/s (2026-12-23): ``line_ball_goals`` (24 cases, seed 2) 12 goals against 17 without, the ball
+            safe in 12 against 7; ``save_rate`` (40 shots, seed 3, with a blocker) 92.5 % against 80 %. But
+            50 games of ``playbook`` against ``scripted`` (seeds 0–49) went 11 / 20 / 19, 32 : 47 against
+            16 / 14 / 20, 47 : 47 without (paired −0.30 goals per game, −0.84 to +0.24), and against ``swarm``
+            (seeds 350–399) 42 : 62 against 42 : 57 (−0.10, −0.58 to +0.38): the ball kicked straight back the
+            way it came goes to the opponent that sent it, where the clear it replaces aims for the wing.
+        field_reflex_kick: The same for the field robots' positioning tactics (block, mark, defend ...); None
+            (the default): off (not measured in games).
     """
 
     stand_off: float = 0.14
@@ -217,6 +230,8 @@ class DefenseConfig:
     goalie_style: str = "line"
     goalie_aim: str = "threat"
     kick_line_margin: float | None = 0.1
+    goalie_reflex_kick: float | None = None
+    field_reflex_kick: float | None = None
 
     def __post_init__(self) -> None:
         if self.goalie_style not in ("line", "arc"):
@@ -230,6 +245,10 @@ class DefenseConfig:
         n = self.line_ball_max_pressers
         if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 1):
             raise ValueError(f"line_ball_max_pressers must be None or an int >= 1, got {n!r}")
+        for name in ("goalie_reflex_kick", "field_reflex_kick"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0.0):
+                raise ValueError(f"{name} must be None or a finite kick speed > 0 m/s, got {value!r}")
         for name in ("goalie_post_depth", "goalie_post_x", "goalie_post_inset", "line_ball_sweep"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0.0):
@@ -539,6 +558,25 @@ def goalie_spot(ball: Point, aim: Point, field: FieldGeometry, config: DefenseCo
     return goalie_arc_spot(ball, aim, field, config)
 
 
+def reflex_kick_safe(ctx: TacticContext, me: RobotState, near: float = 0.35) -> bool:
+    """A ball reaching ``me``'s kicker now would go out away from our goal mouth: the ball is within ``near``
+    and the robot's heading points up-field, or sideways away from the goal's centre line, crossing our goal
+    line (if at all) more than 0.2 m outside the mouth."""
+    b = ctx.world.ball
+    if math.hypot(b.x - me.x, b.y - me.y) > near:
+        return False
+    cx, cy = math.cos(me.theta), math.sin(me.theta)
+    if cx > 0.15:
+        return True
+    if cy * me.y <= 0.0:  # sideways or back toward the goal's centre line: across the mouth
+        return False
+    if cx > -1e-6:
+        return True
+    f = ctx.field
+    y = me.y + (-f.half_length - me.x) / cx * cy
+    return abs(y) > f.goal_width / 2 + 0.2
+
+
 # ---------------------------------------------------------------------------------------------- tactics
 
 
@@ -619,7 +657,11 @@ class _DefenseTactic(Tactic):
         x, y = self._legal(ctx, spot, self._along(ctx))
         self.spot = (x, y)
         self._set_status(me, x, y)
-        return self._request(ctx, me, x, y, self.name, direct=self._direct(ctx, me, x, y))
+        request = self._request(ctx, me, x, y, self.name, direct=self._direct(ctx, me, x, y))
+        reflex = self.config.field_reflex_kick
+        if reflex is not None and self.field_robot and not ctx.keep_away and reflex_kick_safe(ctx, me):
+            request = replace(request, kick=min(reflex, ctx.kick_max_speed))
+        return request
 
     def _along(self, ctx: TacticContext) -> Point | None:
         """Move an illegal spot toward this point (None: to the nearest legal point)."""
@@ -1087,7 +1129,11 @@ class Goalie(_ShotAware):
         if not direct and post and goalie_seals_post((b.x, b.y), ctx.field, c):
             near = math.hypot(x - me.x, y - me.y) <= c.direct_distance
             direct = near and self._straight_clear(ctx, me, x, y, clearance=2 * _ROBOT_RADIUS + 0.01)
-        return self._request(ctx, me, x, y, label, direct=direct)
+        request = self._request(ctx, me, x, y, label, direct=direct)
+        reflex = c.goalie_reflex_kick
+        if reflex is not None and not ctx.keep_away and self._ball_known(ctx) and reflex_kick_safe(ctx, me):
+            request = replace(request, kick=min(reflex, ctx.kick_max_speed))
+        return request
 
     def _clear(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
         if self._skill is None or self._skill_robot != me.id:
