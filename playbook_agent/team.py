@@ -157,6 +157,9 @@ class PlaybookTeam:
             area, ``--fouls``), else 0. Measured under the league fouls against ``scripted`` (12 games, seeds
             0–11): 19 penalty kicks given away with no margin, 9 with 0.05 m, 6 with 0.10 m; over 50 games
             (seeds 0–49) 42 / 6 / 2, 176 : 49 with 0.10 m against 37 / 6 / 7, 136 : 53 without (README, referee).
+            With ``context.defense_area_fouls`` the team also keeps every robot not playing the ball
+            :data:`STOPPAGE_AREA_DISTANCE` (0.2 m) plus the margin from *their* area during STOP and free kicks
+            not yet in play (:func:`off_their_area`; not at kickoffs and penalties), as the rules ask.
     """
 
     observation = "frames"
@@ -492,7 +495,8 @@ class PlaybookTeam:
             requests[goalie_id] = self.goalie.tick(ctx, goalie_id)
         if keep_away or command.kind in ("PREPARE_KICKOFF", "PREPARE_PENALTY"):
             requests = {r: self._obey(ctx, r, q, keep_away) for r, q in requests.items()}
-        if tc.defense_area_fouls and not referee.ball_in_play:
+        if tc.defense_area_fouls and not referee.ball_in_play and command.kind in ("STOP", "DIRECT_FREE"):
+            # (not at kickoffs and penalties: the penalty kicker goes to a mark within 0.2 m of their area)
             requests = {r: self._off_their_area(r, q) for r, q in requests.items()}
         self.requests = requests
         return self._drive(observations, world, requests, repeat=False)
@@ -519,11 +523,13 @@ class PlaybookTeam:
         return actions
 
     def _off_their_area(self, robot_id: int, request: MotionRequest) -> MotionRequest:
-        """A stoppage or a free kick not yet taken under the league's defense-area rules: every robot keeps
+        """STOP or a free kick not yet taken under the league's defense-area rules: every robot keeps
         0.2 m (:data:`STOPPAGE_AREA_DISTANCE`) from their defense area, beyond its radius, plus the planning margin
         (a position for a rebound or a pass near their goal is moved out; the referee places free kicks 1 m from
         the areas, so the kicker's spot behind the ball is never moved)."""
         t = request.target
+        if request.kick > 0.0 or request.dribble or not request.avoid_ball:
+            return request  # playing the ball (placed 1 m from the areas for free kicks)
         clearance = self.context.specs[robot_id].radius + STOPPAGE_AREA_DISTANCE + max(self.area_margin, 0.03)
         x, y = off_their_area(t.x, t.y, self.context.field, clearance)
         if (x, y) == (t.x, t.y):

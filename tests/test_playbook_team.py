@@ -685,3 +685,27 @@ def test_in_our_free_kick_no_robot_waits_at_their_area_under_the_league_rules():
     print(without, with_fix)
     assert sum(without) >= 1  # the scene provokes the report
     assert sum(with_fix) == 0
+
+
+def test_our_penalty_kicker_still_goes_to_the_mark_by_their_area_under_the_league_rules():
+    # the keep-off is for STOP and free kicks only: the penalty mark lies within 0.2 m of their area
+    from playbook_agent import PlaybookTeam
+    from sslenv.config import RefereeConfig
+    from sslenv.policies.base import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    env = SSLSoccerEnv(realism="cmdragons2002", referee=RefereeConfig.with_league_fouls(), observe={"blue": "frames"})
+    team = PlaybookTeam(TeamContext.from_env(env, Team.BLUE))
+    obs, _ = env.reset(seed=3, options={"command": "PREPARE_PENALTY_BLUE"})
+    team.reset(4)
+    moved_off = taken = False
+    for _ in range(int(round(4.0 / env.physics_config.dt))):
+        actions = team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        moved_off |= any("(off their area)" in q.label for q in team.requests.values())
+        obs, _, _, _, infos = env.step({a: actions.get(a, np.zeros(5, np.float32)) for a in env.agents})
+        events = next(iter(infos.values()), {}).get("events", ())
+        if "goal_blue" in events or env.match.referee.raw_state.ball_in_play:
+            taken = True  # (after a goal, the STOP before the kickoff moves robots off their area: legal)
+            break
+    env.close()
+    assert taken and not moved_off
