@@ -74,9 +74,8 @@ def grown_defense_areas(field: FieldGeometry, margin: float) -> FieldGeometry:
 
 
 def off_their_area(x: float, y: float, field: FieldGeometry, clearance: float) -> tuple[float, float]:
-    """``(x, y)`` moved to the nearest point at least ``clearance`` (m) from the opponents' defense area (the
-    rectangle at +x, team frame), or unchanged when it already is that far. A point behind their goal line goes
-    round the area's side; the result stays on the field's side of the goal line."""
+    """``(x, y)`` moved out of the opponents' defense area (the rectangle at +x, team frame) grown by
+    ``clearance`` (m) on its front and sides, through the nearer of the two; unchanged when outside it."""
     hl = field.half_length
     front = hl - field.defense_depth - clearance  # the area's front edge, pushed out
     side = field.defense_width / 2 + clearance
@@ -87,7 +86,7 @@ def off_their_area(x: float, y: float, field: FieldGeometry, clearance: float) -
     to_side = side - abs(y)
     if to_front <= to_side:
         return front, y
-    return x, math.copysign(side, y) if y != 0.0 else side
+    return x, math.copysign(side, y)
 
 
 class PlaybookTeam:
