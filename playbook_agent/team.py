@@ -30,6 +30,7 @@ from playbook_agent.plays.selector import PlaySelector, SelectorConfig
 from playbook_agent.skills import MotionRequest
 from playbook_agent.tactics import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import DEFAULT_CLOSE_RANGE, RobotController
+from playbook_agent.tactics.defense import legal_field_point
 from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, goalie_ids, keeps_away
 from sslenv.field import FieldGeometry
 from sslenv.policies.base import TeamContext
@@ -75,18 +76,10 @@ def grown_defense_areas(field: FieldGeometry, margin: float) -> FieldGeometry:
 
 def off_their_area(x: float, y: float, field: FieldGeometry, clearance: float) -> tuple[float, float]:
     """``(x, y)`` moved out of the opponents' defense area (the rectangle at +x, team frame) grown by
-    ``clearance`` (m) on its front and sides, through the nearer of the two; unchanged when outside it."""
-    hl = field.half_length
-    front = hl - field.defense_depth - clearance  # the area's front edge, pushed out
-    side = field.defense_width / 2 + clearance
-    if x <= front or abs(y) >= side:
-        return x, y
-    # inside the grown rectangle: leave through the nearer of its front and its side
-    to_front = x - front
-    to_side = side - abs(y)
-    if to_front <= to_side:
-        return front, y
-    return x, math.copysign(side, y)
+    ``clearance`` (m) on its front and sides, to the nearer edge; unchanged when outside it (our area's
+    :func:`~playbook_agent.tactics.defense.legal_field_point`, mirrored)."""
+    mx, my = legal_field_point(-x, -y, field, clearance)
+    return -mx, -my
 
 
 class PlaybookTeam:
@@ -533,7 +526,7 @@ class PlaybookTeam:
         x, y = off_their_area(t.x, t.y, self.context.field, clearance)
         if (x, y) == (t.x, t.y):
             return request
-        return replace(request, target=MotionTarget(x, y, t.theta, t.speed), label=request.label + " (off their area)")
+        return replace(request, target=replace(t, x=x, y=y), label=request.label + " (off their area)")
 
     def _obey(self, ctx: TacticContext, robot_id: int, request: MotionRequest, keep_away: bool) -> MotionRequest:
         """STOP and the opponents' restarts: 0.6 m from the ball, under 1.4 m/s, no kick. Our own kickoff or
