@@ -138,9 +138,9 @@ class PlaybookTeam:
         give_way_to_teammates: True (the default, the 2002 behaviour): our robots plan round each other and
             the velocity check keeps them apart. False: they give way to opponents only — ERRT, the velocity
             check and the close-range test leave our other robots out, and teammates that meet push each other.
-            Measured (README, issue 6; 50 games of 2 min, seeds 0–49): against scripted 10 / 19 / 21, 32 : 49
-            against 14 / 13 / 23, 43 : 59 (paired −0.02 goals per game, −0.52 to +0.48): no gain, so not the
-            default.
+            Measured (docs/benchmarks.md, issue 6; 50 games of 2 min, seeds 0–49): against scripted
+            10 / 19 / 21, 32 : 49 against 14 / 13 / 23, 43 : 59 (paired −0.02 goals per game, −0.52 to +0.48):
+            no gain, so not the default.
         area_margin: How far (m) our field robots keep from both defense areas, beyond the robot radius every
             keep-out already allows for: the team plans on a field whose areas are this much deeper and
             ``2 * area_margin`` wider (:func:`grown_defense_areas`; the goalie, clearing the ball from our

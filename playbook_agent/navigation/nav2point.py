@@ -73,7 +73,7 @@ class Nav2Point:
             plans round teammates).
         plan_round_teammates: ERRT plans round our other robots (False: opponents, ball, walls and areas only;
             teammates may meet, legal in the env by default). With ``check_teammates=False`` too, our robots
-            ignore each other like the baseline teams' (measured in the README).
+            ignore each other like the baseline teams' (measured in docs/benchmarks.md).
     """
 
     def __init__(

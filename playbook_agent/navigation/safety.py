@@ -12,7 +12,7 @@ times): the best way out.
 
 This is a dynamic-window style filter, the layer most modern SSL teams keep under their planners; the 2002
 system had no such layer (its planner alone avoided robots). Measured on the crossing benchmark
-(``ssl-soccer bench crossing``), see the README.
+(``ssl-soccer bench crossing``), see docs/benchmarks.md.
 
 The candidate set is fixed per instance (directions × speeds, plus the command and a full stop), so a check
 is a few NumPy array operations: about 40 µs for 10 robots on the development machine.

@@ -10,7 +10,7 @@ check make a robot give way to every robot near its path, which is right in tran
 it: the spot between an attacker and our goal, a loose ball, a ball on an opponent's dribbler are *meant* to
 be contested, and a robot that steps aside for an opponent driving at it hands the ball over. Against the
 ``scripted`` team, whose robots never give way, planning all the way conceded 105 goals in 50 games, the close
-range 63 (issue 6; README). Contact is legal under the
+range 63 (issue 6; docs/benchmarks.md). Contact is legal under the
 env's default rules (the league's crash and pushing fouls are optional and off, SPEC §5); ``close_range=None``
 plans every request to the end — the 2002 behaviour, and the setting for real robots under the league's crash
 rules. Requests with ``give_way`` always plan (keeping the STOP distance; the kick skill lining up behind the
@@ -23,7 +23,7 @@ into our own goal (against ``scripted``).
 
 ``motion="point"`` is an ablation, not the paper's stack: every request goes straight to its target under the
 baseline teams' proportional point controller (:func:`sslenv.policies.control.go_to`: no planner, no velocity
-check, no trapezoidal profile). It is the reference that found the close range (README, issue 6): adding our
+check, no trapezoidal profile). It is the reference that found the close range (docs/benchmarks.md, issue 6): adding our
 velocity check to it alone made it concede as much as the stack did before.
 
 Speed and acceleration caps of a request get their own Go2Point (a dribbling robot must not accelerate the
