@@ -227,6 +227,8 @@ def _bench_opponent_model(**kwargs: Any) -> dict[str, Any]:
         return pool_opponent_model([load_record(p) for p in paths])
     if "opponents" in kwargs:
         kwargs["opponents"] = tuple(o.strip() for o in str(kwargs["opponents"]).split(",") if o.strip())
+    if "arms" in kwargs:
+        kwargs["arms"] = tuple(a.strip() for a in str(kwargs["arms"]).split(","))
     return bench_opponent_model(**kwargs)
 
 

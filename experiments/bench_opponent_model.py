@@ -143,11 +143,25 @@ def bench_opponent_model(
     keep_weights: bool = False,
 ) -> dict[str, Any]:
     """Run the benchmark (see the module docstring); returns the record with its ``checks``. ``arms``: the
-    registered teams played with and without the model (to compare a variant of either)."""
+    teams played with and without the model, any team names (to compare a variant of either, e.g.
+    ``("playbook-model:my/book.plb", "playbook")`` for other plays written for the model's findings).
+
+    Raises:
+        ValueError: for fewer than two games, ``arms`` that are not two different team names, or an unknown
+            team or opponent (before any game is played).
+    """
     from playbook_agent.opponent_model import bench_update
+    from sslenv.policies.base import team_observation
 
     if games < 2:
         raise ValueError(f"games must be >= 2 (an interval needs two games), got {games}")
+    arms = tuple(arms)
+    if len(arms) != 2 or not all(isinstance(a, str) and a for a in arms) or arms[0] == arms[1]:
+        raise ValueError(f"arms must be two different team names, WITH,WITHOUT (the model's and the plain), got {arms}")
+    import experiments  # noqa: F401  (registers the teams, so that the names below resolve)
+
+    for name in (*arms, *opponents):
+        team_observation(name)  # an unknown team or a broken playbook fails here, not in a worker
     cost = bench_update(update_frames, 5)
     with_arm, without_arm = arms
     jobs = [(arm, opp) for opp in opponents for arm in arms]

@@ -68,6 +68,12 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--workers", type=int, help="opponent-model: worker processes (default 1)")
     b.add_argument("--opponents", help="opponent-model: comma-separated opponents (default: the four built for it)")
     b.add_argument(
+        "--arms",
+        metavar="WITH,WITHOUT",
+        help="opponent-model: the two teams compared (default playbook-model,playbook); e.g. "
+        "playbook-model:my/book.plb,playbook for a variant of the model's plays",
+    )
+    b.add_argument(
         "--keep-weights",
         action="store_const",
         const=True,
@@ -211,7 +217,7 @@ _BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
     "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
     "tactics": ("trials", "seed"),
     "agent": ("seconds", "seed", "variants"),
-    "opponent-model": ("games", "minutes", "workers", "opponents", "seed", "keep_weights", "pool"),
+    "opponent-model": ("games", "minutes", "workers", "opponents", "arms", "seed", "keep_weights", "pool"),
     "hardware": ("seconds", "seed"),
     "train": ("steps", "games", "seconds", "seed"),
 }

@@ -23,18 +23,16 @@ __all__ = ["GameJob", "observation_of", "play_game", "register_default_teams", "
 
 TeamSpec = Any  # str | Callable[[TeamContext], TeamPolicy] | TeamPolicy
 
-_PLAYBOOK_TEAMS = {
-    "formation": "playbook_agent.formation:FormationTeam",
-    "playbook": "playbook_agent.team:PlaybookTeam",
-    "playbook-model": "playbook_agent.team:ModelPlaybookTeam",
-}
+_PLAYBOOK_TEAMS = {"formation": "playbook_agent.formation:FormationTeam"}
 
 
 def register_default_teams() -> None:
     """Register the playbook layer's teams (if not yet registered) and ``rl:PATH``: what a fresh worker process
     needs to build the teams the command line knows."""
     from learners.policy import register_rl_teams
+    from playbook_agent import register_playbook_teams
 
+    register_playbook_teams()
     known = set(registered_teams())
     for name, target in _PLAYBOOK_TEAMS.items():
         if name not in known:

@@ -14,6 +14,7 @@ Usable in a plain PettingZoo loop (observation mode ``"frames"``) and as ``ssl-s
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import defaultdict
 from dataclasses import replace
@@ -44,6 +45,7 @@ __all__ = [
     "STOPPAGE_AREA_DISTANCE",
     "grown_defense_areas",
     "off_their_area",
+    "playbook_team_factory",
 ]
 
 DEFAULT_PLAYBOOK = Path(__file__).resolve().parent.parent / "plays" / "default.plb"
@@ -604,3 +606,34 @@ class ModelPlaybookTeam(PlaybookTeam):
         kwargs.setdefault("opponent_model", True)
         kwargs.setdefault("model_plays_first", True)
         super().__init__(context, **kwargs)
+
+
+_PLAYBOOK_TEAMS = {"playbook": PlaybookTeam, "playbook-model": ModelPlaybookTeam, "playbook-point": PointPlaybookTeam}
+
+
+def playbook_team_factory(kind: str, path: str) -> Any:
+    """The factory behind the team names ``playbook:PATH``, ``playbook-model:PATH`` and ``playbook-point:PATH``:
+    that team playing the playbook file ``PATH`` (a ``.plb``, or a ``.play`` file whose plays get weight 1)
+    instead of the shipped ``plays/default.plb`` — anywhere a team name is accepted (``ssl-soccer match``,
+    ``tournament``, ``bench opponent-model --arms``, the learners' opponents). The file is parsed here, once, so
+    that a broken book fails before any game starts; each team built then loads it again (teams share no
+    state).
+
+    Raises:
+        ValueError: for an unknown ``kind``, an empty or missing ``path``, or a playbook that does not load
+            (:class:`~playbook_agent.plays.PlayError`, with its file, line and column).
+    """
+    from playbook_agent.plays import load_playbook
+
+    cls = _PLAYBOOK_TEAMS.get(kind)
+    if cls is None:
+        raise ValueError(f"unknown playbook team {kind!r}; expected one of {sorted(_PLAYBOOK_TEAMS)}")
+    if not path:
+        raise ValueError(f"team '{kind}:' names no playbook; expected {kind}:path/to/book.plb")
+    file = Path(path)
+    if not file.is_file():
+        raise ValueError(f"team '{kind}:{path}': no playbook file {path!r} (expected a .plb or .play file)")
+    load_playbook(file)
+    factory = functools.partial(cls, playbook=str(file.resolve()))
+    factory.observation = cls.observation  # type: ignore[attr-defined]  (what team_observation() reads)
+    return factory

@@ -153,3 +153,36 @@ def test_compare_takes_one_arm_of_opponent_model_records_over_their_shared_seeds
     assert main(args) == 0
     # the record's own paired figure: with − without over its three games
     assert f"{old['opponents']['swarm']['paired']['difference_mean']:+.2f}" in capsys.readouterr().out
+
+
+def test_arms_take_any_team_names_and_the_shipped_book_by_path_plays_the_named_teams_games() -> None:
+    from pathlib import Path
+
+    book = Path(__file__).resolve().parents[1] / "plays" / "default.plb"
+    r = bench_opponent_model(
+        games=2,
+        minutes=0.1,
+        opponents=("static-wall",),
+        update_frames=200,
+        arms=(f"playbook-model:{book}", "playbook-model"),
+    )
+    assert r["arms"] == [f"playbook-model:{book}", "playbook-model"]
+    entry = r["opponents"]["static-wall"]
+    assert entry["scores"]["with_model"] == entry["scores"]["without_model"]
+    assert entry["plays"]["with_model"] == entry["plays"]["without_model"]  # the same games, play for play
+    assert entry["paired"]["difference_mean"] == 0.0
+    with pytest.raises(ValueError, match="arms must be two different team names"):
+        bench_opponent_model(games=2, opponents=("static-wall",), arms=("playbook", "playbook"))
+    with pytest.raises(ValueError, match="unknown team 'nobody'"):
+        bench_opponent_model(games=2, opponents=("nobody",))
+    with pytest.raises(ValueError, match="no playbook file"):
+        bench_opponent_model(games=2, opponents=("swarm",), arms=("playbook-model:missing.plb", "playbook"))
+
+
+def test_cli_arms_are_two_comma_separated_team_names(capsys) -> None:
+    from experiments.cli import main
+
+    assert main(["bench", "opponent-model", "--arms", "playbook-model", "--games", "2"]) != 0
+    assert "arms must be two different team names, WITH,WITHOUT" in capsys.readouterr().err
+    assert main(["bench", "agent", "--arms", "playbook-model,playbook"]) != 0
+    assert "not --arms" in capsys.readouterr().err

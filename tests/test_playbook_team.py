@@ -709,3 +709,41 @@ def test_our_penalty_kicker_still_goes_to_the_mark_by_their_area_under_the_leagu
             break
     env.close()
     assert taken and not moved_off
+
+
+# ------------------------------------------------------------------------ a playbook of your own, by team name
+
+
+def test_a_team_named_with_a_playbook_file_plays_that_book_and_nothing_else(tmp_path) -> None:
+    import experiments  # noqa: F401  (registers the team names)
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext, make_team, team_observation
+
+    book = tmp_path / "mine.plb"
+    (tmp_path / "mine.play").write_text(PLAY)
+    book.write_text("2.5 mine.play\n")
+    context = TeamContext.from_env(ssl_soccer_v0.parallel_env(), "blue")
+    plain = make_team(f"playbook:{book}", context)
+    assert type(plain).__name__ == "PlaybookTeam" and sorted(plain.plays) == ["Test Pass"]
+    assert plain.opponent_model is None
+    modelled = make_team(f"playbook-model:{book}", context)
+    assert type(modelled).__name__ == "ModelPlaybookTeam" and modelled.opponent_model is not None
+    assert sorted(modelled.plays) == ["Test Pass"]
+    assert make_team(f"playbook-point:{tmp_path / 'mine.play'}", context).plays.keys() == {"Test Pass"}
+    assert team_observation(f"playbook:{book}") == "frames"  # the raw frames, like the named team
+    assert len(make_team("playbook", context).plays) > 20  # the shipped book, untouched
+
+
+def test_a_playbook_team_name_with_a_bad_file_fails_before_any_game_and_says_why(tmp_path) -> None:
+    import experiments  # noqa: F401
+    from playbook_agent.plays import PlayError
+    from sslenv.policies.base import team_observation
+
+    with pytest.raises(ValueError, match="names no playbook; expected playbook:path/to/book.plb"):
+        team_observation("playbook:")
+    with pytest.raises(ValueError, match="no playbook file"):
+        team_observation(f"playbook-model:{tmp_path / 'missing.plb'}")
+    broken = tmp_path / "broken.play"
+    broken.write_text(PLAY.replace("TIMEOUT 3", "TIMEOUT soon"))
+    with pytest.raises(PlayError, match=r"broken\.play:5:9: unexpected .soon.; expected a number"):
+        team_observation(f"playbook:{broken}")
