@@ -425,9 +425,13 @@ def _cmd_adapt(args: argparse.Namespace) -> int:
 
 def _cmd_teams(_: argparse.Namespace) -> int:
     from sslenv.policies import registered_teams
+    from sslenv.policies.base import registered_team_prefixes
 
     for name in registered_teams():
         print(name)
+    for prefix in registered_team_prefixes():  # names with an argument: playbook:my/book.plb, rl:model.zip, ...
+        print(f"{prefix}:PATH")
+    print("path/to/file.py:ClassName")
     return 0
 
 

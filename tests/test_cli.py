@@ -57,7 +57,9 @@ def test_match_command_reports_bad_input(capsys):
 
 def test_teams_command_lists_baselines(capsys):
     assert main(["teams"]) == 0
-    assert "scripted" in capsys.readouterr().out.split()
+    listed = capsys.readouterr().out.split()
+    assert "scripted" in listed
+    assert {"playbook:PATH", "playbook-model:PATH", "rl:PATH", "path/to/file.py:ClassName"} <= set(listed)
 
 
 def test_bench_env_record_has_the_issue_checks():

@@ -39,6 +39,7 @@ __all__ = [
     "register_team_prefix",
     "make_team",
     "registered_teams",
+    "registered_team_prefixes",
     "team_observation",
 ]
 
@@ -139,6 +140,11 @@ def register_team_prefix(prefix: str, resolver: Callable[[str], Callable[[TeamCo
 def registered_teams() -> list[str]:
     """Names of the registered teams."""
     return sorted(_REGISTRY)
+
+
+def registered_team_prefixes() -> list[str]:
+    """The registered team-name prefixes (``rl``, ``playbook``, ...: names ``prefix:REST``)."""
+    return sorted(_PREFIXES)
 
 
 def _load_file_class(spec: str) -> Callable[[TeamContext], TeamPolicy]:
