@@ -461,6 +461,7 @@ class PlaybookTeam:
             opponent_speed=opp_speed,
             opponent_accel=opp_accel,
             ball_areas=self.ball_areas,
+            strict_areas=tc.defense_area_fouls,
         )
         self.ctx = ctx
         # a new set piece ends the running play (its situation is gone)

@@ -320,3 +320,31 @@ def test_a_robot_playing_the_ball_may_enter_our_defense_area_only_when_allowed()
         t = request.target
         in_area = t.x < -half + depth + 0.09 and abs(t.y) < FIELD.defense_width / 2 + 0.09
         assert in_area == inside_ok, (areas, t)
+
+
+def test_with_strict_areas_a_kicker_with_no_legal_lining_up_point_waits_outside_instead_of_pushing_from_inside():
+    """The league's defender-in-area penalty: a ball just outside our defense area, where every point behind it
+    up to 90° off the aim is inside the area's margin, is the goalie's — a field robot lining up from up-field to
+    push it back toward our goal line was shoved in and touched it (penalty kicks given away under
+    ``--fouls``)."""
+    from playbook_agent.skills.ball import KickSkill
+    from playbook_agent.team import grown_defense_areas
+
+    spec = omnibot()
+    plan = grown_defense_areas(FIELD, 0.10)  # the field the team plans on under the league fouls
+    ball = (-FIELD.half_length + 0.30, 0.05)  # outside the real area (0.225 deep), inside the grown one
+    aim = (FIELD.half_length, 0.0)
+    me = robot(1, ball[0] + 0.05, ball[1] + 0.2)
+    lenient = KickSkill(spec, plan)(world([me], ball=ball), me, aim, 4.0)
+    assert lenient.label == "line up" and lenient.target.x > ball[0]  # the old way: from up-field, kicking back
+    skill = KickSkill(spec, plan)
+    q = skill(world([me], ball=ball), me, aim, 4.0, hold_when_no_room=True)
+    assert skill.no_room and q.label == "wait: no room out of the area"
+    assert q.kick == 0.0 and not q.dribble and q.avoid_ball
+    assert skill._free(q.target.x, q.target.y, "own")  # out of the (grown) area, by the robot's radius
+    assert q.target.theta == pytest.approx(math.atan2(ball[1] - q.target.y, ball[0] - q.target.x))
+    # a ball with room behind it, and a ball in a corner (no room only because of the walls): play as before
+    for b in ((-0.3, 0.0), (-FIELD.half_length + 0.025, FIELD.half_width - 0.025)):
+        s = KickSkill(spec, plan)
+        q = s(world([me], ball=b), me, aim, 4.0, hold_when_no_room=True)
+        assert not s.no_room and q.label != "wait: no room out of the area"

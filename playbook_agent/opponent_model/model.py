@@ -301,10 +301,12 @@ class OpponentModel:
         self.positions = np.zeros((c.position_log, 3))  # x, y (m), slot (−1: empty)
         # per-slot continuity state (not saved)
         n_ring, n_trip = 64, c.trip_max_samples  # the window holds up to 64 samples (0.3 s at up to 200 Hz)
-        self._ring = np.zeros((n_slots, n_ring, 3))
-        self._sums = np.zeros((n_slots, 7))  # n, Σt, Σt², Σvx, Σt·vx, Σvy, Σt·vy  (t relative to _t0)
-        self._speed_sums = np.zeros((n_slots, 2))  # Σvx, Σvy of the speed window
-        self._t0 = np.zeros(n_slots)
+        # per-slot velocity windows as plain lists: updated element by element every frame, where NumPy's
+        # per-element cost doubled the update (the same float arithmetic either way)
+        self._ring = [[[0.0, 0.0, 0.0] for _ in range(n_ring)] for _ in range(n_slots)]  # (t, vx, vy) samples
+        self._sums = [[0.0] * 7 for _ in range(n_slots)]  # n, Σt, Σt², Σvx, Σt·vx, Σvy, Σt·vy  (t relative to _t0)
+        self._speed_sums = [[0.0, 0.0] for _ in range(n_slots)]  # Σvx, Σvy of the speed window
+        self._t0 = [0.0] * n_slots
         self._trip_buf = np.zeros((n_slots, n_trip, 2))
 
     def reset(self) -> None:
@@ -337,8 +339,8 @@ class OpponentModel:
         self._ring_head = [0] * n_slots
         self._ring_n = [0] * n_slots
         self._speed_n = [0] * n_slots
-        self._sums[...] = 0.0
-        self._speed_sums[...] = 0.0
+        for row in (*self._sums, *self._speed_sums):
+            row[:] = [0.0] * len(row)
         self._trip_n = [0] * n_slots
         self._trip_on = [False] * n_slots
         self._trip_next = [0.0] * n_slots
@@ -523,8 +525,8 @@ class OpponentModel:
         self._ring_n[s] = 0
         self._ring_head[s] = 0
         self._speed_n[s] = 0
-        self._sums[s] = 0.0
-        self._speed_sums[s] = 0.0
+        self._sums[s][:] = [0.0] * 7
+        self._speed_sums[s][:] = [0.0, 0.0]
         self._trip_on[s] = False
         self._trip_n[s] = 0
 
@@ -536,7 +538,7 @@ class OpponentModel:
             (acceleration magnitude (m/s²), speed of the mean velocity (m/s)), each None until its window
             spans at least 80 % of its length.
         """
-        size = self._ring.shape[1]
+        size = len(self._ring[s])
         sums = self._sums[s]
         ring = self._ring[s]
         n = self._ring_n[s]
@@ -551,10 +553,9 @@ class OpponentModel:
             old = head - n
             if old < 0:
                 old += size
-            ot = ring[old, 0]
+            ot, ovx, ovy = ring[old]
             if n < size and ot >= tr - window - 1e-9:
                 break
-            ovx, ovy = ring[old, 1], ring[old, 2]
             sums[0] -= 1.0
             sums[1] -= ot
             sums[2] -= ot * ot
@@ -565,14 +566,14 @@ class OpponentModel:
             n -= 1
         if nb > n:  # the ring dropped samples of the speed window too
             nb = n
-            self._speed_sums[s] = 0.0
+            sb = self._speed_sums[s]
+            sb[0] = sb[1] = 0.0
             for j in range(nb):
-                k = head - 1 - j
-                self._speed_sums[s, 0] += ring[k, 1]
-                self._speed_sums[s, 1] += ring[k, 2]
-        ring[head, 0] = tr
-        ring[head, 1] = vx
-        ring[head, 2] = vy
+                sample = ring[head - 1 - j]
+                sb[0] += sample[1]
+                sb[1] += sample[2]
+        sample = ring[head]
+        sample[0], sample[1], sample[2] = tr, vx, vy
         sums[0] += 1.0
         sums[1] += tr
         sums[2] += tr * tr
@@ -590,10 +591,11 @@ class OpponentModel:
             old = head + 1 - nb
             if old < 0:
                 old += size
-            if ring[old, 0] >= tr - swin - 1e-9:
+            sample = ring[old]
+            if sample[0] >= tr - swin - 1e-9:
                 break
-            sb[0] -= ring[old, 1]
-            sb[1] -= ring[old, 2]
+            sb[0] -= sample[1]
+            sb[1] -= sample[2]
             nb -= 1
         self._ring_n[s] = n
         self._speed_n[s] = nb
@@ -601,11 +603,11 @@ class OpponentModel:
         old = head + 1 - nb
         if old < 0:
             old += size
-        speed = math.hypot(sb[0], sb[1]) / nb if tr - ring[old, 0] >= 0.8 * swin - 1e-9 else None
+        speed = math.hypot(sb[0], sb[1]) / nb if tr - ring[old][0] >= 0.8 * swin - 1e-9 else None
         old = head + 1 - n
         if old < 0:
             old += size
-        if n < 4 or tr - ring[old, 0] < 0.8 * window - 1e-9:
+        if n < 4 or tr - ring[old][0] < 0.8 * window - 1e-9:
             return None, speed
         nn, st, stt = sums[0], sums[1], sums[2]
         den = stt - st * st / nn

@@ -119,6 +119,7 @@ class KickSkill:
         self.swing_side = 0.0
         self.locked: tuple[float, float] | None = None
         self.eta = math.inf
+        self.no_room = False  # the last call found no lining-up point out of the forbidden areas
 
     def reset(self) -> None:
         """Start over."""
@@ -127,6 +128,7 @@ class KickSkill:
         self.armed_at = None
         self.swing_side = 0.0
         self.locked = None
+        self.no_room = False
 
     def _free(self, px: float, py: float, defense_areas: str) -> bool:
         """The robot's centre may stand at (px, py): on the field, out of the forbidden defense areas."""
@@ -157,7 +159,11 @@ class KickSkill:
             return self._free(px, py, defense_areas)
 
         base = math.atan2(uy, ux)
-        for k in range(19):  # 0, ±10°, ±20°, ... ±90°
+        self.no_room = False
+        for k in range(19):  # 0, ±10°, ±20°, ... ±180°
+            if k == 10 and defense_areas != "none":
+                # nothing within ±90° of the aim: the areas' doing when the walls alone would leave room there
+                self.no_room = self._room_within_quarter(bx, by, base, contact)
             for sign in (1.0,) if k == 0 else (1.0, -1.0):
                 a = base + sign * math.radians(10.0 * k)
                 cx, cy = math.cos(a), math.sin(a)
@@ -165,6 +171,40 @@ class KickSkill:
                     if free(bx - cx * back, by - cy * back):
                         return cx, cy, back
         return ux, uy, contact
+
+    def _room_within_quarter(self, bx: float, by: float, base: float, contact: float) -> bool:
+        """Some lining-up point within ±90° of the aim direction ``base`` is on the field (areas ignored)."""
+        for k in range(10):
+            for sign in (1.0, -1.0):
+                a = base + sign * math.radians(10.0 * k)
+                c, s = math.cos(a), math.sin(a)
+                if any(self._free(bx - c * back, by - s * back, "none") for back in (self.config.stand_off, contact)):
+                    return True
+        return False
+
+    def _hold_out(self, world: WorldModel, me: RobotState, defense_areas: str) -> MotionRequest:
+        """Wait facing the ball at the nearest point out of the forbidden areas (straight up-field or out to
+        the side of the area), not touching it: no kick of this robot can be lined up legally."""
+        f = self.field
+        grow = self.spec.radius + 0.01 + 0.02
+        ball = world.ball
+        candidates = [(me.x, me.y)]
+        if defense_areas in ("own", "both"):
+            candidates.append((max(me.x, -(f.half_length - f.defense_depth) + grow), me.y))
+        if defense_areas in ("theirs", "both"):
+            candidates.append((min(me.x, f.half_length - f.defense_depth - grow), me.y))
+        side = f.defense_width / 2 + grow
+        candidates.append((me.x, math.copysign(max(abs(me.y), side), me.y if me.y != 0.0 else 1.0)))
+        free = [c for c in candidates if self._free(c[0], c[1], defense_areas)]
+        tx, ty = min(free or candidates[1:2] or candidates, key=lambda c: math.hypot(c[0] - me.x, c[1] - me.y))
+        self.pushing = False
+        self.eta = 2.0
+        return MotionRequest(
+            MotionTarget(tx, ty, math.atan2(ball.y - ty, ball.x - tx), 0.0),
+            avoid_ball=True,
+            defense_areas=defense_areas,
+            label="wait: no room out of the area",
+        )
 
     def _ball_limits(self) -> tuple[float, float]:
         """Where the ball's centre can be: |x| and |y| bounds of the walls (m)."""
@@ -240,6 +280,7 @@ class KickSkill:
         ball_decel: float = 0.3,
         defense_areas: str = "own",
         aim_tolerance: float | None = None,
+        hold_when_no_room: bool = False,
     ) -> MotionRequest:
         """This frame's request: line up, push, kick.
 
@@ -251,6 +292,10 @@ class KickSkill:
             ball_decel: Ball deceleration for predicting a rolling ball (m/s²).
             defense_areas: Areas to stay out of.
             aim_tolerance: Heading error within which to kick (rad); default the config's.
+            hold_when_no_room: When no lining-up point within 90° of the aim is out of the forbidden areas
+                (a ball in our defense area's margin, playable only by kicking it back toward our goal line),
+                wait outside them instead (where the league's rules make a touch from inside a penalty kick;
+                the goalie plays such a ball). Not when the ball is already on our front.
         """
         cfg = self.config
         tol = cfg.aim_tolerance if aim_tolerance is None else aim_tolerance
@@ -332,6 +377,8 @@ class KickSkill:
                 max_accel=1.2,
                 label="turn with the ball" if kick == 0 else "kick from the dribbler",
             )
+        if hold_when_no_room and self.no_room:
+            return self._hold_out(world, me, defense_areas)
         if walled:
             # no kick from here reaches anything: take the ball on the dribbler from the open side
             self.pushing = False

@@ -72,7 +72,16 @@ class _KickTactic(Tactic):
 
     def _kick(self, ctx: TacticContext, me: RobotState, aim: tuple[float, float], speed: float, tol=None):
         skill = self.skill(ctx, me.id)
-        request = skill(ctx.world, me, aim, speed, ctx.ball_decel, defense_areas=ctx.ball_areas, aim_tolerance=tol)
+        request = skill(
+            ctx.world,
+            me,
+            aim,
+            speed,
+            ctx.ball_decel,
+            defense_areas=ctx.ball_areas,
+            aim_tolerance=tol,
+            hold_when_no_room=ctx.strict_areas,
+        )
         if skill.status is SkillStatus.SUCCEEDED:
             self.status = TacticStatus.SUCCEEDED
         return request

@@ -93,6 +93,9 @@ class TacticContext:
         ball_areas: The defense areas a robot playing the ball (kicking, stealing, collecting, dribbling) keeps
             out of: ``"own"`` (the league's rule for field robots) or ``"none"`` (our own defense area allowed,
             as when the optional defender-in-area foul is off: ``PlaybookTeam(ball_in_own_area=True)``).
+        strict_areas: A field robot kicking the ball waits outside ``ball_areas`` when it cannot line up out of
+            them (the league's defender-in-area foul is judged: ``PlaybookTeam`` under
+            ``context.defense_area_fouls``); else it lines up and pushes from inside their margin.
         cache: Per-frame memo for evaluations several tactics share (cleared each frame by the owner).
     """
 
@@ -112,6 +115,7 @@ class TacticContext:
     opponent_speed: float = ROBOT_MAX_SPEED
     opponent_accel: float = ROBOT_ACCEL
     ball_areas: str = "own"
+    strict_areas: bool = False
     cache: dict[Any, Any] = field(default_factory=dict)
 
     @property
