@@ -154,6 +154,12 @@ class PlaybookTeam:
             With ``context.defense_area_fouls`` the team also keeps every robot not playing the ball
             :data:`STOPPAGE_AREA_DISTANCE` (0.2 m) plus the margin from *their* area during STOP and free kicks
             not yet in play (:func:`off_their_area`; not at kickoffs and penalties), as the rules ask.
+        wait_out_of_area: With ``context.defense_area_fouls``, a field robot kicking a ball it cannot line up
+            for within 90° of the aim outside our (grown) area waits outside facing it instead of lining up
+            from up-field to push it back toward our goal line (``TacticContext.strict_areas``). Off by default:
+            50 games ``--fouls`` against ``scripted`` (seeds 0–49) 37 / 5 / 8, 154 : 55 with it against
+            43 / 2 / 5, 162 : 46 without (paired −0.34 goals per game, −1.19 to +0.51), penalties given away
+            30 against 37.
     """
 
     observation = "frames"
@@ -176,6 +182,7 @@ class PlaybookTeam:
         motion: str = "paper",
         close_range: float | None = DEFAULT_CLOSE_RANGE,
         ball_in_own_area: bool = False,
+        wait_out_of_area: bool = False,
         between_frames: str = "follow",
         model_plays_first: bool = False,
         keep_weights: bool = True,
@@ -233,6 +240,7 @@ class PlaybookTeam:
         self.seed = seed
         self.rng = np.random.default_rng(seed)
         self.ball_areas = "none" if ball_in_own_area else "own"
+        self.wait_out_of_area = bool(wait_out_of_area)
         self.possession = PossessionTracker()
         self.predicates = PredicateState()
         self.game: GameState | None = None
@@ -461,7 +469,7 @@ class PlaybookTeam:
             opponent_speed=opp_speed,
             opponent_accel=opp_accel,
             ball_areas=self.ball_areas,
-            strict_areas=tc.defense_area_fouls,
+            strict_areas=self.wait_out_of_area and tc.defense_area_fouls,
         )
         self.ctx = ctx
         # a new set piece ends the running play (its situation is gone)

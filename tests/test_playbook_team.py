@@ -747,3 +747,23 @@ def test_a_playbook_team_name_with_a_bad_file_fails_before_any_game_and_says_why
     broken.write_text(PLAY.replace("TIMEOUT 3", "TIMEOUT soon"))
     with pytest.raises(PlayError, match=r"broken\.play:5:9: unexpected .soon.; expected a number"):
         team_observation(f"playbook:{broken}")
+
+
+def test_waiting_out_of_the_area_is_an_option_for_league_games_only():
+    from playbook_agent.team import PlaybookTeam
+    from sslenv.config import RefereeConfig
+    from sslenv.policies.base import TeamContext
+    from sslenv.soccer.env import SSLSoccerEnv
+
+    def strict(referee, **options):
+        env = SSLSoccerEnv(realism="cmdragons2002", referee=referee, observe={"blue": "frames"})
+        obs, _ = env.reset(seed=0)
+        team = PlaybookTeam(TeamContext.from_env(env, "blue"), **options)
+        team.reset(1)
+        team.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        return team.ctx.strict_areas
+
+    league = RefereeConfig.with_league_fouls()
+    assert strict(league, wait_out_of_area=True)
+    assert not strict(league)  # off by default (measured no better, docs in PlaybookTeam)
+    assert not strict(RefereeConfig(), wait_out_of_area=True)  # no area foul judged: nothing to wait for
