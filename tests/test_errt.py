@@ -393,6 +393,7 @@ def test_every_returned_segment_is_free_on_random_scenes(seed, n, start, goal, r
 # ---------------------------------------------------------------------- speed
 
 
+@pytest.mark.timing
 def test_crowded_ten_robot_scene_plans_fast():
     times = []
     for seed in range(8):

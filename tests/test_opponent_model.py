@@ -199,6 +199,7 @@ def test_histogram_quantile_interpolates_and_respects_the_floor():
     assert math.isnan(histogram_quantile(np.zeros(50), edges, 0.5))
 
 
+@pytest.mark.timing
 def test_update_costs_under_0_2_ms_for_five_opponents():
     # the issue's target, on the best of three medians (a shared machine has slow seconds; see the positioning
     # timing test): 0.165 ms on 2026-12-23's machine, 0.07-0.11 ms on faster ones

@@ -437,6 +437,7 @@ def test_stop_stops_a_moving_robot_in_the_env():
 # --------------------------------------------------------------------------------------------- 5. speed
 
 
+@pytest.mark.timing
 def test_one_frame_of_five_positioning_robots_is_fast():
     # the best of five medians: on a shared machine whole seconds run at half speed (seen on 2026-12-23: the
     # same code 1.3 ms or 2.5 ms per frame from one run to the next), and the best run is the code's own speed
