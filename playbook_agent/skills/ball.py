@@ -147,12 +147,13 @@ class KickSkill:
         return True
 
     def _reachable(
-        self, bx: float, by: float, ux: float, uy: float, defense_areas: str = "own"
+        self, bx: float, by: float, ux: float, uy: float, defense_areas: str = "own", check_room: bool = False
     ) -> tuple[float, float, float]:
         """The aim direction and stand-off to use: the lining-up point must be on the field and out of the
         defense areas the robot may not enter. Near a wall the stand-off shrinks first (down to just behind
         the ball), then the direction turns away by the smallest angle that works (toward the aim side
-        first)."""
+        first). With ``check_room``, :attr:`no_room` says whether nothing within 90° of the aim was legal because
+        of the areas (not the walls); otherwise it stays False (the search costs nothing extra)."""
         contact = self.spec.radius + BALL_RADIUS + 0.03
 
         def free(px: float, py: float) -> bool:
@@ -161,7 +162,7 @@ class KickSkill:
         base = math.atan2(uy, ux)
         self.no_room = False
         for k in range(19):  # 0, ±10°, ±20°, ... ±180°
-            if k == 10 and defense_areas != "none":
+            if k == 10 and check_room and defense_areas != "none":
                 # nothing within ±90° of the aim: the areas' doing when the walls alone would leave room there
                 self.no_room = self._room_within_quarter(bx, by, base, contact)
             for sign in (1.0,) if k == 0 else (1.0, -1.0):
@@ -309,7 +310,7 @@ class KickSkill:
         n = math.hypot(dx, dy)
         if n < 1e-6:
             dx, dy, n = 1.0, 0.0, 1.0
-        ux, uy, back = self._reachable(bx, by, dx / n, dy / n, defense_areas)
+        ux, uy, back = self._reachable(bx, by, dx / n, dy / n, defense_areas, check_room=hold_when_no_room)
         # a direction turned away from the aim to find room behind the ball can point into a wall (a ball in a
         # corner: every lining-up point on the field is between the ball and the corner): never kick that
         aim_ux, aim_uy = dx / n, dy / n
