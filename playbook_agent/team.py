@@ -617,9 +617,6 @@ class ModelPlaybookTeam(PlaybookTeam):
         super().__init__(context, **kwargs)
 
 
-_PLAYBOOK_TEAMS = {"playbook": PlaybookTeam, "playbook-model": ModelPlaybookTeam, "playbook-point": PointPlaybookTeam}
-
-
 def playbook_team_factory(kind: str, path: str) -> Any:
     """The factory behind the team names ``playbook:PATH``, ``playbook-model:PATH`` and ``playbook-point:PATH``:
     that team playing the playbook file ``PATH`` (a ``.plb``, or a ``.play`` file whose plays get weight 1)
@@ -632,11 +629,12 @@ def playbook_team_factory(kind: str, path: str) -> Any:
         ValueError: for an unknown ``kind``, an empty or missing ``path``, or a playbook that does not load
             (:class:`~playbook_agent.plays.PlayError`, with its file, line and column).
     """
+    from playbook_agent import _TEAMS  # team name -> class name, the one table of them
     from playbook_agent.plays import load_playbook
 
-    cls = _PLAYBOOK_TEAMS.get(kind)
-    if cls is None:
-        raise ValueError(f"unknown playbook team {kind!r}; expected one of {sorted(_PLAYBOOK_TEAMS)}")
+    if kind not in _TEAMS:
+        raise ValueError(f"unknown playbook team {kind!r}; expected one of {sorted(_TEAMS)}")
+    cls = globals()[_TEAMS[kind]]
     if not path:
         raise ValueError(f"team '{kind}:' names no playbook; expected {kind}:path/to/book.plb")
     file = Path(path)

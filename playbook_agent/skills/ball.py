@@ -119,7 +119,7 @@ class KickSkill:
         self.swing_side = 0.0
         self.locked: tuple[float, float] | None = None
         self.eta = math.inf
-        self.no_room = False  # the last call found no lining-up point out of the forbidden areas
+        self.no_room = False  # the last call (asked to check) found no legal lining-up point within 90° of the aim
 
     def reset(self) -> None:
         """Start over."""
