@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from wallclock import describe, relative_cost, units
 
 from playbook_agent.navigation import (
     ERRTConfig,
@@ -393,18 +394,23 @@ def test_every_returned_segment_is_free_on_random_scenes(seed, n, start, goal, r
 # ---------------------------------------------------------------------- speed
 
 
-@pytest.mark.timing
 def test_crowded_ten_robot_scene_plans_fast():
-    times = []
-    for seed in range(8):
-        obs = crowded_scene(seed)
-        planner = ERRTPlanner(seed=seed)
-        for _ in range(15):  # frame-rate replanning of one scene
-            t0 = time.perf_counter()
-            result = planner.plan((-1.0, -0.3), (1.0, 0.3), obs)
-            times.append(time.perf_counter() - t0)
-            assert result.status in ("trivial", "reached", "partial")
-    assert statistics.median(times) < 0.002, f"median {statistics.median(times) * 1e3:.2f} ms"
+    # frame-rate replanning of crowded scenes: median under 2 ms on the reference machine, in reference units
+    # (tests/wallclock.py); the same plans every round (fresh seeded planners)
+    def measure() -> float:
+        times = []
+        for seed in range(4):
+            obs = crowded_scene(seed)
+            planner = ERRTPlanner(seed=seed)
+            for _ in range(15):
+                t0 = time.perf_counter()
+                result = planner.plan((-1.0, -0.3), (1.0, 0.3), obs)
+                times.append(time.perf_counter() - t0)
+                assert result.status in ("trivial", "reached", "partial")
+        return statistics.median(times) * 1e3
+
+    ratio, rounds = relative_cost(measure)
+    assert ratio < units(2.0), describe(ratio, rounds)
 
 
 # ---------------------------------------------------------------------- fast paths agree with the plain tests

@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 import pytest
+from wallclock import describe, relative_cost, units
 
 from experiments.bench_motion import BALL, Move, bench_motion, bystander_poses, run_move, run_suite
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionTarget, plan_2d, time_1d, wrap_angle
@@ -231,55 +232,63 @@ def test_bad_configuration_raises_value_error():
         Go2PointConfig(sync_method="bisect")  # type: ignore[arg-type]
 
 
-@pytest.mark.timing
-def test_one_call_along_a_move_takes_under_0_2_ms():
-    """The issue's figure, as ``bench motion`` times it in the env: Go2Point's compute time per control step
-    while it drives a robot from a random start to a random target (here its command integrated as the robot's
-    motion): the median at most 0.2 ms, the best of two passes per step, without the shared machine's scheduling
-    noise. (The p99 is ``bench motion``'s check: 0.11 ms on 2026-12-14's machine; on 2026-12-23's, half as fast,
-    this loop's diffbot p99 is 0.21-0.25 ms.)"""
-    rng = np.random.default_rng(0)
-    for spec in (omnibot(), diffbot()):
-        go = Go2Point(spec, DT)
-        times = []
-        for _ in range(40):
-            target = MotionTarget(*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi))
-            x, y, th = (*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi))
-            vx = vy = w = 0.0
-            for _ in range(90):
-                best = math.inf
-                for _ in range(2):
-                    start = time.perf_counter()
-                    c = go(target, (x, y, th, vx, vy, w))
-                    best = min(best, time.perf_counter() - start)
-                times.append(best)
-                cth, sth = math.cos(th), math.sin(th)
-                vx, vy, w = cth * c.vx - sth * c.vy, sth * c.vx + cth * c.vy, c.omega
-                x, y, th = x + vx * DT, y + vy * DT, th + w * DT
-        median, p99 = statistics.median(times), float(np.percentile(times, 99))
-        assert median < 0.2e-3, f"{spec.drive}: median {median * 1e3:.3f} ms (p99 {p99 * 1e3:.3f} ms)"
+def _along_moves_median_ms(spec, moves: int = 8, seed: int = 0) -> float:
+    """Go2Point's median compute time per control step (ms) while it drives a robot through ``moves`` random moves
+    (its command integrated as the robot's motion), the best of two passes per step: the workload of
+    ``bench motion`` in the env."""
+    rng = np.random.default_rng(seed)
+    go = Go2Point(spec, DT)
+    times = []
+    for _ in range(moves):
+        target = MotionTarget(*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi))
+        x, y, th = (*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi))
+        vx = vy = w = 0.0
+        for _ in range(90):
+            best = math.inf
+            for _ in range(2):
+                start = time.perf_counter()
+                c = go(target, (x, y, th, vx, vy, w))
+                best = min(best, time.perf_counter() - start)
+            times.append(best)
+            cth, sth = math.cos(th), math.sin(th)
+            vx, vy, w = cth * c.vx - sth * c.vy, sth * c.vx + cth * c.vy, c.omega
+            x, y, th = x + vx * DT, y + vy * DT, th + w * DT
+    return statistics.median(times) * 1e3
 
 
-@pytest.mark.timing
-def test_one_cold_call_from_a_random_state_is_fast():
-    # harder than the calls along a move (every call a new plan from a random moving state): 0.1 ms on
-    # 2026-12-14's machine, 0.2 ms on 2026-12-23's (half as fast); a regression check at twice that
+@pytest.mark.parametrize("spec", [omnibot(), diffbot()], ids=["omni", "diff"])
+def test_one_call_along_a_move_takes_under_0_2_ms(spec):
+    """The issue's figure (median <= 0.2 ms per call), as ``bench motion`` times it, in reference units
+    (``tests/wallclock.py``: the target on the reference machine, robust to a shared machine's slow seconds).
+    The p99 is ``bench motion``'s check."""
+    ratio, rounds = relative_cost(lambda: _along_moves_median_ms(spec))
+    assert ratio < units(0.2), f"{spec.drive}: " + describe(ratio, rounds)
+
+
+@pytest.mark.parametrize("spec", [omnibot(), diffbot()], ids=["omni", "diff"])
+def test_one_cold_call_from_a_random_state_is_fast(spec):
+    # harder than the calls along a move (every call a new plan from a random moving state): a regression check
+    # at twice the issue's 0.2 ms, in reference units (about 0.2 ms on the reference machine)
     rng = np.random.default_rng(0)
-    for spec in (omnibot(), diffbot()):
-        go = Go2Point(spec, DT)
-        cases = [
-            (
-                MotionTarget(*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi)),
-                (*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi), *rng.uniform(-1.0, 1.0, 2), 0.5),
-            )
-            for _ in range(1000)
-        ]
+    go = Go2Point(spec, DT)
+    cases = [
+        (
+            MotionTarget(*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi)),
+            (*rng.uniform(-1.2, 1.2, 2), rng.uniform(-math.pi, math.pi), *rng.uniform(-1.0, 1.0, 2), 0.5),
+        )
+        for _ in range(300)
+    ]
+
+    def measure() -> float:
         times = []
         for target, state in cases:
             start = time.perf_counter()
             go(target, state)
             times.append(time.perf_counter() - start)
-        assert statistics.median(times) < 0.4e-3, f"{spec.drive}: median {statistics.median(times) * 1e3:.3f} ms"
+        return statistics.median(times) * 1e3
+
+    ratio, rounds = relative_cost(measure)
+    assert ratio < units(0.4), f"{spec.drive}: " + describe(ratio, rounds)
 
 
 # ---------------------------------------------------------------------------------------------- benchmark

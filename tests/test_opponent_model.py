@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from wallclock import describe, relative_cost, units
 
 import experiments.opponents as opponents
 from experiments.opponent_figures import collect, plot_model
@@ -199,12 +200,10 @@ def test_histogram_quantile_interpolates_and_respects_the_floor():
     assert math.isnan(histogram_quantile(np.zeros(50), edges, 0.5))
 
 
-@pytest.mark.timing
 def test_update_costs_under_0_2_ms_for_five_opponents():
-    # the issue's target, on the best of three medians (a shared machine has slow seconds; see the positioning
-    # timing test): 0.165 ms on 2026-12-23's machine, 0.07-0.11 ms on faster ones
-    runs = [bench_update(1500) for _ in range(3)]
-    assert min(r["median_ms"] for r in runs) < 0.2, runs
+    # the issue's target (median <= 0.2 ms for 5 opponents) in reference units (tests/wallclock.py)
+    ratio, rounds = relative_cost(lambda: bench_update(400)["median_ms"])
+    assert ratio < units(0.2), describe(ratio, rounds)
 
 
 def test_plot_model_writes_the_figure_5_images(tmp_path):

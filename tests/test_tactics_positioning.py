@@ -9,6 +9,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from wallclock import describe, relative_cost, units
 
 from experiments.scenarios import run_scenario
 from experiments.scenarios_positioning import (
@@ -437,14 +438,11 @@ def test_stop_stops_a_moving_robot_in_the_env():
 # --------------------------------------------------------------------------------------------- 5. speed
 
 
-@pytest.mark.timing
 def test_one_frame_of_five_positioning_robots_is_fast():
-    # the best of five medians: on a shared machine whole seconds run at half speed (seen on 2026-12-23: the
-    # same code 1.3 ms or 2.5 ms per frame from one run to the next), and the best run is the code's own speed
-    runs = [tick_timing(frames=200) for _ in range(5)]
-    best = min(runs, key=lambda r: r["median_us"])
-    # a fraction of a millisecond to 1.3 ms on an idle core, by machine; generous here for slower CI machines
-    assert best["median_us"] < 2000.0, runs
+    # one frame of five robots on positioning tactics: median under 2 ms on the reference machine, in reference
+    # units (tests/wallclock.py)
+    ratio, rounds = relative_cost(lambda: tick_timing(frames=60)["median_us"] / 1e3)
+    assert ratio < units(2.0), describe(ratio, rounds)
 
 
 def test_tick_timing_counts_every_robot():
