@@ -48,7 +48,15 @@ __all__ = [
     "playbook_team_factory",
 ]
 
-DEFAULT_PLAYBOOK = Path(__file__).resolve().parent.parent / "plays" / "default.plb"
+
+def _default_playbook(package_dir: Path) -> Path:
+    """The shipped ``default.plb``: ``plays/`` at the top of the source tree (a checkout, an editable install),
+    else the copy a wheel installs as the data package ``playbook_agent.book`` (``setup.py``)."""
+    source = package_dir.parent / "plays" / "default.plb"
+    return source if source.is_file() else package_dir / "book" / "default.plb"
+
+
+DEFAULT_PLAYBOOK = _default_playbook(Path(__file__).resolve().parent)
 LEAGUE_AREA_MARGIN = 0.10  # m our field robots keep from the defense areas when the referee judges them
 STOPPAGE_AREA_DISTANCE = 0.2  # m every robot keeps from the other team's defense area in a stoppage (league rule)
 _KEEP_AWAY = 0.6

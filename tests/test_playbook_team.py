@@ -4,6 +4,7 @@ in a plain PettingZoo loop."""
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -130,6 +131,52 @@ def test_the_default_playbook_has_twenty_plays_for_offense_defense_and_both_side
     for needed in ("offense", "defense", "our_kickoff", "their_kickoff", "our_freekick", "their_freekick",
                    "our_penalty", "their_penalty"):  # fmt: skip
         assert needed in predicates
+
+
+def test_the_default_playbook_comes_from_the_source_tree_or_the_installed_book(tmp_path):
+    from playbook_agent.team import DEFAULT_PLAYBOOK, _default_playbook
+
+    assert DEFAULT_PLAYBOOK.is_file()
+    tree = tmp_path / "checkout"
+    (tree / "playbook_agent").mkdir(parents=True)
+    (tree / "plays").mkdir()
+    (tree / "plays" / "default.plb").write_text("")
+    assert _default_playbook(tree / "playbook_agent") == tree / "plays" / "default.plb"
+    wheel = tmp_path / "site-packages" / "playbook_agent"  # a wheel: no plays/ beside the package
+    assert _default_playbook(wheel) == wheel / "book" / "default.plb"
+
+
+@pytest.mark.slow
+def test_a_built_wheel_carries_the_playbook_and_its_team_loads_it(tmp_path):
+    """A non-editable install (the wheel) finds the default playbook: ``plays/`` is packaged as
+    ``playbook_agent.book``. Builds the wheel (pip, isolated build: needs the package index)."""
+    import subprocess
+    import sys
+    import zipfile
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parent.parent
+    out = tmp_path / "wheel"
+    subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "-q", "--no-deps", "-w", str(out), str(root)], check=True, cwd=tmp_path
+    )
+    (whl,) = out.glob("*.whl")
+    site = tmp_path / "site"
+    with zipfile.ZipFile(whl) as z:
+        names = set(z.namelist())
+        z.extractall(site)
+    book = root / "plays"
+    shipped = {p.relative_to(book).as_posix() for p in book.rglob("*") if p.suffix in (".play", ".plb")}
+    assert {f"playbook_agent/book/{n}" for n in shipped} <= names
+    code = (
+        "import playbook_agent.team as t, playbook_agent.plays as p; "
+        f"assert t.__file__.startswith({str(site)!r}), t.__file__; "
+        "print(len(p.load_playbook(t.DEFAULT_PLAYBOOK).plays))"
+    )
+    env = {**os.environ, "PYTHONPATH": str(site)}
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=tmp_path, env=env)
+    assert run.returncode == 0, run.stderr
+    assert int(run.stdout) == len(load_playbook(root / "plays" / "default.plb").plays)
 
 
 # ------------------------------------------------------------------------------------------------ in the env
