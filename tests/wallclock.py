@@ -4,15 +4,16 @@ A bound in milliseconds fails whenever the machine runs slow — on a shared mac
 speed (seen on 2026-12-23: the same code took 1.3 ms or 2.5 ms per positioning frame from one run to the next).
 Here each measurement of the code is paired with a measurement, right before it, of a fixed reference workload
 of the same kind of work (pure-Python float arithmetic, small function calls, attribute access, a few small
-NumPy calls): a slow second slows both, and their ratio is the code's cost in *reference units*. The best ratio
-over several interleaved rounds is taken (a round in which only one of the pair ran slow is thrown away).
+NumPy calls): a slow second slows both, and their ratio is the code's cost in *reference units*. The median ratio
+over several interleaved rounds is taken: a round in which only one of the pair ran slow moves it neither way
+(the best ratio would let a round with a slow reference hide a slower code).
 
 A bound is an issue's target in milliseconds converted at the reference machine's speed: ``REFERENCE_MS`` is
 what the reference workload took there — the 2-core machine of 2026-12-23, median of 15 runs in its fast phase
 (1.23 ms; in its slow phase, minutes later, 2.15 ms, with every code-to-reference ratio below unchanged within
 10 %) — so ``units(target_ms)`` asks for the target on that machine, and for the same share of any other
 machine's speed. Ratios measured there: Go2Point along a move 0.035 (omni) and 0.085 (diff) units, the
-opponent-model update 0.05–0.065, a positioning frame of five robots 0.93.
+opponent-model update 0.05–0.07, a positioning frame of five robots 0.93–1.06.
 """
 
 from __future__ import annotations
@@ -74,7 +75,7 @@ def reference_ms(repeats: int = 5) -> float:
 
 
 def relative_cost(measure: Callable[[], float], rounds: int = 5) -> tuple[float, list[tuple[float, float]]]:
-    """The code's cost in reference units: the best over ``rounds`` of (``measure()`` in ms) / (the reference
+    """The code's cost in reference units: the median over ``rounds`` of (``measure()`` in ms) / (the reference
     workload's time in ms, timed right before it).
 
     Args:
@@ -82,13 +83,13 @@ def relative_cost(measure: Callable[[], float], rounds: int = 5) -> tuple[float,
         rounds: Interleaved rounds.
 
     Returns:
-        (best ratio, every round's (code ms, reference ms)).
+        (median ratio, every round's (code ms, reference ms)).
     """
     pairs = []
     for _ in range(rounds):
         ref = reference_ms()
         pairs.append((float(measure()), ref))
-    return min(code / ref for code, ref in pairs), pairs
+    return statistics.median(code / ref for code, ref in pairs), pairs
 
 
 def units(target_ms: float) -> float:
