@@ -167,7 +167,9 @@ class PlaybookTeam:
             from up-field to push it back toward our goal line (``TacticContext.strict_areas``). Off by default:
             50 games ``--fouls`` against ``scripted`` (seeds 0–49) 37 / 5 / 8, 154 : 55 with it against
             43 / 2 / 5, 162 : 46 without (paired −0.34 goals per game, −1.19 to +0.51), penalties given away
-            30 against 37.
+            30 against 37; forced on in games without fouls (a scratch patch, 50 games against ``scripted``)
+            it conceded 65 goals against 47, paired −0.76 (−1.42 to −0.10): the ball left beside our area goes
+            to their attacker (docs/benchmarks.md, twenty-third session).
     """
 
     observation = "frames"
