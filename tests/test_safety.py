@@ -15,9 +15,15 @@ from playbook_agent.navigation.safety import SafetyConfig, VelocitySafety
 R = 0.09
 
 
+def _ours(safety: VelocitySafety, p, v, u) -> np.ndarray:
+    """Our predicted positions (complex, one row per sample time) under velocity ``u`` from ``p``, ``v``."""
+    px, py = safety._positions(p[0], p[1], v[0], v[1], np.array([u[0]]), np.array([u[1]]))
+    return px[0] + 1j * py[0]
+
+
 def _closest(safety: VelocitySafety, p, v, u, others, others_v):
     """Closest predicted approach of our motion under velocity u to every other robot (same model)."""
-    ours = safety._positions(complex(*p), complex(*v), np.array([complex(*u)]))[0]
+    ours = _ours(safety, p, v, u)
     oz = np.array([complex(*o) for o in others])
     ovz = np.array([complex(*o) for o in others_v])
     theirs = oz[None, :] + ovz[None, :] * safety._t[:, None]
@@ -52,7 +58,7 @@ def test_a_robot_already_too_close_gets_away():
     others, others_v = [(0.2, 0.0)], [(-0.3, 0.0)]  # inside the clearance and coming at us
     r = safety.check(p, v, (0.0, 0.0), others, others_v, [R])  # asked to stand still
     assert r.changed
-    ours = safety._positions(0j, 0j, np.array([complex(r.vx, r.vy)]))[0]
+    ours = _ours(safety, (0.0, 0.0), (0.0, 0.0), (r.vx, r.vy))
     theirs = 0.2 - 0.3 * safety._t
     assert np.all(np.abs(ours - theirs) > 2 * R)  # never touched
 
@@ -79,7 +85,7 @@ def test_candidates_that_leave_the_bounds_are_avoided():
     r = safety.check(
         (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), [(0.5, 0.0)], [(-1.5, 0.0)], [R], bounds=(-0.1, -2.0, 3.0, 2.0)
     )
-    end = safety._positions(0j, 0j, np.array([complex(r.vx, r.vy)]))[0, -1]
+    end = _ours(safety, (0.0, 0.0), (0.0, 0.0), (r.vx, r.vy))[-1]
     assert -0.1 <= end.real and r.changed
 
 

@@ -42,6 +42,7 @@ from typing import Literal
 
 import numpy as np
 
+from playbook_agent._jit import compiled
 from playbook_agent.motion.trapezoid import Profile1D, _build, _check_target_speed, _time, check_limits
 
 __all__ = ["Profile2D", "SyncMethod", "plan_2d", "plan_rotation", "wrap_angle", "DEFAULT_SYNC_TOLERANCE_S"]
@@ -142,6 +143,7 @@ def _clamp(alpha: float, lo: float, hi: float) -> float:
     return lo if alpha < lo else (hi if alpha > hi else alpha)
 
 
+@compiled
 def _exact_split(
     dist: float,
     v0x: float,
@@ -157,19 +159,19 @@ def _exact_split(
 ) -> float:
     """The acceleration split by binary search on (0, π/2): the first guess π/4, then halving steps,
     until the axis times agree within ``tolerance`` (the best split seen after ``max_iterations``).
-    (The axis times written out inline: this loop is Go2Point's hottest.)"""
+    (Go2Point's hottest loop: compiled, :mod:`playbook_agent._jit`.)"""
     low, high = 0.0, _HALF_PI
     alpha = 0.5 * _HALF_PI
     best_alpha, best_time = alpha, math.inf
-    cos, sin, time_1d, inf = math.cos, math.sin, _time, math.inf
+    inf = math.inf
     slack = 1.0 + 1e-12
     s1x, s1y = abs(v1x), abs(v1y)
     for _ in range(max_iterations):
         beta = lo if alpha < lo else (hi if alpha > hi else alpha)
-        ax, vx = a * cos(alpha), vm * cos(beta)
-        ay, vy = a * sin(alpha), vm * sin(beta)
-        tx = inf if ax <= 0.0 or vx <= 0.0 or s1x > vx * slack else time_1d(dist, v0x, v1x, ax, vx)
-        ty = inf if ay <= 0.0 or vy <= 0.0 or s1y > vy * slack else time_1d(0.0, v0y, v1y, ay, vy)
+        ax, vx = a * math.cos(alpha), vm * math.cos(beta)
+        ay, vy = a * math.sin(alpha), vm * math.sin(beta)
+        tx = inf if ax <= 0.0 or vx <= 0.0 or s1x > vx * slack else _time(dist, v0x, v1x, ax, vx)
+        ty = inf if ay <= 0.0 or vy <= 0.0 or s1y > vy * slack else _time(0.0, v0y, v1y, ay, vy)
         later = tx if tx > ty else ty
         if later < best_time:
             best_alpha, best_time = alpha, later
@@ -359,14 +361,25 @@ def _plan_rotation(
         return Profile1D.stationary(theta0, 0.0, alpha_max, omega_max)
     if t_best >= duration - tolerance:
         return _build(theta0, omega0, theta0 + delta, 0.0, alpha_max, omega_max)
-    # the least acceleration that still finishes by `duration`: the time shrinks as the bound grows
+    hi = _least_acceleration(delta, omega0, duration, alpha_max, omega_max, tolerance)
+    return _build(theta0, omega0, theta0 + delta, 0.0, hi, omega_max)
+
+
+@compiled
+def _least_acceleration(
+    delta: float, omega0: float, duration: float, alpha_max: float, omega_max: float, tolerance: float
+) -> float:
+    """The least acceleration bound that still turns by ``delta`` within ``duration`` (the time shrinks as the
+    bound grows), to ``tolerance``; compiled (:mod:`playbook_agent._jit`)."""
     hi = alpha_max
     lo = alpha_max
+    found = False
     for _ in range(60):
         lo *= 0.25
         if _time(delta, omega0, 0.0, lo, omega_max) > duration:
+            found = True
             break
-    else:  # pragma: no cover - the time grows without bound as the acceleration shrinks
+    if not found:  # pragma: no cover - the time grows without bound as the acceleration shrinks
         lo = 0.0
     for _ in range(60):
         # geometric bisection: the acceleration wanted spans orders of magnitude (a tiny turn over a long
@@ -379,4 +392,4 @@ def _plan_rotation(
             hi = mid
             if duration - t_mid <= tolerance:
                 break
-    return _build(theta0, omega0, theta0 + delta, 0.0, hi, omega_max)
+    return hi

@@ -75,6 +75,8 @@ from typing import Literal
 
 import numpy as np
 
+from playbook_agent import _jit
+from playbook_agent.navigation import _kernels
 from playbook_agent.navigation.obstacles import Obstacles, Rect
 from playbook_agent.navigation.smoothing import shortcut_path
 
@@ -381,6 +383,83 @@ class ERRTPlanner:
     def _grow(
         self, root: Point, goal: Point, work: Obstacles, box: Rect, t0: float, n_max: int
     ) -> tuple[PlanStatus, list[Point], int, int]:
+        if _jit.JIT:
+            return self._grow_compiled(root, goal, work, box, t0, n_max)
+        return self._grow_python(root, goal, work, box, t0, n_max)
+
+    def _grow_compiled(
+        self, root: Point, goal: Point, work: Obstacles, box: Rect, t0: float, n_max: int
+    ) -> tuple[PlanStatus, list[Point], int, int]:
+        """:meth:`_grow_python` with its loop compiled (:func:`~playbook_agent.navigation._kernels.grow_block`),
+        one block of random draws per call: the same tree, draw for draw. A time budget is checked between
+        blocks of 64 iterations instead of every iteration."""
+        cfg = self._config
+        pg = cfg.goal_probability
+        pr = cfg.cache_probability if self._uses_cache else 0.0
+        n_cache = len(self._cache_points)
+        stale_after = n_max if cfg.cache_stale_after is None else cfg.cache_stale_after
+        params = np.array(
+            [
+                pg,
+                pg + pr,
+                n_cache / pr if pr > 0.0 else 0.0,
+                cfg.cache_covered_distance,
+                cfg.step,
+                cfg.goal_tolerance * cfg.goal_tolerance,
+                1.0 if cfg.goal_connect else 0.0,
+                stale_after,
+                box[0],
+                box[1],
+                box[2] - box[0],
+                box[3] - box[1],
+            ]
+        )
+        cache_x, cache_y, cache_ok = self._cache_arrays()
+        bounds, circles, boxes = work._kernel_arrays()
+        gx, gy = goal
+        zx = np.empty(n_max + 2)
+        zy = np.empty(n_max + 2)
+        parent = np.full(n_max + 2, -1, dtype=np.int64)
+        zx[0], zy[0] = root
+        n, best, goal_blocked, reached, it = 1, 0, -1, -1, 0
+        best_d2 = (root[0] - gx) * (root[0] - gx) + (root[1] - gy) * (root[1] - gy)
+        budget = cfg.time_budget_s
+        perf = time.perf_counter
+        rng = self._rng
+        while it < n_max and reached < 0:
+            if budget is not None and perf() - t0 >= budget:
+                break
+            draws = rng.random((_BLOCK, 3))
+            it, n, best, best_d2, goal_blocked, reached = _kernels.grow_block(
+                draws, it, n_max, zx, zy, parent, n, best, best_d2, goal_blocked, gx, gy, params,
+                cache_x, cache_y, cache_ok, bounds, circles, boxes,
+            )  # fmt: skip
+        end = reached if reached >= 0 else best
+        xs, ys, up = zx.tolist(), zy.tolist(), parent.tolist()
+        chain = []
+        j = end
+        while j >= 0:
+            chain.append((xs[j], ys[j]))
+            j = up[j]
+        chain.reverse()
+        if reached >= 0:
+            chain[-1] = (gx, gy)  # exact
+            status: PlanStatus = "reached"
+        else:
+            status = "partial" if len(chain) > 1 else "failed"
+        return status, chain, n - 1, it
+
+    def _cache_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The search's cache slots as arrays for the compiled loop: x, y and whether the slot holds a point."""
+        pts = self._cache_points
+        ok = np.array([q is not None for q in pts], dtype=np.bool_)
+        xy = np.array([q if q is not None else (0.0, 0.0) for q in pts], dtype=float).reshape(-1, 2)
+        return np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1]), ok
+
+    def _grow_python(
+        self, root: Point, goal: Point, work: Obstacles, box: Rect, t0: float, n_max: int
+    ) -> tuple[PlanStatus, list[Point], int, int]:
+        """The tree search in Python: the reference for the compiled loop, used without numba."""
         cfg = self._config
         step = cfg.step
         tol2 = cfg.goal_tolerance * cfg.goal_tolerance
@@ -401,15 +480,16 @@ class ERRTPlanner:
         perf = time.perf_counter
         sqrt = math.sqrt
 
-        z = np.empty(n_max + 2, dtype=complex)  # tree nodes as x + iy
+        zx = np.empty(n_max + 2)  # tree nodes' x and y, for the nearest-node scan
+        zy = np.empty(n_max + 2)
         xs = [0.0] * (n_max + 2)
         ys = [0.0] * (n_max + 2)
         parent = [-1] * (n_max + 2)
-        z[0] = complex(*root)
+        zx[0], zy[0] = root
         xs[0], ys[0] = root
         n = 1
         best = 0
-        best_d2 = (root[0] - gx) ** 2 + (root[1] - gy) ** 2
+        best_d2 = (root[0] - gx) * (root[0] - gx) + (root[1] - gy) * (root[1] - gy)
         goal_blocked = -1  # the best node whose step toward the goal was found blocked (it stays blocked)
         reached = -1
         draws: list[list[float]] = []
@@ -441,14 +521,18 @@ class ERRTPlanner:
                 else:
                     tx, ty = q
                     near = covered
-                dist = np.abs(z[:n] - complex(tx, ty))
-                i = int(dist.argmin())
-                d = float(dist[i])
+                ex = zx[:n] - tx
+                ey = zy[:n] - ty
+                d2 = ex * ex + ey * ey
+                i = int(d2.argmin())
+                d = sqrt(float(d2[i]))
                 if d <= near and it > stale_after:
                     tx, ty = x0 + u * wx, y0 + v * wy
-                    dist = np.abs(z[:n] - complex(tx, ty))
-                    i = int(dist.argmin())
-                    d = float(dist[i])
+                    ex = zx[:n] - tx
+                    ey = zy[:n] - ty
+                    d2 = ex * ex + ey * ey
+                    i = int(d2.argmin())
+                    d = sqrt(float(d2[i]))
                 elif d <= near:
                     continue
                 if d == 0.0:
@@ -463,11 +547,12 @@ class ERRTPlanner:
                 if c < pg:
                     goal_blocked = i
                 continue
-            z[n] = complex(nx, ny)
+            zx[n] = nx
+            zy[n] = ny
             xs[n], ys[n] = nx, ny
             parent[n] = i
             n += 1
-            d2 = (nx - gx) ** 2 + (ny - gy) ** 2
+            d2 = (nx - gx) * (nx - gx) + (ny - gy) * (ny - gy)
             is_best = d2 < best_d2
             if is_best:
                 best, best_d2 = n - 1, d2
@@ -475,7 +560,8 @@ class ERRTPlanner:
                     reached = n - 1
                     break
             if (d2 <= tol2 or (connect and is_best)) and seg_free(nx, ny, gx, gy):
-                z[n] = complex(gx, gy)
+                zx[n] = gx
+                zy[n] = gy
                 xs[n], ys[n] = gx, gy
                 parent[n] = n - 1
                 n += 1

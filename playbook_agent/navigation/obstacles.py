@@ -102,6 +102,7 @@ class Obstacles:
     _circle_list: tuple[tuple[float, float, float], ...] = field(init=False, repr=False)
     _box_list: tuple[Rect, ...] = field(init=False, repr=False)
     _grid: _LazyGrid = field(init=False, repr=False)
+    _kernel: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         centers = np.asarray(self.centers, dtype=float).reshape(-1, 2)
@@ -146,6 +147,18 @@ class Obstacles:
         set_(self, "_circle_list", tuple(zip(cx, cy, (r_eff * r_eff).tolist())))
         set_(self, "_box_list", tuple(map(tuple, boxes_eff.tolist() if margin else bl)))
         set_(self, "_grid", _LazyGrid())
+        set_(self, "_kernel", None)
+
+    def _kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The effective bounds (4,) (NaN when none), circles (K, 3) as ``(x, y, r²)`` and boxes (M, 4), as
+        the compiled segment test takes them (:mod:`playbook_agent.navigation._kernels`); made once per set."""
+        if self._kernel is None:
+            b = self._bounds_eff
+            bounds = np.array(b if b is not None else (math.nan,) * 4, dtype=float)
+            circles = np.array(self._circle_list, dtype=float).reshape(-1, 3)
+            boxes = np.array(self._box_list, dtype=float).reshape(-1, 4)
+            object.__setattr__(self, "_kernel", (bounds, circles, boxes))
+        return self._kernel  # type: ignore[return-value]
 
     # ------------------------------------------------------------------ construction
 

@@ -26,6 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from playbook_agent import _jit
+from playbook_agent.navigation import _kernels
+
 __all__ = ["SafetyConfig", "SafetyResult", "VelocitySafety"]
 
 
@@ -118,23 +121,61 @@ class VelocitySafety:
         angles = np.linspace(0.0, 2 * math.pi, cfg.directions, endpoint=False)
         speeds = np.asarray(cfg.speeds) * self.max_speed
         fan = (speeds[:, None] * np.exp(1j * angles)[None, :]).ravel()
-        self._fan = np.concatenate([[0.0 + 0.0j], fan])
+        fan = np.concatenate([[0.0 + 0.0j], fan])
+        self._fan_x = np.ascontiguousarray(fan.real)
+        self._fan_y = np.ascontiguousarray(fan.imag)
         self._line = np.concatenate([[0.0], np.linspace(-1.0, 1.0, 2 * len(cfg.speeds) + 1)]) * self.max_speed
 
-    def _candidates(self, requested: complex, heading: float) -> np.ndarray:
+    def _candidates(self, heading: float) -> tuple[np.ndarray, np.ndarray]:
+        """The candidate velocities besides the request: x and y arrays (m/s)."""
         if self.forward_only:
-            return np.concatenate([[requested], self._line * complex(math.cos(heading), math.sin(heading))])
-        return np.concatenate([[requested], self._fan])
+            return self._line * math.cos(heading), self._line * math.sin(heading)
+        return self._fan_x, self._fan_y
 
-    def _positions(self, p0: complex, v0: complex, u: np.ndarray) -> np.ndarray:
-        """Our position at the sample times for each candidate velocity: (n_candidates, samples) complex."""
+    def _accelerations(self, v0x: float, v0y: float, ux: np.ndarray, uy: np.ndarray):
+        """Per candidate: the time to reach it from ``v0`` at the traction limit and the acceleration vector."""
+        dvx = ux - v0x
+        dvy = uy - v0y
+        mag = np.sqrt(dvx * dvx + dvy * dvy)
+        ta = mag / self.max_accel
+        moving = mag > 1e-12
+        safe_mag = np.where(moving, mag, 1.0)
+        ax = np.where(moving, dvx / safe_mag * self.max_accel, 0.0)
+        ay = np.where(moving, dvy / safe_mag * self.max_accel, 0.0)
+        return ta, ax, ay
+
+    def _positions(self, p0x: float, p0y: float, v0x: float, v0y: float, ux: np.ndarray, uy: np.ndarray):
+        """Our position at the sample times for each candidate velocity: x and y, (n_candidates, samples)."""
         t = self._t[None, :]
-        dv = u - v0
-        mag = np.abs(dv)
-        ta = mag / self.max_accel  # time to reach the candidate velocity
-        acc = np.where(mag > 1e-12, dv / np.maximum(mag, 1e-12) * self.max_accel, 0.0)[:, None]
+        ta, ax, ay = self._accelerations(v0x, v0y, ux, uy)
         tc = np.minimum(t, ta[:, None])
-        return p0 + v0 * t + 0.5 * acc * tc * tc + acc * tc * (t - tc)
+        rest = t - tc
+        ax, ay = ax[:, None], ay[:, None]
+        px = p0x + v0x * t + 0.5 * ax * tc * tc + ax * tc * rest
+        py = p0y + v0y * t + 0.5 * ay * tc * tc + ay * tc * rest
+        return px, py
+
+    def _penalties(self, p0x, p0y, v0x, v0y, ux, uy, ox, oy, ovx, ovy, allowed, contact, first_only):
+        """Per candidate: the penetration penalty (squared depth summed in time-major order over the samples
+        and the other robots, contact weighted ten times) and the first violation time (inf: none); the
+        reference for the compiled :func:`~playbook_agent.navigation._kernels.safety_penalties`, operation for
+        operation (with ``first_only`` only the first candidate, penalty 1.0 when it violates)."""
+        if first_only:
+            ux, uy = ux[:1], uy[:1]
+        px, py = self._positions(p0x, p0y, v0x, v0y, ux, uy)  # (c, s)
+        t = self._t[:, None]
+        qx = ox[None, :] + ovx[None, :] * t  # (s, n)
+        qy = oy[None, :] + ovy[None, :] * t
+        ex = px[:, :, None] - qx[None, :, :]  # (c, s, n)
+        ey = py[:, :, None] - qy[None, :, :]
+        d = np.sqrt(ex * ex + ey * ey)
+        depth = np.maximum(allowed - 1e-3 - d, 0.0) + 10.0 * np.maximum(contact - d, 0.0)
+        bad = (depth > 0).any(axis=2)  # (c, s)
+        first = np.where(bad.any(axis=1), self._t[np.argmax(bad, axis=1)], math.inf)
+        if first_only:
+            return np.where(first < math.inf, 1.0, 0.0), first
+        sq = (depth * depth).reshape(depth.shape[0], -1)
+        return np.cumsum(sq, axis=1)[:, -1], first  # a running sum: the compiled loop's order
 
     def check(
         self,
@@ -160,60 +201,66 @@ class VelocitySafety:
             bounds: Rectangle ``(xmin, ymin, xmax, ymax)`` our centre must stay in (m); candidates that leave it
                 before the horizon are ruled out unless nothing else is left.
         """
-        req = complex(float(requested[0]), float(requested[1]))
+        rx, ry = float(requested[0]), float(requested[1])
         others = np.asarray(others, dtype=float).reshape(-1, 2)
         if others.shape[0] == 0:
-            return SafetyResult(req.real, req.imag, False, True, math.inf)
+            return SafetyResult(rx, ry, False, True, math.inf)
         ov = np.asarray(others_velocity, dtype=float).reshape(-1, 2)
         orad = np.asarray(others_radius, dtype=float).reshape(-1)
         if ov.shape != others.shape or orad.shape[0] != others.shape[0]:
             raise ValueError(
                 f"others {others.shape}, others_velocity {ov.shape} and others_radius {orad.shape} must agree"
             )
-        p0 = complex(float(position[0]), float(position[1]))
-        v0 = complex(float(velocity[0]), float(velocity[1]))
-        oz = others[:, 0] + 1j * others[:, 1]
-        ovz = ov[:, 0] + 1j * ov[:, 1]
-        limit = orad + self.radius + self.config.clearance  # (n,)
-        d0 = np.abs(oz - p0)
-        # only robots that could come within the limit during the horizon matter
-        reach = d0 - (np.abs(ovz) + self.max_speed + abs(v0)) * self.config.horizon_s
-        near = reach < limit
-        if not near.any():
-            return SafetyResult(req.real, req.imag, False, True, math.inf)
-        oz, ovz, limit, d0 = oz[near], ovz[near], limit[near], d0[near]
+        cfg = self.config
+        p0x, p0y = float(position[0]), float(position[1])
+        v0x, v0y = float(velocity[0]), float(velocity[1])
+        if _jit.JIT:
+            cx, cy = self._candidates(heading)
+            box = np.array(bounds if bounds is not None else (math.nan,) * 4, dtype=float)
+            changed, vx, vy, safe, ttv = _kernels.safety_check(
+                p0x, p0y, v0x, v0y, rx, ry, others, ov, orad, self.radius, cfg.clearance, cfg.horizon_s,
+                self.max_speed, self._t, self.max_accel, cx, cy, box,
+            )  # fmt: skip
+            return SafetyResult(float(vx), float(vy), bool(changed), bool(safe), float(ttv))
+        # only robots that could come within the limit during the horizon matter (plain floats: a few robots)
+        sqrt = math.sqrt
+        own = self.max_speed + sqrt(v0x * v0x + v0y * v0y)
+        keep = []
+        for k, ((x, y), (vx, vy), r) in enumerate(zip(others.tolist(), ov.tolist(), orad.tolist())):
+            dx, dy = x - p0x, y - p0y
+            reach = sqrt(dx * dx + dy * dy) - (sqrt(vx * vx + vy * vy) + own) * cfg.horizon_s
+            if reach < r + self.radius + cfg.clearance:
+                keep.append(k)
+        if not keep:
+            return SafetyResult(rx, ry, False, True, math.inf)
+        others, ov, orad = others[keep], ov[keep], orad[keep]
+        ox, oy = np.ascontiguousarray(others[:, 0]), np.ascontiguousarray(others[:, 1])
+        ovx, ovy = np.ascontiguousarray(ov[:, 0]), np.ascontiguousarray(ov[:, 1])
+        limit = orad + self.radius + cfg.clearance
+        ex, ey = ox - p0x, oy - p0y
+        allowed = np.minimum(limit, np.sqrt(ex * ex + ey * ey))  # inside the clearance already: no closer than now
+        contact = limit - cfg.clearance
 
-        allowed = np.minimum(limit, d0)  # inside the clearance already: no closer than now
-        contact = limit - self.config.clearance
+        def penalties(ux: np.ndarray, uy: np.ndarray, first_only: bool) -> tuple[np.ndarray, np.ndarray]:
+            return self._penalties(p0x, p0y, v0x, v0y, ux, uy, ox, oy, ovx, ovy, allowed, contact, first_only)
 
-        def penalties(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-            """Per candidate: the penetration penalty and the first violation time."""
-            ours = self._positions(p0, v0, u)  # (c, s)
-            theirs = oz[None, :] + ovz[None, :] * self._t[:, None]  # (s, n)
-            d = np.abs(ours[:, :, None] - theirs[None, :, :])  # (c, s, n)
-            depth = np.maximum(allowed - 1e-3 - d, 0.0) + 10.0 * np.maximum(contact - d, 0.0)
-            bad = (depth > 0).any(axis=2)  # (c, s)
-            first = np.where(bad.any(axis=1), self._t[np.argmax(bad, axis=1)], math.inf)
-            return (depth * depth).sum(axis=(1, 2)), first
-
-        p_req, t_req = penalties(np.array([req]))
+        p_req, t_req = penalties(np.array([rx]), np.array([ry]), True)
         if p_req[0] == 0.0:
-            return SafetyResult(req.real, req.imag, False, True, math.inf)
+            return SafetyResult(rx, ry, False, True, math.inf)
         ttv = float(t_req[0])
-        cands = self._candidates(req, heading)[1:]
-        pen, _ = penalties(cands)
+        cx, cy = self._candidates(heading)  # the fan starts with a full stop
+        pen, _ = penalties(cx, cy, False)
         if bounds is not None:
-            end = self._positions(p0, v0, cands)[:, -1]
-            inside = (
-                (end.real >= bounds[0]) & (end.real <= bounds[2]) & (end.imag >= bounds[1]) & (end.imag <= bounds[3])
-            )
+            px, py = self._positions(p0x, p0y, v0x, v0y, cx, cy)
+            ex_, ey_ = px[:, -1], py[:, -1]
+            inside = (ex_ >= bounds[0]) & (ex_ <= bounds[2]) & (ey_ >= bounds[1]) & (ey_ <= bounds[3])
             if inside.any():
                 pen = np.where(inside, pen, math.inf)
-        cost = np.abs(cands - req)
+        dx, dy = cx - rx, cy - ry
+        cost = np.sqrt(dx * dx + dy * dy)
         safe = pen == 0.0
         if safe.any():
             k = int(np.argmin(np.where(safe, cost, math.inf)))
         else:  # the least penetration (the request's distance breaks near-ties)
             k = int(np.argmin(pen + 1e-6 * cost))
-        u = cands[k]
-        return SafetyResult(float(u.real), float(u.imag), True, bool(safe[k]), ttv)
+        return SafetyResult(float(cx[k]), float(cy[k]), True, bool(safe[k]), ttv)

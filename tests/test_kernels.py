@@ -1,0 +1,128 @@
+"""The compiled planner and velocity-check loops give the Python reference's results bit for bit."""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from playbook_agent import _jit
+from playbook_agent.navigation import _kernels
+from playbook_agent.navigation.errt import ERRTConfig, ERRTPlanner, RRTPlanner
+from playbook_agent.navigation.obstacles import Obstacles
+from playbook_agent.navigation.safety import VelocitySafety
+
+pytestmark = pytest.mark.skipif(not _jit.JIT, reason="numba is not available (or SSL_SOCCER_JIT=0)")
+
+BOUNDS = (-3.0, -2.0, 3.0, 2.0)
+
+
+def _scene(rng: np.random.Generator, n_circles: int, n_boxes: int) -> Obstacles:
+    centers = rng.uniform((-2.8, -1.8), (2.8, 1.8), (n_circles, 2))
+    radii = rng.uniform(0.08, 0.3, n_circles)
+    lo = rng.uniform((-2.5, -1.5), (2.0, 1.2), (n_boxes, 2))
+    boxes = np.hstack([lo, lo + rng.uniform(0.1, 0.8, (n_boxes, 2))])
+    return Obstacles.from_circles(centers, radii, boxes, bounds=BOUNDS, margin=float(rng.choice([0.0, 0.02])))
+
+
+def _both(monkeypatch: pytest.MonkeyPatch, run):
+    """``run()`` with the compiled loops and again with the Python reference."""
+    compiled = run()
+    monkeypatch.setattr(_jit, "JIT", False)
+    reference = run()
+    monkeypatch.setattr(_jit, "JIT", True)
+    return compiled, reference
+
+
+def test_segment_test_agrees_with_the_python_one_on_random_segments() -> None:
+    rng = np.random.default_rng(3)
+    for k in range(40):
+        obs = _scene(rng, int(rng.integers(0, 12)), int(rng.integers(0, 4)))
+        bounds, circles, boxes = obs._kernel_arrays()
+        ends = rng.uniform((-3.2, -2.2, -3.2, -2.2), (3.2, 2.2, 3.2, 2.2), (200, 4))
+        ends[::4, 2:] = ends[::4, :2] + rng.normal(0, 0.08, (50, 2))  # short ones, the planner's case
+        ends[::7, 2] = ends[::7, 0]  # vertical and horizontal ones: the slab test's special cases
+        ends[::9, 3] = ends[::9, 1]
+        got = [_kernels.segment_free(*e, bounds, circles, boxes) for e in ends.tolist()]
+        want = [obs._segment_free_xy(*e) for e in ends.tolist()]
+        assert got == want, f"scene {k}"
+        assert any(got) and not all(got)
+
+
+@pytest.mark.parametrize("planner_cls", [ERRTPlanner, RRTPlanner])
+def test_compiled_tree_search_is_the_reference_one_plan_for_plan(monkeypatch, planner_cls) -> None:
+    rng = np.random.default_rng(11)
+    scenes = [_scene(rng, int(rng.integers(3, 14)), int(rng.integers(0, 3))) for _ in range(12)]
+    queries = rng.uniform((-2.9, -1.9, -2.9, -1.9), (2.9, 1.9, 2.9, 1.9), (len(scenes), 5, 4))
+
+    def run():
+        out = []
+        for config in (ERRTConfig(), ERRTConfig(max_nodes=150, goal_connect=False, cache_stale_after=None)):
+            planner = planner_cls(config, seed=5)
+            for obs, qs in zip(scenes, queries):  # the cache carries from plan to plan, as in a game
+                for sx, sy, gx, gy in qs.tolist():
+                    r = planner.plan((sx, sy), (gx, gy), obs)
+                    out.append((r.status, r.path, r.smoothed, r.nodes, r.iterations))
+        return out
+
+    compiled, reference = _both(monkeypatch, run)
+    assert compiled == reference
+    statuses = {s for s, *_ in compiled}
+    assert {"trivial", "reached"} <= statuses and statuses & {"partial", "failed"}  # every path was taken
+
+
+@pytest.mark.parametrize("forward_only", [False, True])
+def test_compiled_velocity_check_is_the_reference_one(monkeypatch, forward_only) -> None:
+    rng = np.random.default_rng(8)
+    safety = VelocitySafety(2.0, 3.0, 0.09, forward_only=forward_only)
+    cases = []
+    for _ in range(300):
+        n = int(rng.integers(0, 10))
+        p = rng.uniform(-1, 1, 2)
+        others = p + rng.normal(0, 0.5, (n, 2))
+        cases.append(
+            (
+                tuple(p),
+                tuple(rng.normal(0, 0.8, 2)),
+                tuple(rng.normal(0, 1.5, 2)),
+                others,
+                rng.normal(0, 0.7, (n, 2)),
+                np.full(n, 0.09),
+                float(rng.uniform(-math.pi, math.pi)),
+                (-1.5, -1.2, 1.5, 1.2) if rng.random() < 0.5 else None,
+            )
+        )
+
+    def run():
+        return [safety.check(*c[:6], heading=c[6], bounds=c[7]) for c in cases]
+
+    compiled, reference = _both(monkeypatch, run)
+    assert compiled == reference
+    assert sum(r.changed for r in compiled) > 30 and sum(not r.changed for r in compiled) > 30
+    assert any(r.changed and not r.safe for r in compiled)  # the least-penetration way out was taken too
+
+
+def test_the_environment_variable_switches_to_the_python_loops() -> None:
+    code = "from playbook_agent import _jit; print(_jit.JIT)"
+    env = {**os.environ, "SSL_SOCCER_JIT": "0"}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_compiled_motion_searches_return_what_their_python_source_returns() -> None:
+    from playbook_agent.motion.sync_2d import _exact_split, _least_acceleration
+    from playbook_agent.motion.trapezoid import _time
+
+    rng = np.random.default_rng(2)
+    for _ in range(2000):
+        d, v0, v1 = rng.normal(0, 2.0), rng.normal(0, 2.5), rng.uniform(-1.5, 1.5)
+        a, vm = rng.uniform(0.5, 6.0), rng.uniform(1.5, 3.0)
+        assert _time(d, v0, v1, a, vm) == _time.py_func(d, v0, v1, a, vm)
+        args = (abs(d), *rng.normal(0, 1.0, 4), a, vm, 0.1, 1.4, 1e-4, 60)
+        assert _exact_split(*args) == _exact_split.py_func(*args)
+        turn = (rng.uniform(-3.1, 3.1), rng.normal(0, 3.0), rng.uniform(0.0, 3.0), rng.uniform(5, 40), 10.0, 1e-4)
+        assert _least_acceleration(*turn) == _least_acceleration.py_func(*turn)
