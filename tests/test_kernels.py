@@ -10,11 +10,11 @@ import sys
 import numpy as np
 import pytest
 
-from playbook_agent import _jit
 from playbook_agent.navigation import _kernels
 from playbook_agent.navigation.errt import ERRTConfig, ERRTPlanner, RRTPlanner
 from playbook_agent.navigation.obstacles import Obstacles
 from playbook_agent.navigation.safety import VelocitySafety
+from sslenv import _jit
 
 pytestmark = pytest.mark.skipif(not _jit.JIT, reason="numba is not available (or SSL_SOCCER_JIT=0)")
 
@@ -107,7 +107,7 @@ def test_compiled_velocity_check_is_the_reference_one(monkeypatch, forward_only)
 
 
 def test_the_environment_variable_switches_to_the_python_loops() -> None:
-    code = "from playbook_agent import _jit; print(_jit.JIT)"
+    code = "from sslenv import _jit; print(_jit.JIT)"
     env = {**os.environ, "SSL_SOCCER_JIT": "0"}
     out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
@@ -126,3 +126,28 @@ def test_compiled_motion_searches_return_what_their_python_source_returns() -> N
         assert _exact_split(*args) == _exact_split.py_func(*args)
         turn = (rng.uniform(-3.1, 3.1), rng.normal(0, 3.0), rng.uniform(0.0, 3.0), rng.uniform(5, 40), 10.0, 1e-4)
         assert _least_acceleration(*turn) == _least_acceleration.py_func(*turn)
+
+
+def test_compiled_command_integration_is_the_trackers_python_loop(monkeypatch) -> None:
+    from experiments.bench_tracker import SmoothRandomDriver
+    from sslenv.tracking.tracker import Tracker, TrackerConfig
+    from sslenv.types import Team
+    from tests.test_tracking import FIELD, make_match
+
+    def run() -> list:
+        match = make_match("cmdragons2002", seed=4)
+        tracker = Tracker(TrackerConfig.matching(match.realism, match.physics_config), Team.BLUE, FIELD)
+        driver = SmoothRandomDriver(match, np.random.default_rng(5))
+        out = []
+        for _ in range(240):
+            commands = driver.commands()
+            tracker.add_commands(match.time, commands[: match.n_blue])
+            match.step(commands)
+            tracker.update([f.to_detection_frame(match.n_blue) for f in match.frames], now=match.time)
+            out.append(tracker.predict())
+        return out
+
+    compiled, reference = _both(monkeypatch, run)
+    assert compiled == reference
+    moved = [r for r in compiled[-1].robots(Team.BLUE) if abs(r.vx) + abs(r.vy) > 0.1]
+    assert moved  # the robots were driven: the commands were integrated

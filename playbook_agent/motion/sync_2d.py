@@ -42,8 +42,8 @@ from typing import Literal
 
 import numpy as np
 
-from playbook_agent._jit import compiled
 from playbook_agent.motion.trapezoid import Profile1D, _build, _check_target_speed, _time, check_limits
+from sslenv._jit import compiled
 
 __all__ = ["Profile2D", "SyncMethod", "plan_2d", "plan_rotation", "wrap_angle", "DEFAULT_SYNC_TOLERANCE_S"]
 
@@ -159,7 +159,7 @@ def _exact_split(
 ) -> float:
     """The acceleration split by binary search on (0, π/2): the first guess π/4, then halving steps,
     until the axis times agree within ``tolerance`` (the best split seen after ``max_iterations``).
-    (Go2Point's hottest loop: compiled, :mod:`playbook_agent._jit`.)"""
+    (Go2Point's hottest loop: compiled, :mod:`sslenv._jit`.)"""
     low, high = 0.0, _HALF_PI
     alpha = 0.5 * _HALF_PI
     best_alpha, best_time = alpha, math.inf
@@ -370,7 +370,7 @@ def _least_acceleration(
     delta: float, omega0: float, duration: float, alpha_max: float, omega_max: float, tolerance: float
 ) -> float:
     """The least acceleration bound that still turns by ``delta`` within ``duration`` (the time shrinks as the
-    bound grows), to ``tolerance``; compiled (:mod:`playbook_agent._jit`)."""
+    bound grows), to ``tolerance``; compiled (:mod:`sslenv._jit`)."""
     hi = alpha_max
     lo = alpha_max
     found = False

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from playbook_agent._jit import compiled
+from sslenv._jit import compiled
 
 __all__ = ["DEFAULT_SAFETY_FACTOR", "Segment", "Profile1D", "plan_1d", "time_1d", "check_limits"]
 
@@ -94,7 +94,7 @@ def _phases(d: float, v0: float, v1: float, a: float, vm: float) -> tuple[float,
 def _time(d: float, v0: float, v1: float, a: float, vm: float) -> float:
     """Unvalidated :func:`time_1d` for a displacement ``d`` (s): :func:`_phases` summed, the same arithmetic
     written out without building its tuple (the searches of Go2Point call this hundreds of times a frame;
-    compiled, :mod:`playbook_agent._jit`)."""
+    compiled, :mod:`sslenv._jit`)."""
     t_pre = 0.0
     if v0 > vm:
         t_pre = (v0 - vm) / a

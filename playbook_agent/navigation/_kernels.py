@@ -1,4 +1,4 @@
-"""Compiled inner loops of the planner and the velocity check (see :mod:`playbook_agent._jit`).
+"""Compiled inner loops of the planner and the velocity check (see :mod:`sslenv._jit`).
 
 Two loops dominated the cost of a playbook frame: ERRT's tree growth (a nearest-node scan and a segment test
 per iteration, hundreds of iterations for a goal the robots have boxed in) and the velocity check's fan of
@@ -16,7 +16,7 @@ import math
 
 import numpy as np
 
-from playbook_agent._jit import compiled
+from sslenv._jit import compiled
 
 __all__ = ["grow_block", "segment_free", "safety_penalties", "safety_check"]
 

@@ -75,10 +75,10 @@ from typing import Literal
 
 import numpy as np
 
-from playbook_agent import _jit
 from playbook_agent.navigation import _kernels
 from playbook_agent.navigation.obstacles import Obstacles, Rect
 from playbook_agent.navigation.smoothing import shortcut_path
+from sslenv import _jit
 
 __all__ = ["ERRTConfig", "PlanResult", "PlanStatus", "ERRTPlanner", "RRTPlanner", "path_length"]
 

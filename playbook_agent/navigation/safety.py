@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from playbook_agent import _jit
 from playbook_agent.navigation import _kernels
+from sslenv import _jit
 
 __all__ = ["SafetyConfig", "SafetyResult", "VelocitySafety"]
 

@@ -21,6 +21,8 @@ from __future__ import annotations
 
 import math
 
+from sslenv._jit import compiled
+
 __all__ = [
     "GATE_CHI2_1DOF",
     "GATE_CHI2_2DOF",
@@ -108,11 +110,7 @@ class PlanarFilter:
         ``q``); for callers that move the mean themselves (a ball carried by a robot)."""
         if dt <= 0.0:
             return
-        b, c = self.p_pv, self.p_vv
-        dt2 = dt * dt
-        self.p_pp += 2.0 * b * dt + c * dt2 + q * dt2 * dt / 3.0
-        self.p_pv = b + c * dt + q * dt2 / 2.0
-        self.p_vv = c + q * dt
+        self.p_pp, self.p_pv, self.p_vv = _covariance(self.p_pp, self.p_pv, self.p_vv, dt, q)
 
     def predict(self, dt: float, q: float, ax: float = 0.0, ay: float = 0.0) -> None:
         """Advance by ``dt`` seconds with a known constant acceleration input.
@@ -158,46 +156,9 @@ class PlanarFilter:
         """
         if dt <= 0.0:
             return
-        dx, dy = target_vx - self.vx, target_vy - self.vy
-        need = math.hypot(dx, dy)
-        x, y = self.x, self.y
-        if need < 1e-12:
-            self.x = x + self.vx * dt
-            self.y = y + self.vy * dt
-            self.predict_covariance(dt, q)
-            return
-        ux, uy = dx / need, dy / need
-        # phase 1: accelerate at the limit until the gap closes (τ = 0) or the lag takes over (τ > 0)
-        lag_gap = max_accel * time_constant
-        if max_accel == math.inf:
-            t1 = 0.0
-            if time_constant <= 0.0:
-                self.vx, self.vy = target_vx, target_vy
-                need = 0.0
-        else:
-            t1 = (need - lag_gap) / max_accel if need > lag_gap else 0.0
-            t1 = min(t1, dt)
-        if t1 > 0.0:
-            h = 0.5 * max_accel * t1 * t1
-            x += self.vx * t1 + ux * h
-            y += self.vy * t1 + uy * h
-            self.vx += ux * max_accel * t1
-            self.vy += uy * max_accel * t1
-            need -= max_accel * t1
-        rest = dt - t1
-        if rest > 0.0:
-            if time_constant > 0.0 and need > 0.0:
-                # phase 2: exponential approach v = target − gap·e^(−t/τ)
-                decay = math.exp(-rest / time_constant)
-                gx, gy = ux * need, uy * need
-                x += target_vx * rest - gx * time_constant * (1.0 - decay)
-                y += target_vy * rest - gy * time_constant * (1.0 - decay)
-                self.vx = target_vx - gx * decay
-                self.vy = target_vy - gy * decay
-            else:
-                x += self.vx * rest
-                y += self.vy * rest
-        self.x, self.y = x, y
+        self.x, self.y, self.vx, self.vy = _toward_velocity(
+            self.x, self.y, self.vx, self.vy, dt, target_vx, target_vy, max_accel, time_constant
+        )
         self.predict_covariance(dt, q)
 
     def add_velocity_impulse(self, variance: float, elapsed: float) -> None:
@@ -401,11 +362,7 @@ class AngleFilter:
         """Propagate only the covariance over ``dt`` (density ``q``, rad²/s³)."""
         if dt <= 0.0:
             return
-        b, c = self.p_aw, self.p_ww
-        dt2 = dt * dt
-        self.p_aa += 2.0 * b * dt + c * dt2 + q * dt2 * dt / 3.0
-        self.p_aw = b + c * dt + q * dt2 / 2.0
-        self.p_ww = c + q * dt
+        self.p_aa, self.p_aw, self.p_ww = _covariance(self.p_aa, self.p_aw, self.p_ww, dt, q)
 
     def predict(self, dt: float, q: float, alpha: float = 0.0) -> None:
         """Advance by ``dt`` with a known constant angular acceleration ``alpha`` (rad/s²).
@@ -436,29 +393,7 @@ class AngleFilter:
         """
         if dt <= 0.0:
             return
-        need = target_omega - self.omega
-        th = self.theta
-        if max_alpha == math.inf and time_constant <= 0.0:
-            self.omega = target_omega
-            need = 0.0
-        t1 = 0.0
-        if need != 0.0 and max_alpha != math.inf:
-            gap = abs(need) - max_alpha * time_constant
-            if gap > 0.0:
-                t1 = min(gap / max_alpha, dt)
-                a = max_alpha if need > 0 else -max_alpha
-                th += self.omega * t1 + 0.5 * a * t1 * t1
-                self.omega += a * t1
-                need = target_omega - self.omega
-        rest = dt - t1
-        if rest > 0.0:
-            if time_constant > 0.0 and need != 0.0:
-                decay = math.exp(-rest / time_constant)
-                th += target_omega * rest - need * time_constant * (1.0 - decay)
-                self.omega = target_omega - need * decay
-            else:
-                th += self.omega * rest
-        self.theta = th
+        self.theta, self.omega = _toward_rate(self.theta, self.omega, dt, target_omega, max_alpha, time_constant)
         self.predict_covariance(dt, q)
 
     def stop(self) -> None:
@@ -509,3 +444,89 @@ class AngleFilter:
 
     def __repr__(self) -> str:
         return f"AngleFilter(theta={self.theta:.4f}, omega={self.omega:.3f}, sigma={self.angle_sigma:.4f})"
+
+
+# ------------------------------------------------------------------------------ the predictions' arithmetic
+# Module functions on floats, compiled when numba is there (sslenv._jit), so that the tracker's compiled
+# command integration (sslenv.tracking._kernels) runs exactly the filters' own arithmetic.
+
+
+@compiled
+def _covariance(p11: float, p12: float, p22: float, dt: float, q: float) -> tuple[float, float, float]:
+    """A constant-velocity 2 × 2 covariance propagated over ``dt`` (> 0) with white-acceleration density ``q``."""
+    dt2 = dt * dt
+    return p11 + (2.0 * p12 * dt + p22 * dt2 + q * dt2 * dt / 3.0), p12 + p22 * dt + q * dt2 / 2.0, p22 + q * dt
+
+
+@compiled
+def _toward_velocity(
+    x: float, y: float, vx: float, vy: float, dt: float, target_vx: float, target_vy: float, max_accel: float,
+    time_constant: float,
+) -> tuple[float, float, float, float]:  # fmt: skip
+    """The mean of :meth:`PlanarFilter.predict_toward_velocity` over ``dt`` (> 0): new ``(x, y, vx, vy)``."""
+    dx, dy = target_vx - vx, target_vy - vy
+    need = math.sqrt(dx * dx + dy * dy)
+    if need < 1e-12:
+        return x + vx * dt, y + vy * dt, vx, vy
+    ux, uy = dx / need, dy / need
+    # phase 1: accelerate at the limit until the gap closes (τ = 0) or the lag takes over (τ > 0)
+    lag_gap = max_accel * time_constant
+    if max_accel == math.inf:
+        t1 = 0.0
+        if time_constant <= 0.0:
+            vx, vy = target_vx, target_vy
+            need = 0.0
+    else:
+        t1 = (need - lag_gap) / max_accel if need > lag_gap else 0.0
+        t1 = min(t1, dt)
+    if t1 > 0.0:
+        h = 0.5 * max_accel * t1 * t1
+        x += vx * t1 + ux * h
+        y += vy * t1 + uy * h
+        vx += ux * max_accel * t1
+        vy += uy * max_accel * t1
+        need -= max_accel * t1
+    rest = dt - t1
+    if rest > 0.0:
+        if time_constant > 0.0 and need > 0.0:
+            # phase 2: exponential approach v = target − gap·e^(−t/τ)
+            decay = math.exp(-rest / time_constant)
+            gx, gy = ux * need, uy * need
+            x += target_vx * rest - gx * time_constant * (1.0 - decay)
+            y += target_vy * rest - gy * time_constant * (1.0 - decay)
+            vx = target_vx - gx * decay
+            vy = target_vy - gy * decay
+        else:
+            x += vx * rest
+            y += vy * rest
+    return x, y, vx, vy
+
+
+@compiled
+def _toward_rate(
+    theta: float, omega: float, dt: float, target_omega: float, max_alpha: float, time_constant: float
+) -> tuple[float, float]:
+    """The mean of :meth:`AngleFilter.predict_toward_rate` over ``dt`` (> 0): new ``(theta, omega)``."""
+    need = target_omega - omega
+    th = theta
+    if max_alpha == math.inf and time_constant <= 0.0:
+        omega = target_omega
+        need = 0.0
+    t1 = 0.0
+    if need != 0.0 and max_alpha != math.inf:
+        gap = abs(need) - max_alpha * time_constant
+        if gap > 0.0:
+            t1 = min(gap / max_alpha, dt)
+            a = max_alpha if need > 0 else -max_alpha
+            th += omega * t1 + 0.5 * a * t1 * t1
+            omega += a * t1
+            need = target_omega - omega
+    rest = dt - t1
+    if rest > 0.0:
+        if time_constant > 0.0 and need != 0.0:
+            decay = math.exp(-rest / time_constant)
+            th += target_omega * rest - need * time_constant * (1.0 - decay)
+            omega = target_omega - need * decay
+        else:
+            th += omega * rest
+    return th, omega

@@ -51,6 +51,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from sslenv import _jit
+from sslenv.tracking import _kernels
 from sslenv.tracking.kalman import GATE_CHI2_2DOF, AngleFilter, BallFilter, PlanarFilter, noise_density
 from sslenv.types import DetectionFrame, RobotCommand, Team
 
@@ -368,13 +370,22 @@ class _BallTrack:
 class _CommandQueue:
     """Sent commands of one robot: effective times (s) and robot-frame (vx, vy, ω)."""
 
-    __slots__ = ("times", "values")
+    __slots__ = ("times", "values", "_arrays")
 
     def __init__(self) -> None:
         self.times: list[float] = []
         self.values: list[tuple[float, float, float]] = []
+        self._arrays: tuple[np.ndarray, np.ndarray] | None = None
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """The times (n,) and values (n, 3) as arrays (for the compiled integration), made once per change."""
+        if self._arrays is None:
+            values = np.array(self.values, dtype=float).reshape(-1, 3)
+            self._arrays = (np.array(self.times, dtype=float), values)
+        return self._arrays
 
     def add(self, t: float, value: tuple[float, float, float]) -> None:
+        self._arrays = None
         times = self.times
         if not times or t > times[-1] + _EPS:
             times.append(t)
@@ -392,6 +403,7 @@ class _CommandQueue:
         times = self.times
         k = bisect.bisect_right(times, t) - 1
         if k > 0:
+            self._arrays = None
             del times[:k]
             del self.values[:k]
 
@@ -726,13 +738,27 @@ class Tracker:
     def _move_commanded(
         self, robot_id: int, pose: PlanarFilter, heading: AngleFilter, t0: float, t1: float, queue: _CommandQueue
     ) -> None:
-        """Integrate the sent commands from ``t0`` to ``t1`` (one piece per control period)."""
+        """Integrate the sent commands from ``t0`` to ``t1`` (one piece per control period); compiled when
+        numba is there (:func:`sslenv.tracking._kernels.move_commanded`, the same arithmetic)."""
         times, values = queue.times, queue.values
         n = len(times)
         vmax, amax, wmax, alpha, lateral = self._limits.get(robot_id, self._default_limits)
         tau = self.config.command_time_constant_s
         period = self.config.control_period_s
         q, qw = self._q_own, self._qw_own
+        if _jit.JIT:
+            s = np.array(
+                [pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv]
+                + [heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww]
+            )
+            times_a, values_a = queue.arrays()
+            _kernels.move_commanded(
+                s, times_a, values_a, t0, t1, vmax, amax, wmax, alpha, lateral, tau, period, q, qw,
+                self._q_opp, self._qw_opp, _EPS,
+            )  # fmt: skip
+            pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv = s[:7].tolist()
+            heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww = s[7:].tolist()
+            return
         t = t0
         i = bisect.bisect_right(times, t0 + _EPS) - 1
         if i < 0:  # before the first command: constant velocity
@@ -757,7 +783,7 @@ class Tracker:
             th0 = heading.theta - heading.omega * (t - start)
             cth, sth = cos(th0), sin(th0)
             tx, ty = cth * ux - sth * uy, sth * ux + cth * uy
-            speed = math.hypot(tx, ty)
+            speed = math.sqrt(tx * tx + ty * ty)
             if speed > vmax:
                 k = vmax / speed
                 tx, ty = tx * k, ty * k
