@@ -151,3 +151,24 @@ def test_compiled_command_integration_is_the_trackers_python_loop(monkeypatch) -
     assert compiled == reference
     moved = [r for r in compiled[-1].robots(Team.BLUE) if abs(r.vx) + abs(r.vy) > 0.1]
     assert moved  # the robots were driven: the commands were integrated
+
+
+def test_command_queue_arrays_follow_its_lists_through_appends_inserts_and_forgetting() -> None:
+    from sslenv.tracking.tracker import _CommandQueue
+
+    rng = np.random.default_rng(6)
+    queue = _CommandQueue()
+    t = 0.0
+    for step in range(600):
+        r = rng.random()
+        if r < 0.8:
+            t += 1 / 60
+            queue.add(t, tuple(rng.normal(size=3)))
+        elif r < 0.9 and queue.times:  # out of order: sent again for an earlier instant, or in between
+            when = float(rng.choice(queue.times)) + (0.0 if rng.random() < 0.5 else 0.004)
+            queue.add(when, tuple(rng.normal(size=3)))
+        else:
+            queue.forget_before(t - float(rng.uniform(0.0, 0.5)))
+        times, values = queue.arrays()
+        assert times.tolist() == queue.times, step
+        assert [tuple(v) for v in values.tolist()] == [tuple(v) for v in queue.values], step

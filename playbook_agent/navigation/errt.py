@@ -218,6 +218,7 @@ class ERRTPlanner:
         self._cache: np.ndarray | None = None  # (cache_size, 2), filled on the first plan
         # The same slots for the search: a waypoint, or None for a slot holding a random state (fresh_random_states)
         self._cache_points: list[Point | None] = []
+        self._mirror: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # see _cache_arrays
         self._last_work: tuple[Obstacles, tuple[float, ...], Obstacles] | None = None  # see _working_obstacles
 
     # ------------------------------------------------------------------ parameters
@@ -370,6 +371,7 @@ class ERRTPlanner:
         return obstacles if obstacles.bounds == b else obstacles.with_bounds(b)  # type: ignore[arg-type]
 
     def _init_cache(self, box: Rect) -> None:
+        self._mirror = None
         self._cache = self._random_points(self._config.cache_size, box)
         if self._config.fresh_random_states:
             self._cache_points = [None] * self._config.cache_size
@@ -450,11 +452,24 @@ class ERRTPlanner:
         return status, chain, n - 1, it
 
     def _cache_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The search's cache slots as arrays for the compiled loop: x, y and whether the slot holds a point."""
-        pts = self._cache_points
-        ok = np.array([q is not None for q in pts], dtype=np.bool_)
-        xy = np.array([q if q is not None else (0.0, 0.0) for q in pts], dtype=float).reshape(-1, 2)
-        return np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1]), ok
+        """The search's cache slots as arrays for the compiled loop: x, y and whether the slot holds a point
+        (made from :attr:`_cache_points` once, then kept in step by :meth:`_set_slot`)."""
+        if self._mirror is None:
+            pts = self._cache_points
+            ok = np.array([q is not None for q in pts], dtype=np.bool_)
+            xy = np.array([q if q is not None else (0.0, 0.0) for q in pts], dtype=float).reshape(-1, 2)
+            self._mirror = (np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1]), ok)
+        return self._mirror
+
+    def _set_slot(self, k: int, q: Point | None) -> None:
+        """Cache slot ``k`` now holds waypoint ``q`` (None: a random state)."""
+        self._cache_points[k] = q
+        if self._mirror is not None:
+            xs, ys, ok = self._mirror
+            if q is None:
+                ok[k] = False
+            else:
+                xs[k], ys[k], ok[k] = q[0], q[1], True
 
     def _grow_python(
         self, root: Point, goal: Point, work: Obstacles, box: Rect, t0: float, n_max: int
@@ -623,15 +638,14 @@ class ERRTPlanner:
         reached = status in ("trivial", "reached")
         if points and (reached or self._rng.random() < self._config.cache_write_probability):
             slots = self._rng.integers(0, cache.shape[0], len(points)).tolist()
-            cached = self._cache_points
             for k, q in zip(slots, points):
-                cached[k] = q
+                self._set_slot(k, q)
         else:
             k = int(self._rng.integers(0, cache.shape[0]))
             u, v = self._rng.random(2).tolist()
             q = (box[0] + u * (box[2] - box[0]), box[1] + v * (box[3] - box[1]))
             cache[k] = q  # the array holds the slots' random states, the list what the search uses
-            self._cache_points[k] = None if self._config.fresh_random_states else q
+            self._set_slot(k, None if self._config.fresh_random_states else q)
 
 
 class RRTPlanner(ERRTPlanner):

@@ -368,29 +368,56 @@ class _BallTrack:
 
 
 class _CommandQueue:
-    """Sent commands of one robot: effective times (s) and robot-frame (vx, vy, ω)."""
+    """Sent commands of one robot: effective times (s) and robot-frame (vx, vy, ω).
 
-    __slots__ = ("times", "values", "_arrays")
+    The lists are the record; :meth:`arrays` mirrors them in NumPy buffers for the compiled integration,
+    appended to in step with :meth:`add` (commands come in time order) and rebuilt only after an insertion
+    out of order."""
+
+    __slots__ = ("times", "values", "_t", "_v", "_lo", "_hi", "_synced")
 
     def __init__(self) -> None:
         self.times: list[float] = []
         self.values: list[tuple[float, float, float]] = []
-        self._arrays: tuple[np.ndarray, np.ndarray] | None = None
+        self._t = np.empty(64)
+        self._v = np.empty((64, 3))
+        self._lo = self._hi = 0  # the live rows of the buffers
+        self._synced = True
 
     def arrays(self) -> tuple[np.ndarray, np.ndarray]:
-        """The times (n,) and values (n, 3) as arrays (for the compiled integration), made once per change."""
-        if self._arrays is None:
-            values = np.array(self.values, dtype=float).reshape(-1, 3)
-            self._arrays = (np.array(self.times, dtype=float), values)
-        return self._arrays
+        """Views of the times (n,) and values (n, 3) as arrays."""
+        if not self._synced:
+            n = len(self.times)
+            cap = max(64, 2 * n)
+            self._t = np.empty(cap)
+            self._v = np.empty((cap, 3))
+            if n:
+                self._t[:n] = self.times
+                self._v[:n] = self.values
+            self._lo, self._hi, self._synced = 0, n, True
+        return self._t[self._lo : self._hi], self._v[self._lo : self._hi]
+
+    def _append(self, t: float, value: tuple[float, float, float]) -> None:
+        if self._hi == self._t.shape[0]:  # full: move the live rows to the front, or grow
+            n = self._hi - self._lo
+            cap = self._t.shape[0] if n < self._t.shape[0] // 2 else 2 * self._t.shape[0]
+            t_new, v_new = np.empty(cap), np.empty((cap, 3))
+            t_new[:n] = self._t[self._lo : self._hi]
+            v_new[:n] = self._v[self._lo : self._hi]
+            self._t, self._v, self._lo, self._hi = t_new, v_new, 0, n
+        self._t[self._hi] = t
+        self._v[self._hi] = value
+        self._hi += 1
 
     def add(self, t: float, value: tuple[float, float, float]) -> None:
-        self._arrays = None
         times = self.times
         if not times or t > times[-1] + _EPS:
             times.append(t)
             self.values.append(value)
+            if self._synced:
+                self._append(t, value)
             return
+        self._synced = False
         i = bisect.bisect_left(times, t - _EPS)
         if i < len(times) and abs(times[i] - t) <= _EPS:
             self.values[i] = value  # sent again for the same instant: the newer one counts
@@ -403,9 +430,10 @@ class _CommandQueue:
         times = self.times
         k = bisect.bisect_right(times, t) - 1
         if k > 0:
-            self._arrays = None
             del times[:k]
             del self.values[:k]
+            if self._synced:
+                self._lo += k
 
 
 class Tracker:
