@@ -488,7 +488,10 @@ class Obstacles:
         for start in range(0, radii.shape[0], 20):
             rr = radii[start : start + 20]
             q = (base[None, None, :] + rr[:, None, None] * ring[None, :, :]).reshape(-1, 2)
-            q = np.array([self.clamp_to_bounds(v) for v in q])
+            if self._bounds_eff is not None:  # clamp_to_bounds on every row
+                x0, y0, x1, y1 = self._bounds_eff
+                q[:, 0] = np.minimum(np.maximum(q[:, 0], x0), x1)
+                q[:, 1] = np.minimum(np.maximum(q[:, 1], y0), y1)
             ok = self.point_free(q)
             if np.any(ok):
                 q = q[ok]
