@@ -7,28 +7,61 @@ Python source returns, bit for bit; ``tests/test_kernels.py`` holds every kernel
 
 Without numba (a Python version it does not support yet), or with ``SSL_SOCCER_JIT=0`` in the environment,
 :func:`compiled` returns the function unchanged and the callers use their Python paths; :data:`JIT` says
-which is in use. The first call of a compiled function in a process loads its machine code from numba's
-on-disk cache (``__pycache__``, or ``NUMBA_CACHE_DIR``), or compiles it once (about a second per kernel).
+which is in use.
+
+The machine code is cached on disk, so only the first process compiles (about 6 s for all kernels; later
+processes load it in a fraction of a second). numba keys a cached function on its own file only, while a
+kernel here may inline functions of other files (the tracker's integration calls the Kalman filters'
+arithmetic): a cache made before such a file changed would go on running the old code. So the cache lives
+in a directory named by a hash of every file in :data:`KERNEL_SOURCES` (under ``$XDG_CACHE_HOME`` or
+``~/.cache``, ``ssl-soccer/numba-<hash>``): any change to any of them starts a fresh cache. A
+``NUMBA_CACHE_DIR`` set by the user is left alone.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
 from collections.abc import Callable
+from pathlib import Path
 from typing import TypeVar
 
-__all__ = ["JIT", "compiled"]
+__all__ = ["JIT", "KERNEL_SOURCES", "cache_dir", "compiled"]
 
 F = TypeVar("F", bound=Callable)
+
+_ROOT = Path(__file__).resolve().parent.parent
+KERNEL_SOURCES = (
+    "sslenv/tracking/kalman.py",
+    "sslenv/tracking/_kernels.py",
+    "playbook_agent/navigation/_kernels.py",
+    "playbook_agent/motion/trapezoid.py",
+    "playbook_agent/motion/sync_2d.py",
+)
+"""Every module with :func:`compiled` functions, relative to the installation root (a test keeps it complete)."""
+
+
+def cache_dir() -> Path:
+    """The cache directory for this version of the kernel sources."""
+    digest = hashlib.sha256()
+    for rel in KERNEL_SOURCES:
+        path = _ROOT / rel
+        digest.update(rel.encode())
+        digest.update(path.read_bytes() if path.exists() else b"missing")
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return base / "ssl-soccer" / f"numba-{digest.hexdigest()[:16]}"
 
 
 def _load_njit():
     if os.environ.get("SSL_SOCCER_JIT", "1").strip().lower() in ("0", "false", "no", "off"):
         return None
     try:
+        import numba
         from numba import njit
     except ImportError:  # pragma: no cover - numba is a dependency; this is the fallback's path
         return None
+    if not os.environ.get("NUMBA_CACHE_DIR"):
+        numba.config.CACHE_DIR = str(cache_dir())
     return njit
 
 

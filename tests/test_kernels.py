@@ -172,3 +172,14 @@ def test_command_queue_arrays_follow_its_lists_through_appends_inserts_and_forge
         times, values = queue.arrays()
         assert times.tolist() == queue.times, step
         assert [tuple(v) for v in values.tolist()] == [tuple(v) for v in queue.values], step
+
+
+def test_every_module_with_compiled_functions_keys_the_cache() -> None:
+    root = _jit._ROOT
+    using = sorted(
+        str(p.relative_to(root))
+        for package in ("sslenv", "playbook_agent")
+        for p in (root / package).rglob("*.py")
+        if "@compiled" in p.read_text(encoding="utf-8") and p.name != "_jit.py"
+    )
+    assert using == sorted(_jit.KERNEL_SOURCES)

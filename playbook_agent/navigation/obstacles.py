@@ -764,5 +764,25 @@ def obstacles_from_world(
         dist = math.hypot(b.x - own_p[0], b.y - own_p[1])
         centers.append(centre)
         radii.append(robot_radius + ball_clearance(dist, ball_radius[0], ball_radius[1], *ball_shrink_distances))
-    boxes = np.concatenate([goal_boxes(fld, robot_radius), defense_area_boxes(fld, defense_areas, robot_radius)])
-    return Obstacles.from_circles(centers, radii, boxes, field_bounds(fld, robot_radius), margin)
+    boxes, bounds = _static_obstacles(fld, defense_areas, robot_radius)
+    return Obstacles.from_circles(centers, radii, boxes, bounds, margin)
+
+
+_STATIC: dict[tuple[FieldGeometry, str, float], tuple[np.ndarray, Rect]] = {}
+
+
+def _static_obstacles(field: FieldGeometry, defense_areas: str, robot_radius: float) -> tuple[np.ndarray, Rect]:
+    """The goal and defense-area boxes (read-only) and the bounds of a field, made once per field, area choice
+    and radius (every plan of every robot needs them)."""
+    key = (field, defense_areas, robot_radius)
+    hit = _STATIC.get(key)
+    if hit is None:
+        boxes = np.concatenate(
+            [goal_boxes(field, robot_radius), defense_area_boxes(field, defense_areas, robot_radius)]
+        )
+        boxes.setflags(write=False)
+        hit = (boxes, field_bounds(field, robot_radius))
+        if len(_STATIC) > 256:  # many fields or radii (a sweep): start over rather than grow without bound
+            _STATIC.clear()
+        _STATIC[key] = hit
+    return hit
