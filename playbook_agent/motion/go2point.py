@@ -102,10 +102,8 @@ class MotionCommand:
             kick: Kick action (0 for none).
             dribble: Dribbler action (0 for off).
         """
-        action = np.array(
-            [self.vx / spec.max_speed, self.vy / spec.max_speed, self.omega / spec.peak_angular_speed, kick, dribble]
-        )
-        return np.clip(action, -1.0, 1.0)
+        raw = (self.vx / spec.max_speed, self.vy / spec.max_speed, self.omega / spec.peak_angular_speed, kick, dribble)
+        return np.array([min(max(v, -1.0), 1.0) for v in raw])  # np.clip's values, without its call overhead
 
 
 @dataclass(frozen=True)

@@ -289,7 +289,7 @@ class RobotController:
     def _output(self, motion: MotionCommand, request: MotionRequest, final: bool) -> ControlOutput:
         kick = request.kick / self.kick_max_speed if request.kick > 0 else 0.0
         action = motion.to_action(self.spec, kick=min(kick, 1.0), dribble=1.0 if request.dribble else 0.0)
-        if not np.all(np.isfinite(action)):
+        if not all(math.isfinite(v) for v in action.tolist()):
             raise FloatingPointError(f"non-finite action {action!r} for request {request!r}")
         return ControlOutput(action, (motion.vx, motion.vy, motion.omega), motion, final)
 
