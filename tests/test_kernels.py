@@ -53,6 +53,22 @@ def test_segment_test_agrees_with_the_python_one_on_random_segments() -> None:
         assert any(got) and not all(got)
 
 
+def test_compiled_nearest_free_point_is_the_reference_one(monkeypatch) -> None:
+    rng = np.random.default_rng(9)
+    scenes = [_scene(rng, int(rng.integers(1, 16)), int(rng.integers(0, 4))) for _ in range(30)]
+    points = rng.uniform((-3.3, -2.3), (3.3, 2.3), (len(scenes), 40, 2))
+    for obs, pts in zip(scenes, points):  # points inside the circles, where the candidates are needed
+        pts[:10] = obs.centers[rng.integers(0, obs.n_circles, 10)] + rng.normal(0, 0.05, (10, 2))
+
+    def run():
+        return [obs.nearest_free_point(p) for obs, pts in zip(scenes, points) for p in pts.tolist()]
+
+    compiled, reference = _both(monkeypatch, run)
+    assert compiled == reference
+    moved = sum(q != tuple(p) for q, p in zip(compiled, points.reshape(-1, 2).tolist()))
+    assert moved > 200
+
+
 @pytest.mark.parametrize("planner_cls", [ERRTPlanner, RRTPlanner])
 def test_compiled_tree_search_is_the_reference_one_plan_for_plan(monkeypatch, planner_cls) -> None:
     rng = np.random.default_rng(11)

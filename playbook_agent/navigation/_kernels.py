@@ -18,7 +18,7 @@ import numpy as np
 
 from sslenv._jit import compiled
 
-__all__ = ["grow_block", "segment_free", "safety_penalties", "safety_check"]
+__all__ = ["grow_block", "nearest_free_candidate", "point_free", "safety_check", "safety_penalties", "segment_free"]
 
 
 @compiled
@@ -396,3 +396,117 @@ def safety_check(
     if best >= 0:
         return True, cand_x[best], cand_y[best], True, t_req[0]
     return True, cand_x[least], cand_y[least], False, t_req[0]
+
+
+@compiled
+def point_free(x, y, bounds, circles, boxes):  # pragma: no cover - compiled
+    """:meth:`Obstacles._point_free_xy` over the arrays of :func:`segment_free`."""
+    if not math.isnan(bounds[0]) and not (bounds[0] <= x <= bounds[2] and bounds[1] <= y <= bounds[3]):
+        return False
+    for k in range(circles.shape[0]):
+        dx = x - circles[k, 0]
+        dy = y - circles[k, 1]
+        if dx * dx + dy * dy < circles[k, 2]:
+            return False
+    for k in range(boxes.shape[0]):
+        if boxes[k, 0] < x < boxes[k, 2] and boxes[k, 1] < y < boxes[k, 3]:
+            return False
+    return True
+
+
+@compiled
+def _clamped(x, y, bounds):  # pragma: no cover - compiled
+    if math.isnan(bounds[0]):
+        return x, y
+    return min(max(x, bounds[0]), bounds[2]), min(max(y, bounds[1]), bounds[3])
+
+
+@compiled
+def _try(qx, qy, px, py, bounds, circles, boxes, best):  # pragma: no cover - compiled
+    """Candidate ``q`` (clamped into the bounds) against the best so far ``best = [found, x, y, d]``."""
+    qx, qy = _clamped(qx, qy, bounds)
+    if point_free(qx, qy, bounds, circles, boxes):
+        ex = qx - px
+        ey = qy - py
+        d = math.sqrt(ex * ex + ey * ey)
+        if d < best[3]:
+            best[0] = 1.0
+            best[1] = qx
+            best[2] = qy
+            best[3] = d
+
+
+@compiled
+def nearest_free_candidate(px, py, bounds, circles, radii, boxes, eps):  # pragma: no cover - compiled
+    """The candidate part of :meth:`Obstacles.nearest_free_point` for a point that is not free: the nearest
+    free one of the clamped point, radial projections out of the circles within 0.3 m, the pairwise
+    intersections of those circles and the faces of the boxes holding it, all ``eps`` past the edge, in the
+    reference's order. Returns ``(found, x, y)``."""
+    best = np.array([0.0, 0.0, 0.0, math.inf])
+    bx, by = _clamped(px, py, bounds)
+    _try(bx, by, px, py, bounds, circles, boxes, best)
+    k = circles.shape[0]
+    near = np.empty((k, 3))
+    m = 0
+    for i in range(k):
+        cx = circles[i, 0]
+        cy = circles[i, 1]
+        r = radii[i] + eps
+        dx = bx - cx
+        dy = by - cy
+        dist = math.sqrt(dx * dx + dy * dy)
+        if dist < r + 0.3:
+            if dist > 1e-12:
+                ux = dx / dist
+                uy = dy / dist
+            else:
+                ux = 1.0
+                uy = 0.0
+            _try(cx + ux * r, cy + uy * r, px, py, bounds, circles, boxes, best)
+            near[m, 0] = cx
+            near[m, 1] = cy
+            near[m, 2] = r
+            m += 1
+    for i in range(m):
+        x0 = near[i, 0]
+        y0 = near[i, 1]
+        r0 = near[i, 2]
+        for j in range(i + 1, m):
+            x1 = near[j, 0]
+            y1 = near[j, 1]
+            r1 = near[j, 2]
+            ex = x1 - x0
+            ey = y1 - y0
+            d = math.sqrt(ex * ex + ey * ey)
+            if d < 1e-12 or d > r0 + r1 or d < abs(r0 - r1):
+                continue
+            a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
+            h = math.sqrt(max(r0 * r0 - a * a, 0.0))
+            ux = ex / d
+            uy = ey / d
+            mx = x0 + a * ux
+            my = y0 + a * uy
+            for s in (1.0, -1.0):
+                qx = mx - s * h * uy
+                qy = my + s * h * ux
+                for c in range(2):  # nudge outward from both centres so the point is free of both
+                    ccx = x0 if c == 0 else x1
+                    ccy = y0 if c == 0 else y1
+                    wx = qx - ccx
+                    wy = qy - ccy
+                    nn = math.sqrt(wx * wx + wy * wy)
+                    if nn > 0:
+                        qx = qx + wx / nn * eps
+                        qy = qy + wy / nn * eps
+                _try(qx, qy, px, py, bounds, circles, boxes, best)
+    for i in range(boxes.shape[0]):
+        x0 = boxes[i, 0]
+        y0 = boxes[i, 1]
+        x1 = boxes[i, 2]
+        y1 = boxes[i, 3]
+        if x0 < bx < x1 and y0 < by < y1:
+            _try(x0 - eps, by, px, py, bounds, circles, boxes, best)
+            _try(x1 + eps, by, px, py, bounds, circles, boxes, best)
+            _try(bx, y0 - eps, px, py, bounds, circles, boxes, best)
+            _try(bx, y1 + eps, px, py, bounds, circles, boxes, best)
+    return best[0] > 0.0, best[1], best[2]

@@ -36,6 +36,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from playbook_agent.navigation import _kernels
+from sslenv import _jit
 from sslenv.field import FieldGeometry
 
 if TYPE_CHECKING:
@@ -452,13 +454,19 @@ class Obstacles:
         if self._point_free_xy(px, py):
             return (px, py)
         bx, by = self.clamp_to_bounds((px, py))
+        if _jit.JIT:  # the candidates compiled (the same ones, in the same order)
+            bounds, circles, boxes = self._kernel_arrays()
+            found, x, y = _kernels.nearest_free_candidate(px, py, bounds, circles, self._r_eff, boxes, _ESCAPE_EPS)
+            if found:
+                return (float(x), float(y))
+            return self._ring_search(px, py, bx, by, max_search_m)
         cands: list[tuple[float, float]] = [(bx, by)]
-        hypot = math.hypot
+        sqrt = math.sqrt
         near: list[tuple[float, float, float]] = []
         for (cx, cy, _), r in zip(self._circle_list, self._r_eff.tolist()):
             r += _ESCAPE_EPS
             dx, dy = bx - cx, by - cy
-            dist = hypot(dx, dy)
+            dist = sqrt(dx * dx + dy * dy)
             if dist < r + 0.3:
                 ux, uy = (dx / dist, dy / dist) if dist > 1e-12 else (1.0, 0.0)
                 cands.append((cx + ux * r, cy + uy * r))
@@ -475,11 +483,16 @@ class Obstacles:
         for q in cands:
             q = self.clamp_to_bounds(q)
             if self._point_free_xy(q[0], q[1]):
-                d = hypot(q[0] - px, q[1] - py)
+                ex, ey = q[0] - px, q[1] - py
+                d = sqrt(ex * ex + ey * ey)
                 if d < best_d:
                     best, best_d = q, d
         if best is not None:
             return best
+        return self._ring_search(px, py, bx, by, max_search_m)
+
+    def _ring_search(self, px: float, py: float, bx: float, by: float, max_search_m: float) -> tuple[float, float]:
+        """:meth:`nearest_free_point`'s fallback: rings of 72 points every 5 mm round the clamped point."""
         p = np.array([px, py])
         base = np.array([bx, by])
         radii = np.arange(0.005, max_search_m + 1e-9, 0.005)
@@ -557,7 +570,8 @@ def _circle_intersections(c0: tuple[float, float, float], c1: tuple[float, float
     """The two intersection points of circles ``(x, y, r)``, each nudged ``_ESCAPE_EPS`` out of both."""
     x0, y0, r0 = c0
     x1, y1, r1 = c1
-    d = math.hypot(x1 - x0, y1 - y0)
+    ex, ey = x1 - x0, y1 - y0
+    d = math.sqrt(ex * ex + ey * ey)
     if d < 1e-12 or d > r0 + r1 or d < abs(r0 - r1):
         return []
     a = (r0 * r0 - r1 * r1 + d * d) / (2 * d)
@@ -569,7 +583,7 @@ def _circle_intersections(c0: tuple[float, float, float], c1: tuple[float, float
         qx, qy = mx - s * h * uy, my + s * h * ux
         for cx, cy, _ in (c0, c1):  # nudge outward from both centres so the point is free of both
             wx, wy = qx - cx, qy - cy
-            n = math.hypot(wx, wy)
+            n = math.sqrt(wx * wx + wy * wy)
             if n > 0:
                 qx, qy = qx + wx / n * _ESCAPE_EPS, qy + wy / n * _ESCAPE_EPS
         out.append((qx, qy))
