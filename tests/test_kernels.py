@@ -145,23 +145,11 @@ def test_compiled_motion_searches_return_what_their_python_source_returns() -> N
 
 
 def test_compiled_command_integration_is_the_trackers_python_loop(monkeypatch) -> None:
-    from experiments.bench_tracker import SmoothRandomDriver
-    from sslenv.tracking.tracker import Tracker, TrackerConfig
     from sslenv.types import Team
-    from tests.test_tracking import FIELD, make_match
+    from tests.test_tracking import tracked_predictions
 
     def run() -> list:
-        match = make_match("cmdragons2002", seed=4)
-        tracker = Tracker(TrackerConfig.matching(match.realism, match.physics_config), Team.BLUE, FIELD)
-        driver = SmoothRandomDriver(match, np.random.default_rng(5))
-        out = []
-        for _ in range(240):
-            commands = driver.commands()
-            tracker.add_commands(match.time, commands[: match.n_blue])
-            match.step(commands)
-            tracker.update([f.to_detection_frame(match.n_blue) for f in match.frames], now=match.time)
-            out.append(tracker.predict())
-        return out
+        return tracked_predictions("cmdragons2002", 4, 5)
 
     compiled, reference = _both(monkeypatch, run)
     assert compiled == reference

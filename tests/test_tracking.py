@@ -430,21 +430,24 @@ def test_latency_compensated_prediction_beats_the_raw_detection_threefold():
     assert result["latency_s"] == pytest.approx(0.1)
 
 
-def test_same_inputs_same_estimates():
-    def run() -> list:
-        match = make_match("realistic", seed=11)
-        tracker = Tracker(TrackerConfig.matching(match.realism, match.physics_config), Team.BLUE, FIELD)
-        driver = SmoothRandomDriver(match, np.random.default_rng(12))
-        out = []
-        for _ in range(240):
-            commands = driver.commands()
-            tracker.add_commands(match.time, commands[: match.n_blue])
-            match.step(commands)
-            tracker.update([f.to_detection_frame(match.n_blue) for f in match.frames], now=match.time)
-            out.append(tracker.predict())
-        return out
+def tracked_predictions(realism: str, seed: int, driver_seed: int, steps: int = 240) -> list:
+    """The tracker's prediction after each of ``steps`` control steps of randomly driven robots, our commands
+    recorded."""
+    match = make_match(realism, seed=seed)
+    tracker = Tracker(TrackerConfig.matching(match.realism, match.physics_config), Team.BLUE, FIELD)
+    driver = SmoothRandomDriver(match, np.random.default_rng(driver_seed))
+    out = []
+    for _ in range(steps):
+        commands = driver.commands()
+        tracker.add_commands(match.time, commands[: match.n_blue])
+        match.step(commands)
+        tracker.update([f.to_detection_frame(match.n_blue) for f in match.frames], now=match.time)
+        out.append(tracker.predict())
+    return out
 
-    assert run() == run()
+
+def test_same_inputs_same_estimates():
+    assert tracked_predictions("realistic", 11, 12) == tracked_predictions("realistic", 11, 12)
 
 
 def test_config_validation_and_matching():

@@ -18,12 +18,15 @@ Contract (after OMPL's ``RRT`` and ER-Force's path planner):
   just the start, or the start and its escape point);
 - the probabilities are settable (:attr:`ERRTPlanner.config` is replaceable, with validation).
 
-Nearest-node search: the tree lives in a preallocated complex NumPy array (x + iy) and the nearest node is
-``argmin |z − target|``. Measured on the development machine (2 cores, NumPy 2.4): 1.3 µs at 20 nodes, 1.5 µs
-at 100 and 2.2 µs at 400 (a Python list scan wins only below ~10 nodes), against 24–47 µs for rebuilding a
-``scipy.spatial.cKDTree`` (leaf 16) per query (it cannot insert incrementally), 4–11 µs for an (N, 2) array and
-2–27 µs for a Python loop. At ≤ 400 nodes the vectorised scan is the "vectorised equivalent" of the 2002 KD-tree
-that SPEC §9 allows.
+Nearest-node search: a linear scan of the tree (≤ 400 nodes) for the smallest *squared* distance, the
+"vectorised equivalent" of the 2002 KD-tree that SPEC §9 allows (rebuilding a ``scipy.spatial.cKDTree`` per
+query cost 24–47 µs; it cannot insert incrementally). The loop runs compiled
+(:func:`~playbook_agent.navigation._kernels.grow_block`, see :mod:`sslenv._jit`) — one block of 64 random
+draws per call, the same draws and the same tree as the Python loop, :meth:`ERRTPlanner._grow_python`, which
+stays as the reference and the path without numba. Squared distances, not NumPy's complex ``abs``: that one
+rounds differently from machine to machine (its SIMD loops), so the same seed could grow another tree
+elsewhere. Plan time on ``bench errt`` (2026-12-24): median 0.11 ms, p99 0.35 ms; in one game played both
+ways the compiled growth took 0.17 ms a plan against 2.03 ms (docs/benchmarks.md).
 
 Deviations from the 2002 paper (each switchable in :class:`ERRTConfig`; figures from ``bench errt`` with its
 defaults — 300 static scenes, 50 replanning sequences of 60 frames, seed 0 — on the 2-core development machine;
@@ -436,19 +439,7 @@ class ERRTPlanner:
                 draws, it, n_max, zx, zy, parent, n, best, best_d2, goal_blocked, gx, gy, params,
                 cache_x, cache_y, cache_ok, bounds, circles, boxes,
             )  # fmt: skip
-        end = reached if reached >= 0 else best
-        xs, ys, up = zx.tolist(), zy.tolist(), parent.tolist()
-        chain = []
-        j = end
-        while j >= 0:
-            chain.append((xs[j], ys[j]))
-            j = up[j]
-        chain.reverse()
-        if reached >= 0:
-            chain[-1] = (gx, gy)  # exact
-            status: PlanStatus = "reached"
-        else:
-            status = "partial" if len(chain) > 1 else "failed"
+        status, chain = _tree_path(zx.tolist(), zy.tolist(), parent.tolist(), reached, best, goal)
         return status, chain, n - 1, it
 
     def _cache_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -582,18 +573,7 @@ class ERRTPlanner:
                 n += 1
                 reached = n - 1
                 break
-        end = reached if reached >= 0 else best
-        chain = []
-        j = end
-        while j >= 0:
-            chain.append((xs[j], ys[j]))
-            j = parent[j]
-        chain.reverse()
-        if reached >= 0:
-            chain[-1] = (gx, gy)  # exact
-            status: PlanStatus = "reached"
-        else:
-            status = "partial" if len(chain) > 1 else "failed"
+        status, chain = _tree_path(xs, ys, parent, reached, best, goal)
         return status, chain, n - 1, it
 
     def _finish(
@@ -646,6 +626,23 @@ class ERRTPlanner:
             q = (box[0] + u * (box[2] - box[0]), box[1] + v * (box[3] - box[1]))
             cache[k] = q  # the array holds the slots' random states, the list what the search uses
             self._set_slot(k, None if self._config.fresh_random_states else q)
+
+
+def _tree_path(
+    xs: list[float], ys: list[float], parent: list[int], reached: int, best: int, goal: Point
+) -> tuple[PlanStatus, list[Point]]:
+    """The status and the tree path from the root to the goal node (``reached`` ≥ 0) or to the node nearest
+    the goal (``best``)."""
+    chain = []
+    j = reached if reached >= 0 else best
+    while j >= 0:
+        chain.append((xs[j], ys[j]))
+        j = parent[j]
+    chain.reverse()
+    if reached >= 0:
+        chain[-1] = goal  # exact
+        return "reached", chain
+    return ("partial" if len(chain) > 1 else "failed"), chain
 
 
 class RRTPlanner(ERRTPlanner):

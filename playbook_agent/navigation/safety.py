@@ -14,8 +14,11 @@ This is a dynamic-window style filter, the layer most modern SSL teams keep unde
 system had no such layer (its planner alone avoided robots). Measured on the crossing benchmark
 (``ssl-soccer bench crossing``), see docs/benchmarks.md.
 
-The candidate set is fixed per instance (directions × speeds, plus the command and a full stop), so a check
-is a few NumPy array operations: about 40 µs for 10 robots on the development machine.
+The candidate set is fixed per instance (directions × speeds, plus the command and a full stop). The check
+runs compiled (:func:`~playbook_agent.navigation._kernels.safety_check`, see :mod:`sslenv._jit`): about
+10 µs for 9 other robots when the request is safe and 36 µs when the fan is searched, against 104 µs and
+389 µs for the NumPy reference (:meth:`VelocitySafety._penalties` and the rest of :meth:`VelocitySafety.check`,
+which give the same results bit for bit and run without numba).
 """
 
 from __future__ import annotations
