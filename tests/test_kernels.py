@@ -131,13 +131,14 @@ def test_the_environment_variable_switches_to_the_python_loops() -> None:
 
 def test_compiled_motion_searches_return_what_their_python_source_returns() -> None:
     from playbook_agent.motion.sync_2d import _exact_split, _least_acceleration
-    from playbook_agent.motion.trapezoid import _time
+    from playbook_agent.motion.trapezoid import _phases, _time
 
     rng = np.random.default_rng(2)
     for _ in range(2000):
         d, v0, v1 = rng.normal(0, 2.0), rng.normal(0, 2.5), rng.uniform(-1.5, 1.5)
         a, vm = rng.uniform(0.5, 6.0), rng.uniform(1.5, 3.0)
         assert _time(d, v0, v1, a, vm) == _time.py_func(d, v0, v1, a, vm)
+        assert _phases(d, v0, v1, a, vm) == _phases.py_func(d, v0, v1, a, vm)
         args = (abs(d), *rng.normal(0, 1.0, 4), a, vm, 0.1, 1.4, 1e-4, 60)
         assert _exact_split(*args) == _exact_split.py_func(*args)
         turn = (rng.uniform(-3.1, 3.1), rng.normal(0, 3.0), rng.uniform(0.0, 3.0), rng.uniform(5, 40), 10.0, 1e-4)

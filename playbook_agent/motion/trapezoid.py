@@ -51,6 +51,7 @@ def _check_state(**values: float) -> None:
             raise ValueError(f"{name} must be a finite number, got {value!r}")
 
 
+@compiled
 def _phases(d: float, v0: float, v1: float, a: float, vm: float) -> tuple[float, float, float, float, float, float]:
     """The profile's parts for a displacement ``d`` (no validation; ``a, vm > 0``, ``|v1| <= vm``).
 
