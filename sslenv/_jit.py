@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import tempfile
 from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
@@ -48,8 +49,17 @@ def cache_dir() -> Path:
         path = _ROOT / rel
         digest.update(rel.encode())
         digest.update(path.read_bytes() if path.exists() else b"missing")
-    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
-    return base / "ssl-soccer" / f"numba-{digest.hexdigest()[:16]}"
+    name = f"numba-{digest.hexdigest()[:16]}"
+    base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "ssl-soccer"
+    for root in (base, Path(tempfile.gettempdir()) / "ssl-soccer"):  # a home without write access: /tmp
+        path = root / name
+        try:
+            path.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            continue
+        if os.access(path, os.W_OK):
+            return path
+    return base / name  # numba warns that it cannot cache, and compiles in every process
 
 
 def _load_njit():

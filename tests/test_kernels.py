@@ -188,3 +188,13 @@ def test_every_module_with_compiled_functions_keys_the_cache() -> None:
         if "@compiled" in p.read_text(encoding="utf-8") and p.name != "_jit.py"
     )
     assert using == sorted(_jit.KERNEL_SOURCES)
+
+
+def test_the_cache_falls_back_to_the_temp_directory_when_home_is_not_writable(monkeypatch, tmp_path) -> None:
+    blocked = tmp_path / "file"
+    blocked.write_text("not a directory")  # a cache home below a file cannot be made
+    monkeypatch.setenv("XDG_CACHE_HOME", str(blocked))
+    monkeypatch.setattr(_jit.tempfile, "gettempdir", lambda: str(tmp_path / "tmp"))
+    path = _jit.cache_dir()
+    assert path.parent == tmp_path / "tmp" / "ssl-soccer" and path.is_dir()
+    assert path.name.startswith("numba-")
