@@ -9,7 +9,7 @@ Without numba (a Python version it does not support yet), or with ``SSL_SOCCER_J
 :func:`compiled` returns the function unchanged and the callers use their Python paths; :data:`JIT` says
 which is in use.
 
-The machine code is cached on disk, so only the first process compiles (about 6 s for all kernels; later
+The machine code is cached on disk, so only the first process compiles (about 12 s for all kernels; later
 processes load it in a fraction of a second). numba keys a cached function on its own file only, while a
 kernel here may inline functions of other files (the tracker's integration calls the Kalman filters'
 arithmetic): a cache made before such a file changed would go on running the old code. So the cache lives
