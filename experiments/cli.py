@@ -450,6 +450,17 @@ def main(argv: Sequence[str] | None = None) -> int:
         "adapt": _cmd_adapt,
         "teams": _cmd_teams,
     }
+    compiles = "playbook" in " ".join(str(v) for v in vars(args).values()) or (
+        args.command == "bench" and getattr(args, "name", "") not in ("env", "train")
+    )  # a playbook team, or a benchmark of the planner, motion or tracker
+    if compiles:
+        from sslenv import _jit
+
+        if _jit.cache_is_cold():
+            print(
+                "ssl-soccer: compiling the planner's numeric loops once (about 12 s; later runs load them)",
+                file=sys.stderr,
+            )
     try:
         return handlers[args.command](args)
     except (ValueError, FileNotFoundError) as error:

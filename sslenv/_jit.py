@@ -27,7 +27,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TypeVar
 
-__all__ = ["JIT", "KERNEL_SOURCES", "cache_dir", "compiled"]
+__all__ = ["JIT", "KERNEL_SOURCES", "cache_dir", "cache_is_cold", "compiled"]
 
 F = TypeVar("F", bound=Callable)
 
@@ -83,3 +83,14 @@ JIT: bool = _njit is not None
 def compiled(fn: F) -> F:
     """``fn`` compiled by numba (cached on disk), or ``fn`` itself without numba."""
     return _njit(cache=True, nogil=True)(fn) if _njit is not None else fn
+
+
+def cache_is_cold() -> bool:
+    """True when the kernels are in use and this version of them has no machine code cached yet (the next
+    process to plan will compile them, about 12 s): for a one-line notice before a long first step."""
+    if not JIT:
+        return False
+    import numba
+
+    root = Path(numba.config.CACHE_DIR) if numba.config.CACHE_DIR else cache_dir()
+    return not (root.is_dir() and any(root.rglob("*.nbi")))

@@ -198,3 +198,16 @@ def test_the_cache_falls_back_to_the_temp_directory_when_home_is_not_writable(mo
     path = _jit.cache_dir()
     assert path.parent == tmp_path / "tmp" / "ssl-soccer" and path.is_dir()
     assert path.name.startswith("numba-")
+
+
+def test_a_cold_cache_is_told_apart_from_a_warm_one(monkeypatch, tmp_path) -> None:
+    import numba
+
+    monkeypatch.setattr(numba.config, "CACHE_DIR", str(tmp_path))
+    assert _jit.cache_is_cold()
+    (tmp_path / "navigation_x").mkdir()
+    (tmp_path / "navigation_x" / "_kernels.grow_block-1.py311.nbi").write_bytes(b"")
+    assert not _jit.cache_is_cold()
+    monkeypatch.setattr(_jit, "JIT", False)
+    (tmp_path / "navigation_x" / "_kernels.grow_block-1.py311.nbi").unlink()
+    assert not _jit.cache_is_cold()  # nothing to compile without numba
