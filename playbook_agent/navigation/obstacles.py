@@ -29,6 +29,7 @@ Example:
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
@@ -782,21 +783,10 @@ def obstacles_from_world(
     return Obstacles.from_circles(centers, radii, boxes, bounds, margin)
 
 
-_STATIC: dict[tuple[FieldGeometry, str, float], tuple[np.ndarray, Rect]] = {}
-
-
+@functools.lru_cache(maxsize=256)
 def _static_obstacles(field: FieldGeometry, defense_areas: str, robot_radius: float) -> tuple[np.ndarray, Rect]:
     """The goal and defense-area boxes (read-only) and the bounds of a field, made once per field, area choice
     and radius (every plan of every robot needs them)."""
-    key = (field, defense_areas, robot_radius)
-    hit = _STATIC.get(key)
-    if hit is None:
-        boxes = np.concatenate(
-            [goal_boxes(field, robot_radius), defense_area_boxes(field, defense_areas, robot_radius)]
-        )
-        boxes.setflags(write=False)
-        hit = (boxes, field_bounds(field, robot_radius))
-        if len(_STATIC) > 256:  # many fields or radii (a sweep): start over rather than grow without bound
-            _STATIC.clear()
-        _STATIC[key] = hit
-    return hit
+    boxes = np.concatenate([goal_boxes(field, robot_radius), defense_area_boxes(field, defense_areas, robot_radius)])
+    boxes.setflags(write=False)
+    return boxes, field_bounds(field, robot_radius)

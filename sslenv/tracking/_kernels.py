@@ -1,11 +1,12 @@
 """The tracker's command integration compiled (see :mod:`sslenv._jit`).
 
 Predicting our robots through the latency integrates every command sent since their last detection, one
-piece per control period (:meth:`Tracker._move_commanded <sslenv.tracking.tracker.Tracker._move_commanded>`,
-the reference): the world model does it for five robots every control step. This is the same loop over
-arrays, calling the filters' own arithmetic (:func:`~sslenv.tracking.kalman._toward_velocity`,
-:func:`~sslenv.tracking.kalman._toward_rate`, :func:`~sslenv.tracking.kalman._covariance`), so it returns
-what the Python loop returns, bit for bit (``tests/test_kernels.py``).
+piece per control period (:meth:`Tracker._move_commanded <sslenv.tracking.tracker.Tracker._move_commanded>`
+packs the filters and calls :func:`move_commanded`): the world model does it for five robots every control
+step. The loop calls the filters' own arithmetic (:func:`~sslenv.tracking.kalman._toward_velocity`,
+:func:`~sslenv.tracking.kalman._toward_rate`, :func:`~sslenv.tracking.kalman._covariance`); compiled, it
+returns what its Python source returns, bit for bit (``tests/test_kernels.py``), and without numba the
+source itself runs.
 """
 
 from __future__ import annotations

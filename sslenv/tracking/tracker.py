@@ -766,68 +766,24 @@ class Tracker:
     def _move_commanded(
         self, robot_id: int, pose: PlanarFilter, heading: AngleFilter, t0: float, t1: float, queue: _CommandQueue
     ) -> None:
-        """Integrate the sent commands from ``t0`` to ``t1`` (one piece per control period); compiled when
-        numba is there (:func:`sslenv.tracking._kernels.move_commanded`, the same arithmetic)."""
-        times, values = queue.times, queue.values
-        n = len(times)
+        """Integrate the sent commands from ``t0`` to ``t1`` (one piece per control period):
+        :func:`sslenv.tracking._kernels.move_commanded` on the filters' packed state, compiled when numba is
+        there (its Python source otherwise; the same arithmetic either way)."""
         vmax, amax, wmax, alpha, lateral = self._limits.get(robot_id, self._default_limits)
-        tau = self.config.command_time_constant_s
-        period = self.config.control_period_s
-        q, qw = self._q_own, self._qw_own
-        if _jit.JIT:
-            s = np.array(
-                [pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv]
-                + [heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww]
-            )
-            times_a, values_a = queue.arrays()
-            _kernels.move_commanded(
-                s, times_a, values_a, t0, t1, vmax, amax, wmax, alpha, lateral, tau, period, q, qw,
-                self._q_opp, self._qw_opp, _EPS,
-            )  # fmt: skip
-            pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv = s[:7].tolist()
-            heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww = s[7:].tolist()
-            return
-        t = t0
-        i = bisect.bisect_right(times, t0 + _EPS) - 1
-        if i < 0:  # before the first command: constant velocity
-            end = times[0] if times[0] < t1 else t1
-            pose.predict(end - t, self._q_opp)
-            heading.predict(end - t, self._qw_opp)
-            t = end
-            i = 0
-        cos, sin = math.cos, math.sin
-        while t < t1 - _EPS:
-            start = times[i]
-            if i + 1 < n:
-                nxt = times[i + 1]
-            else:  # the last command is held; the robot re-applies it in its own frame every period
-                start += math.floor((t - start) / period + 1e-6) * period
-                nxt = start + period
-            end = nxt if nxt < t1 else t1
-            ux, uy, uw = values[i]
-            if not lateral:
-                uy = 0.0
-            # the robot turns the command into world velocity with its heading at the period's start
-            th0 = heading.theta - heading.omega * (t - start)
-            cth, sth = cos(th0), sin(th0)
-            tx, ty = cth * ux - sth * uy, sth * ux + cth * uy
-            speed = math.sqrt(tx * tx + ty * ty)
-            if speed > vmax:
-                k = vmax / speed
-                tx, ty = tx * k, ty * k
-            if uw > wmax:
-                uw = wmax
-            elif uw < -wmax:
-                uw = -wmax
-            h = end - t
-            pose.predict_toward_velocity(h, q, tx, ty, amax, tau)
-            heading.predict_toward_rate(h, qw, uw, alpha, tau)
-            t = end
-            if i + 1 < n and end >= times[i + 1] - _EPS:
-                i += 1
-        if t < t1:
-            pose.predict(t1 - t, q)
-            heading.predict(t1 - t, qw)
+        s = np.array(
+            [pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv]
+            + [heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww]
+        )
+        integrate = _kernels.move_commanded
+        if not _jit.JIT:
+            integrate = getattr(integrate, "py_func", integrate)
+        times, values = queue.arrays()
+        integrate(
+            s, times, values, t0, t1, vmax, amax, wmax, alpha, lateral, self.config.command_time_constant_s,
+            self.config.control_period_s, self._q_own, self._qw_own, self._q_opp, self._qw_opp, _EPS,
+        )  # fmt: skip
+        pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv = s[:7].tolist()
+        heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww = s[7:].tolist()
 
     def _robot_pose_at(self, team: Team, robot_id: int, t: float) -> tuple[float, float, float, float, float, float]:
         """(x, y, θ, vx, vy, ω) of a robot track predicted to ``t``; raises KeyError if it has none."""
