@@ -358,3 +358,54 @@ def test_follow_reads_the_next_command_off_the_last_plan_as_planning_again_would
     diff = Go2Point(diffbot(), DT)
     diff(target, state)
     assert diff.follow(state, DT) is None  # a diffbot always plans again
+
+
+@pytest.mark.parametrize("method", ["exact", "one_shot"])
+def test_the_command_path_reads_the_profiles_velocity_without_building_them(method) -> None:
+    """Go2Point's per-step path (``_plan_2d_velocity``, ``_rotation_rate``; compiled when numba is there) gives
+    what the profile objects give at one period, bit for bit, compiled and as Python, on random moves: starts
+    above the speed bound, moving away, a target speed, tiny and zero turns, spins either way."""
+    from playbook_agent.motion.sync_2d import _plan_2d, _plan_2d_velocity, _plan_rotation, _rotation_rate
+
+    rng = np.random.default_rng(17)
+    fast_2d = [_plan_2d_velocity, getattr(_plan_2d_velocity, "py_func", _plan_2d_velocity)]
+    fast_rot = [_rotation_rate, getattr(_rotation_rate, "py_func", _rotation_rate)]
+    checked = 0
+    for k in range(400):
+        x0, y0, x1, y1 = rng.uniform(-3.0, 3.0, 4)
+        if k % 10 == 0:
+            x1, y1 = x0 + rng.normal(0, 1e-3), y0 + rng.normal(0, 1e-3)
+        vx0, vy0 = rng.normal(0.0, 1.2, 2) * (2.5 if k % 7 == 0 else 1.0)
+        dist = math.hypot(x1 - x0, y1 - y0)
+        vt = 0.0 if k % 3 else rng.uniform(0.0, 1.5)
+        tvx, tvy = vt * (x1 - x0) / dist, vt * (y1 - y0) / dist
+        a, vm, t = 2.7, 2.0, float(rng.choice([DT, 0.0, 0.4, 5.0]))
+        plan = _plan_2d(x0, y0, vx0, vy0, x1, y1, tvx, tvy, a, vm, method, 1e-3, 60)
+        want = (*plan.state(t)[2:4], plan.duration, True)
+        for fn in fast_2d:
+            got = fn(x0, y0, vx0, vy0, x1, y1, tvx, tvy, dist, a, vm, method == "exact", 1e-3, 60, t)
+            assert tuple(got) == want, (k, fn)
+        th0, w0 = rng.uniform(-math.pi, math.pi), rng.normal(0.0, 4.0) * (k % 2)
+        th1 = th0 + (rng.normal(0.0, 1e-7) if k % 11 == 0 else rng.uniform(-4.0, 4.0))
+        rot = _plan_rotation(th0, w0, th1, plan.duration, 20.0, 8.0, 1e-4)
+        for fn in fast_rot:
+            assert tuple(fn(th0, w0, th1, plan.duration, 20.0, 8.0, 1e-4, t)) == (rot.state(t)[1], rot.duration), k
+        checked += 1
+    assert checked == 400
+    # at the target the fast path hands over to the profile objects (which choose a frame from the velocities)
+    assert _plan_2d_velocity(1.0, 1.0, 0.2, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 2.7, 2.0, True, 1e-3, 60, DT)[3] is False
+
+
+def test_follow_reads_the_profiles_the_last_command_planned() -> None:
+    """The profiles are built only when ``follow`` asks, from the last command's inputs, and a new command
+    replaces them."""
+    go = Go2Point(omnibot(), DT)
+    state = (0.0, 0.0, 0.0, 0.3, 0.0, 0.0)
+    first = go.command(MotionTarget(1.0, 0.5, 1.0), state)
+    assert go._built is None  # nothing built by the command itself
+    plan, rotation = go._plans[0], go._plans[1]
+    assert max(plan.duration, rotation.duration) == first.eta
+    followed = go.follow(state, 0.0)  # at no elapsed time: the command itself
+    assert (followed.vx, followed.vy, followed.omega) == (first.vx, first.vy, first.omega)
+    go.command(MotionTarget(-1.0, 0.0, 0.0), state)
+    assert go._plans[0].x_axis.x1 == pytest.approx(1.0)  # the new move is 1 m long, in its own frame

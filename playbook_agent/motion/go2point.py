@@ -36,7 +36,9 @@ from playbook_agent.motion.sync_2d import (
     Profile2D,
     SyncMethod,
     _plan_2d,
+    _plan_2d_velocity,
     _plan_rotation,
+    _rotation_rate,
     wrap_angle,
 )
 from playbook_agent.motion.trapezoid import DEFAULT_SAFETY_FACTOR, Profile1D, _build, _time
@@ -224,9 +226,10 @@ class Go2Point:
             omega_in_place=max(spec.max_turn_in_place_speed, spec.max_angular_speed),
             wheel_rows=rows,
         )
-        # the last omni command's profiles, for :meth:`follow`: (translation or None when holding, rotation,
-        # target, clamped, holding, eta)
-        self._plans: tuple[Profile2D | None, Profile1D, MotionTarget, bool, bool, float] | None = None
+        # the last omni command's profiles, for :meth:`follow` (built from ``_plan_args`` when first asked for):
+        # (translation or None when holding, rotation, target, clamped, holding, eta)
+        self._built: tuple[Profile2D | None, Profile1D, MotionTarget, bool, bool, float] | None = None
+        self._plan_args: tuple | None = None
         if field is not None:
             self._bounds: tuple[float, float] | None = (
                 field.boundary_half_length - spec.radius,
@@ -331,25 +334,44 @@ class Go2Point:
             vt = self._reachable_speed(vt, vx, vy, dx, dy, dist)
         step = lim.accel * dt
         holding = vt == 0.0 and dist <= cfg.arrive_distance and math.hypot(vx, vy) <= step
+        translation: tuple | None = None
         if holding:
             wx = wy = 0.0
             t_move = 0.0
         else:
             ux, uy = (dx / dist, dy / dist) if dist > 1e-9 else (0.0, 0.0)
-            plan = _plan_2d(
+            translation = (
                 x, y, vx, vy, goal.x, goal.y, vt * ux, vt * uy, lim.accel_plan, lim.speed,
                 cfg.sync_method, cfg.sync_tolerance, 60,
             )  # fmt: skip
-            wx, wy = plan.state(dt)[2:4]
-            t_move = plan.duration
+            # the profile's velocity at dt without building it (the objects only when follow() asks)
+            wx, wy, t_move, ok = _plan_2d_velocity(
+                x, y, vx, vy, goal.x, goal.y, vt * ux, vt * uy, dist, lim.accel_plan, lim.speed,
+                cfg.sync_method == "exact", cfg.sync_tolerance, 60, dt,
+            )  # fmt: skip
+            if not ok:  # at the target, or an impossible target velocity (which _plan_2d reports)
+                plan = _plan_2d(*translation)
+                wx, wy = plan.state(dt)[2:4]
+                t_move = plan.duration
             wx, wy = self._capped(wx, wy, vx, vy)
-        rotation = _plan_rotation(th, w, goal.theta, t_move, lim.alpha, lim.omega, 1e-4)
-        omega = rotation.state(dt)[1]
+        rotation = (th, w, goal.theta, t_move, lim.alpha, lim.omega, 1e-4)
+        omega, t_turn = _rotation_rate(th, w, goal.theta, t_move, lim.alpha, lim.omega, 1e-4, dt)
         c, s = math.cos(th), math.sin(th)
         cvx, cvy = c * wx + s * wy, c * wy - s * wx
-        eta = t_move if t_move > rotation.duration else rotation.duration
-        self._plans = (None if holding else plan, rotation, goal, clamped, holding, eta)
+        eta = t_move if t_move > t_turn else t_turn
+        self._plan_args = (translation, rotation, goal, clamped, holding, eta)
+        self._built = None
         return MotionCommand(cvx, cvy, omega, self._wheels(cvx, cvy, omega), eta, goal, clamped, False, holding)
+
+    @property
+    def _plans(self) -> tuple[Profile2D | None, Profile1D, MotionTarget, bool, bool, float] | None:
+        """The last omni command's profiles (built on first use): (translation or None when holding, rotation,
+        target, clamped, holding, eta)."""
+        if self._built is None and self._plan_args is not None:
+            translation, rotation, goal, clamped, holding, eta = self._plan_args
+            plan = None if translation is None else _plan_2d(*translation)
+            self._built = (plan, _plan_rotation(*rotation), goal, clamped, holding, eta)
+        return self._built
 
     def follow(self, state: Sequence[float] | np.ndarray, elapsed: float) -> MotionCommand | None:
         """The command ``elapsed`` s after the last :meth:`command`, read off the profiles that call planned

@@ -42,7 +42,15 @@ from typing import Literal
 
 import numpy as np
 
-from playbook_agent.motion.trapezoid import Profile1D, _build, _check_target_speed, _time, check_limits
+from playbook_agent.motion.trapezoid import (
+    _MIN_SEGMENT_S,
+    Profile1D,
+    _build,
+    _check_target_speed,
+    _phases,
+    _time,
+    check_limits,
+)
 from sslenv._jit import compiled
 
 __all__ = ["Profile2D", "SyncMethod", "plan_2d", "plan_rotation", "wrap_angle", "DEFAULT_SYNC_TOLERANCE_S"]
@@ -393,3 +401,119 @@ def _least_acceleration(
             if duration - t_mid <= tolerance:
                 break
     return hi
+
+
+# ------------------------------------------------------------------------------------ Go2Point's fast path
+# The velocity and duration of the profiles above at one time, without building them: the same arithmetic in
+# the same order as :func:`_build`, :meth:`Profile1D.state`, :func:`_plan_2d`, :meth:`Profile2D.state` and
+# :func:`_plan_rotation` (``tests/test_kernels.py`` checks they agree bit for bit), compiled
+# (:mod:`sslenv._jit`). Go2Point calls these every control step and builds the profile objects only when
+# :meth:`~playbook_agent.motion.go2point.Go2Point.follow` needs them.
+
+
+@compiled
+def _velocity_at(x0: float, v0: float, x1: float, v1: float, a: float, vm: float, t: float) -> tuple[float, float]:
+    """``(velocity at t, duration)`` of ``_build(x0, v0, x1, v1, a, vm)``."""
+    t_pre, a_pre, t_ramp, s, t_coast, t_brake = _phases(x1 - x0, v0, v1, a, vm)
+    if t < 0.0:
+        t = 0.0
+    start, v = 0.0, v0
+    out = v1
+    found = False
+    for duration, acc in ((t_pre, a_pre), (t_ramp, s * a), (t_coast, 0.0), (t_brake, -s * a)):
+        if duration > _MIN_SEGMENT_S:
+            end = start + duration
+            if not found and t < end:
+                out = v + acc * (t - start)
+                found = True
+            v += acc * duration
+            start = end
+    if t >= start:
+        out = v1
+    return out, start
+
+
+@compiled
+def _plan_2d_velocity(
+    x0: float,
+    y0: float,
+    vx0: float,
+    vy0: float,
+    x1: float,
+    y1: float,
+    vx1: float,
+    vy1: float,
+    dist: float,
+    a: float,
+    vm: float,
+    exact: bool,
+    tolerance: float,
+    max_iterations: int,
+    t: float,
+) -> tuple[float, float, float, bool]:
+    """``(vx, vy, duration, ok)`` of ``_plan_2d(...)`` at time ``t``; ``dist`` is ``math.hypot(x1 - x0, y1 -
+    y0)`` (CPython's, which numba's does not match to the last bit). ``ok`` False: at the target (``dist`` 0) or
+    the target velocity's error case — call :func:`_plan_2d` instead."""
+    if not dist > 0.0:
+        return 0.0, 0.0, 0.0, False
+    dx, dy = x1 - x0, y1 - y0
+    c, s = dx / dist, dy / dist
+    frame_angle = math.atan2(s, c)
+    v0x, v0y = c * vx0 + s * vy0, c * vy0 - s * vx0
+    v1x, v1y = c * vx1 + s * vy1, c * vy1 - s * vx1
+    y_idle = abs(v0y - v1y) <= _TINY
+    x_idle = dist <= _TINY and abs(v0x - v1x) <= _TINY
+    lo = math.asin(min(abs(v1y) / vm, 1.0))
+    hi = math.acos(min(abs(v1x) / vm, 1.0))
+    if hi < lo:
+        lo = hi
+    if (not y_idle and hi <= 1e-9) or (not x_idle and lo >= _HALF_PI - 1e-9):
+        return 0.0, 0.0, 0.0, False
+    if y_idle:
+        alpha = 0.0
+    elif x_idle:
+        alpha = _HALF_PI
+    elif exact:
+        alpha = _exact_split(dist, v0x, v0y, v1x, v1y, a, vm, lo, hi, tolerance, max_iterations)
+    else:
+        alpha = math.atan2(_time(0.0, v0y, v1y, a, vm), _time(dist, v0x, v1x, a, vm))
+    beta = lo if alpha < lo else (hi if alpha > hi else alpha)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    cb, sb = math.cos(beta), math.sin(beta)
+    if x_idle:
+        ux, dux = v1x, 0.0
+    else:
+        ux, dux = _velocity_at(0.0, v0x, dist, v1x, a * ca, vm * cb, t)
+    if y_idle:
+        uy, duy = v1y, 0.0
+    else:
+        uy, duy = _velocity_at(0.0, v0y, 0.0, v1y, a * sa, vm * sb, t)
+    c, s = math.cos(frame_angle), math.sin(frame_angle)
+    return c * ux - s * uy, s * ux + c * uy, dux if dux > duy else duy, True
+
+
+@compiled
+def _rotation_rate(
+    theta0: float,
+    omega0: float,
+    theta1: float,
+    duration: float,
+    alpha_max: float,
+    omega_max: float,
+    tolerance: float,
+    t: float,
+) -> tuple[float, float]:
+    """``(angular velocity at t, duration)`` of ``_plan_rotation(...)``."""
+    delta = (theta1 - theta0 + math.pi) % _TWO_PI - math.pi
+    other = delta - _TWO_PI if delta > 0 else delta + _TWO_PI
+    t_best = _time(delta, omega0, 0.0, alpha_max, omega_max)
+    if omega0 != 0.0:
+        t_other = _time(other, omega0, 0.0, alpha_max, omega_max)
+        if t_other < t_best:
+            delta, t_best = other, t_other
+    if t_best <= _TINY:
+        return 0.0, 0.0
+    if t_best >= duration - tolerance:
+        return _velocity_at(theta0, omega0, theta0 + delta, 0.0, alpha_max, omega_max, t)
+    hi = _least_acceleration(delta, omega0, duration, alpha_max, omega_max, tolerance)
+    return _velocity_at(theta0, omega0, theta0 + delta, 0.0, hi, omega_max, t)

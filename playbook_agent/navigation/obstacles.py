@@ -152,6 +152,50 @@ class Obstacles:
         set_(self, "_grid", _LazyGrid())
         set_(self, "_kernel", None)
 
+    @classmethod
+    def _of_lists(
+        cls,
+        centers: list[tuple[float, float]],
+        radii: list[float],
+        boxes: np.ndarray,
+        bounds: Rect | None,
+        margin: float,
+        boxes_eff: np.ndarray,
+        box_list: tuple[Rect, ...],
+        bounds_eff: Rect | None,
+    ) -> Obstacles:
+        """What the constructor makes of ``centers`` and ``radii`` (Python lists, checked the same way) with a
+        field's static part already derived (:func:`_static_effective`): :func:`obstacles_from_world` builds a
+        set per robot per frame, and the constructor's array round trips were a third of its cost."""
+        finite = math.isfinite
+        for (x, y), r in zip(centers, radii):
+            if not (r >= 0.0 and finite(r) and finite(x) and finite(y)):
+                raise ValueError("circle radii must be finite and >= 0 m, centres finite")
+        if len(centers) != len(radii):
+            raise ValueError(f"centers has {len(centers)} rows but radii has {len(radii)}")
+        c = np.array(centers, dtype=float).reshape(-1, 2)
+        r = np.array(radii, dtype=float)
+        c.setflags(write=False)
+        r.setflags(write=False)
+        r_eff = r + margin
+        r2 = r_eff * r_eff
+        self = object.__new__(cls)
+        set_ = object.__setattr__
+        set_(self, "centers", c)
+        set_(self, "radii", r)
+        set_(self, "boxes", boxes)
+        set_(self, "bounds", bounds)
+        set_(self, "margin", margin)
+        set_(self, "_r_eff", r_eff)
+        set_(self, "_r2_eff", r2)
+        set_(self, "_boxes_eff", boxes_eff)
+        set_(self, "_bounds_eff", bounds_eff)
+        set_(self, "_circle_list", tuple(zip(c[:, 0].tolist(), c[:, 1].tolist(), r2.tolist())))
+        set_(self, "_box_list", box_list)
+        set_(self, "_grid", _LazyGrid())
+        set_(self, "_kernel", None)
+        return self
+
     def _kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The effective bounds (4,) (NaN when none), circles (K, 3) as ``(x, y, r²)`` and boxes (M, 4), as
         the compiled segment test takes them (:mod:`playbook_agent.navigation._kernels`); made once per set."""
@@ -779,8 +823,7 @@ def obstacles_from_world(
         dist = math.hypot(b.x - own_p[0], b.y - own_p[1])
         centers.append(centre)
         radii.append(robot_radius + ball_clearance(dist, ball_radius[0], ball_radius[1], *ball_shrink_distances))
-    boxes, bounds = _static_obstacles(fld, defense_areas, robot_radius)
-    return Obstacles.from_circles(centers, radii, boxes, bounds, margin)
+    return Obstacles._of_lists(centers, radii, *_static_effective(fld, defense_areas, robot_radius, float(margin)))
 
 
 @functools.lru_cache(maxsize=256)
@@ -790,3 +833,16 @@ def _static_obstacles(field: FieldGeometry, defense_areas: str, robot_radius: fl
     boxes = np.concatenate([goal_boxes(field, robot_radius), defense_area_boxes(field, defense_areas, robot_radius)])
     boxes.setflags(write=False)
     return boxes, field_bounds(field, robot_radius)
+
+
+@functools.lru_cache(maxsize=256)
+def _static_effective(
+    field: FieldGeometry, defense_areas: str, robot_radius: float, margin: float
+) -> tuple[np.ndarray, Rect, float, np.ndarray, tuple[Rect, ...], Rect]:
+    """:func:`_static_obstacles` with what :class:`Obstacles` derives from them for ``margin``: ``(boxes,
+    bounds, margin, effective boxes, effective boxes as tuples, effective bounds)``, checked as its constructor
+    checks them."""
+    boxes, bounds = _static_obstacles(field, defense_areas, robot_radius)
+    probe = Obstacles(boxes=boxes, bounds=bounds, margin=margin)  # the constructor's checks and arithmetic
+    probe._boxes_eff.setflags(write=False)  # shared by every set made from this cache entry
+    return boxes, probe.bounds, probe.margin, probe._boxes_eff, probe._box_list, probe._bounds_eff

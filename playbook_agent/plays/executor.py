@@ -152,28 +152,31 @@ class PlayExecutor:
                 if number in by_number:
                     by_number[number].robot = robot
             return
-        costs = np.full((len(live), len(robots)), math.inf)
-        for i, rs in enumerate(live):
-            tactic = self._tactic_for(rs)
-            for j, r in enumerate(robots):
-                c = tactic.cost(ctx, r)
-                if rs.robot == r:
-                    c -= cfg.switch_bias_s
-                costs[i, j] = c
-        costs = np.where(np.isfinite(costs), costs, 1e6)
-        if cfg.assignment == "hungarian" and len(live) > 1:
-            from scipy.optimize import linear_sum_assignment
+        bias = cfg.switch_bias_s
 
-            weights = np.array([2.0 ** (len(live) - i) for i in range(len(live))])[:, None]
-            rows, cols = linear_sum_assignment(costs * weights)
-            for i, j in zip(rows, cols):
-                live[i].robot = robots[j]
+        def cost(rs: _RoleState, tactic: Any, r: int) -> float:
+            c = tactic.cost(ctx, r)
+            if rs.robot == r:
+                c -= bias
+            return c if math.isfinite(c) else 1e6
+
+        if cfg.assignment != "hungarian" or len(live) <= 1:
+            # the paper's priority order: each role takes the cheapest robot still free (its costs for the
+            # robots taken before it are never needed, so they are not computed)
+            free = list(range(len(robots)))
+            for rs in live:
+                tactic = self._tactic_for(rs)
+                row = [cost(rs, tactic, robots[k]) for k in free]
+                best = min(range(len(free)), key=row.__getitem__)
+                rs.robot = robots[free.pop(best)]
             return
-        free = list(range(len(robots)))
-        for i, rs in enumerate(live):
-            j = min(free, key=lambda k: costs[i, k])
-            rs.robot = robots[j]
-            free.remove(j)
+        from scipy.optimize import linear_sum_assignment
+
+        costs = np.array([[cost(rs, self._tactic_for(rs), r) for r in robots] for rs in live])
+        weights = np.array([2.0 ** (len(live) - i) for i in range(len(live))])[:, None]
+        rows, cols = linear_sum_assignment(costs * weights)
+        for i, j in zip(rows, cols):
+            live[i].robot = robots[j]
 
     def _opportunism(self, ctx: TacticContext, robots: list[int], active: int | None) -> int | None:
         """The robot taking an opportunistic shot or clear this frame, if any."""
