@@ -173,24 +173,35 @@ def _view(origin: Point, target_a: Point, target_b: Point) -> _View | None:
     return view
 
 
-def _sweep(view: _View, obstacles_xy: object, radius: float) -> list[tuple[float, float]]:
-    """Open intervals of relative angle, increasing, within ``[view.lo, view.hi]``."""
-    lo, hi = view.lo, view.hi
-    ox, oy, rx, ry, nx, ny, h = view.ox, view.oy, view.rx, view.ry, view.nx, view.ny, view.h
+def _checked_points(obstacles_xy: object) -> list[tuple[float, float]]:
+    """``obstacles_xy`` as a list of float pairs, or a ``ValueError`` saying which entry is not a finite point."""
     if isinstance(obstacles_xy, np.ndarray):
         if obstacles_xy.size and (obstacles_xy.ndim != 2 or obstacles_xy.shape[1] != 2):
             raise ValueError(f"obstacles_xy must have shape (n, 2), got {obstacles_xy.shape}")
         obstacles_xy = obstacles_xy.tolist()
-    blocked: list[tuple[float, float]] = []
+    out: list[tuple[float, float]] = []
     for i, p in enumerate(obstacles_xy):  # type: ignore[arg-type]
         try:
             px, py = p
-            cx = float(px) - ox
-            cy = float(py) - oy
+            px, py = float(px), float(py)
         except (TypeError, ValueError):
             raise ValueError(f"obstacles_xy[{i}] must be a point (x, y), got {p!r}") from None
-        if not (math.isfinite(cx) and math.isfinite(cy)):
+        if not (math.isfinite(px) and math.isfinite(py)):
             raise ValueError(f"obstacles_xy[{i}] must hold finite coordinates, got {p!r}")
+        out.append((px, py))
+    return out
+
+
+def _sweep(view: _View, obstacles_xy: object, radius: float, trusted: bool = False) -> list[tuple[float, float]]:
+    """Open intervals of relative angle, increasing, within ``[view.lo, view.hi]``. ``trusted``: the obstacles
+    are already finite float pairs (a world model's robots), not checked again."""
+    lo, hi = view.lo, view.hi
+    ox, oy, rx, ry, nx, ny, h = view.ox, view.oy, view.rx, view.ry, view.nx, view.ny, view.h
+    points = obstacles_xy if trusted else _checked_points(obstacles_xy)
+    blocked: list[tuple[float, float]] = []
+    for px, py in points:  # type: ignore[union-attr]
+        cx = px - ox
+        cy = py - oy
         if nx * cx + ny * cy - radius >= h:
             continue  # wholly behind the target line
         d = math.hypot(cx, cy)
@@ -345,13 +356,29 @@ def best_aim(
     radius = _check_common(obstacle_radius, ball_radius)
     min_width = _checks.non_negative("min_width", min_width, "rad")
     hysteresis = _checks.non_negative("hysteresis", hysteresis, "rad")
+    return _best_aim(origin, target_a, target_b, obstacles_xy, radius, min_width, previous, hysteresis)
+
+
+def _best_aim(
+    origin: Point,
+    target_a: Point,
+    target_b: Point,
+    obstacles_xy: object,
+    radius: float,
+    min_width: float,
+    previous: Aim | Point | None,
+    hysteresis: float,
+    trusted: bool = False,
+) -> Aim:
+    """:func:`best_aim` with its numbers checked (``radius`` the sum of both radii); ``trusted``: the obstacles
+    are a world model's robot centres (finite float pairs, see :func:`_sweep`)."""
     view = _view(origin, target_a, target_b)
     if view is None:
         ox, oy = float(origin[0]), float(origin[1])
         mx, my = 0.5 * (float(target_a[0]) + float(target_b[0])), 0.5 * (float(target_a[1]) + float(target_b[1]))
         angle = math.atan2(my - oy, mx - ox)
         return Aim((mx, my), angle, 0.0, (angle, angle), 0.0, 0.0, ())
-    free = [iv for iv in _sweep(view, obstacles_xy, radius) if iv[1] - iv[0] >= min_width]
+    free = [iv for iv in _sweep(view, obstacles_xy, radius, trusted) if iv[1] - iv[0] >= min_width]
     return _aim_from(view, free, previous, hysteresis)
 
 
@@ -393,16 +420,10 @@ def _goal_aim(
     if half_mouth <= 0.0:
         raise ValueError(f"post_margin {post_margin!r} m leaves no goal mouth (goal_width {field.goal_width} m)")
     x = goal_x_sign * field.half_length
-    return best_aim(
-        origin,
-        (x, -half_mouth),
-        (x, half_mouth),
-        obstacles,
-        obstacle_radius,
-        ball_radius=ball_radius,
-        previous=previous,
-        hysteresis=hysteresis,
-    )
+    radius = _check_common(obstacle_radius, ball_radius)
+    hysteresis = _checks.non_negative("hysteresis", hysteresis, "rad")
+    trusted = isinstance(world_or_points, WorldModel)  # its robots' centres are finite floats
+    return _best_aim(origin, (x, -half_mouth), (x, half_mouth), obstacles, radius, 0.0, previous, hysteresis, trusted)
 
 
 def shot_aim(

@@ -759,6 +759,7 @@ def obstacles_from_world(
     their_goalie_id: int | None = None,
     margin: float = 0.0,
     teammates: bool = True,
+    robots: bool = True,
 ) -> Obstacles:
     """The obstacles our robot ``robot_id`` plans around, from a team-frame world model (SPEC §9).
 
@@ -787,6 +788,7 @@ def obstacles_from_world(
         their_goalie_id: Id of the opponents' goalie, or None if unknown.
         margin: Extra inflation of everything (m).
         teammates: Our other robots are obstacles (False: opponents only).
+        robots: False: no robots at all (the ball, goals, areas and bounds only).
 
     Raises:
         ValueError: if our robot ``robot_id`` is not in the world model.
@@ -798,7 +800,7 @@ def obstacles_from_world(
     own_p, own_v = me.position, me.velocity
     centers: list[tuple[float, float]] = []
     radii: list[float] = []
-    for r in world.ours if teammates else ():
+    for r in world.ours if teammates and robots else ():
         if r.id == robot_id:
             continue
         _add_moving(
@@ -808,7 +810,7 @@ def obstacles_from_world(
             meeting_point(r.position, r.velocity, own_p, own_v, horizon_s),
             robot_radius + teammate_radius,
         )
-    for r in world.theirs:
+    for r in world.theirs if robots else ():
         clearance = goalie_radius if their_goalie_id is not None and r.id == their_goalie_id else opponent_radius
         _add_moving(
             centers,

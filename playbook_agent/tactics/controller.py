@@ -33,7 +33,7 @@ ball off its dribbler); those are built once per cap and kept.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -239,10 +239,9 @@ class RobotController:
                 continue
             if distance_to_segment(r.x, r.y, me.x, me.y, t.x, t.y) < contact:
                 return False
-        alone = replace(world, ours=(me,), theirs=())
         obstacles = obstacles_from_world(
-            alone, robot_id, self.field, avoid_ball=request.avoid_ball, defense_areas=request.defense_areas,
-            robot_radius=self.spec.radius, margin=margin,
+            world, robot_id, self.field, avoid_ball=request.avoid_ball, defense_areas=request.defense_areas,
+            robot_radius=self.spec.radius, margin=margin, robots=False,
         )  # fmt: skip
         return obstacles._segment_free_xy(me.x, me.y, t.x, t.y)
 
