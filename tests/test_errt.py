@@ -189,8 +189,33 @@ def test_obstacles_from_world_skips_self_and_places_robots_ball_and_areas():
     assert obs.bounds == BOUNDS
     no_ball = obstacles_from_world(world, 0, avoid_ball=False)
     assert no_ball.n_circles == obs.n_circles - 1
+    ball_only = obstacles_from_world(world, 0, defense_areas="theirs", their_goalie_id=0, robots=False)
+    assert ball_only.centers.tolist() == obs.centers[-1:].tolist() and ball_only.radii.tolist() == [obs.radii[-1]]
+    assert ball_only.boxes.tolist() == obs.boxes.tolist() and ball_only.bounds == obs.bounds
     with pytest.raises(ValueError):
         obstacles_from_world(world, 7)
+
+
+def test_obstacles_from_world_builds_what_the_constructor_builds_from_the_same_circles():
+    """The world's fast constructor (lists in, a field's boxes derived once) makes the attributes the checked
+    constructor makes, for every margin and area choice; its shared boxes are read-only."""
+    world = WorldModel(
+        time=0.0,
+        ours=(_robot(0, -1.0, 0.0, 0.4, 0.1), _robot(1, 0.0, 0.5), _robot(2, 0.3, -0.2, -1.0, 0.0)),
+        theirs=(_robot(0, 1.2, 0.0), _robot(1, 0.5, -1.0, 0.0, 1.0)),
+        ball=BallState(-0.5, 0.3, 1.0, 0.0, True, 0.0),
+        team=Team.BLUE,
+        field=FIELD,
+    )
+    for margin in (0.0, 0.03):
+        for areas in ("none", "own", "both"):
+            fast = obstacles_from_world(world, 0, defense_areas=areas, margin=margin)
+            slow = Obstacles.from_circles(fast.centers.tolist(), fast.radii.tolist(), fast.boxes, fast.bounds, margin)
+            for name in ("centers", "radii", "boxes", "_r_eff", "_r2_eff", "_boxes_eff"):
+                assert getattr(fast, name).tolist() == getattr(slow, name).tolist(), (margin, areas, name)
+            for name in ("bounds", "margin", "_bounds_eff", "_circle_list", "_box_list"):
+                assert getattr(fast, name) == getattr(slow, name), (margin, areas, name)
+            assert not fast._boxes_eff.flags.writeable and not fast.centers.flags.writeable
 
 
 # ---------------------------------------------------------------------- planner contract

@@ -166,6 +166,10 @@ def test_world_model_helpers_exclude_the_shooter_and_see_our_goal():
     assert threat.open_fraction == pytest.approx(1.0)
     covered = our_goal_threat(world, origin=(0.0, 0.0))  # the goalie covers the centre
     assert len(covered.intervals) == 2 and covered.open_fraction < 0.7
+    # from a world model (its robots not checked again) the same aim as from the same centres given as points
+    points = [(0.5, 0.0), (-1.3, 0.0), (1.25, -0.1)]
+    assert shot_aim(world) == shot_aim(points, (0.4, 0.0), FIELD)
+    assert covered == our_goal_threat(points, (0.0, 0.0), FIELD)
 
 
 def test_aim_rejects_bad_input():
