@@ -35,7 +35,10 @@ def _team_spec(team: str, playbook: str | None, close_range: float | None | str 
         return team
     from playbook_agent.team import PlaybookTeam
 
-    options: dict[str, Any] = {} if close_range == "default" else {"close_range": close_range}
+    options: dict[str, Any] = {}
+    if close_range != "default":
+        # planning every move round the robots (real robots) is the 2002 behaviour: round teammates too
+        options = {"close_range": close_range, "give_way_to_teammates": close_range is None}
 
     def factory(context: Any) -> Any:
         return PlaybookTeam(context, playbook=playbook, **options)
@@ -93,9 +96,10 @@ def run(
         sim_ports: The simulator's control, blue and yellow ports (``simproto``).
         grsim_port: grSim's command port (``grsim``).
         progress: Show a progress bar.
-        close_range: The playbook team's close range (m; None: plan every move round the robots, see
-            :mod:`playbook_agent.tactics.controller`). ``"auto"``: None on real robots, where contact is a foul
-            and damages robots, the team's default elsewhere.
+        close_range: The playbook team's close range (m; None: plan every move round the robots, teammates
+            included — the 2002 behaviour, see :mod:`playbook_agent.tactics.controller`). ``"auto"``: None on
+            real robots, where contact is a foul and damages robots, the team's default elsewhere (a close range,
+            and no giving way to teammates).
 
     Raises:
         ValueError: for an unknown backend, or ``real`` without a serial port.

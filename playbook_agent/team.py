@@ -145,12 +145,14 @@ class PlaybookTeam:
             they started (the playbook's, or the loaded ``weights``) and reseeds the selector with the
             episode's seed, so the weights adapt within a game only, as in the paper, and a game depends on
             its seed alone — not on the games before it. The opponent model, if any, is kept either way.
-        give_way_to_teammates: True (the default, the 2002 behaviour): our robots plan round each other and
-            the velocity check keeps them apart. False: they give way to opponents only — ERRT, the velocity
-            check and the close-range test leave our other robots out, and teammates that meet push each other.
-            Measured (docs/benchmarks.md, issue 6; 50 games of 2 min, seeds 0–49): against scripted
-            10 / 19 / 21, 32 : 49 against 14 / 13 / 23, 43 : 59 (paired −0.02 goals per game, −0.52 to +0.48):
-            no gain, so not the default.
+        give_way_to_teammates: False (the default since 2026-12-24): our robots give way to opponents only —
+            ERRT, the velocity check and the close-range test leave our other robots out, and teammates that
+            meet push each other. True: the 2002 behaviour, our robots plan round each other and the velocity
+            check keeps them apart (``ssl-soccer run --backend real`` plans that way, with no close range).
+            Measured (docs/benchmarks.md, issue 6, twenty-fifth session; 150 games of 2 min against
+            ``scripted``, fresh seeds 200–349, paired by seed): 46 / 53 / 51, goals 115 : 117 against
+            27 / 44 / 79, 86 : 170 giving way — **+0.55 goals per game (95 % +0.27 to +0.82)**, ahead in each
+            block of 50. (The thirteenth session's 50 games on seeds 0–49 had measured no gain, −0.02.)
         area_margin: How far (m) our field robots keep from both defense areas, beyond the robot radius every
             keep-out already allows for: the team plans on a field whose areas are this much deeper and
             ``2 * area_margin`` wider (:func:`grown_defense_areas`; the goalie, clearing the ball from our
@@ -196,7 +198,7 @@ class PlaybookTeam:
         between_frames: str = "follow",
         model_plays_first: bool = False,
         keep_weights: bool = True,
-        give_way_to_teammates: bool = True,
+        give_way_to_teammates: bool = False,
         area_margin: float | None = None,
     ) -> None:
         from playbook_agent.plays import load_playbook

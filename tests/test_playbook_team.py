@@ -481,8 +481,8 @@ def test_robots_can_be_told_to_give_way_to_opponents_only():
     env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
     env.reset(seed=0)
     ctx = TeamContext.from_env(env, "blue")
-    assert all(c.teammates for c in PlaybookTeam(ctx).controllers)  # the default: the 2002 behaviour
-    assert not any(c.teammates for c in PlaybookTeam(ctx, give_way_to_teammates=False).controllers)
+    assert not any(c.teammates for c in PlaybookTeam(ctx).controllers)  # the default: opponents only
+    assert all(c.teammates for c in PlaybookTeam(ctx, give_way_to_teammates=True).controllers)  # the 2002 way
 
 
 def test_a_direct_request_into_a_defense_area_it_must_keep_out_of_stops_at_the_edge():

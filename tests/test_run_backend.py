@@ -76,7 +76,7 @@ def test_bench_hardware_record() -> None:
         assert isinstance(check["value"], float) and isinstance(check["met"], bool)
 
 
-def test_the_playbook_plans_every_move_round_robots_on_real_robots_unless_told_otherwise():
+def test_the_playbook_plans_every_move_round_robots_and_teammates_on_real_robots_unless_told_otherwise():
     from experiments.cli import _close_range, main
     from experiments.run_backend import _team_spec
     from sslenv import ssl_soccer_v0
@@ -86,9 +86,9 @@ def test_the_playbook_plans_every_move_round_robots_on_real_robots_unless_told_o
     context = TeamContext.from_env(env, "blue")
     assert _team_spec("playbook", None) == "playbook"  # the team's own default
     real = _team_spec("playbook", None, None)(context)  # what run() passes for backend="real" on "auto"
-    assert all(c.close_range is None for c in real.controllers)
+    assert all(c.close_range is None and c.teammates for c in real.controllers)  # the 2002 way: round everyone
     chosen = _team_spec("playbook", None, 0.5)(context)
-    assert all(c.close_range == 0.5 for c in chosen.controllers)
+    assert all(c.close_range == 0.5 and not c.teammates for c in chosen.controllers)
     assert _close_range("none") is None and _close_range("auto") == "auto" and _close_range("0.8") == 0.8
     for bad in ("-1", "far", "inf"):
         assert main(["run", "--backend", "sim", "--close-range", bad, "--duration", "0.1"]) != 0

@@ -16,6 +16,12 @@ plans every request to the end — the 2002 behaviour, and the setting for real 
 rules. Requests with ``give_way`` always plan (keeping the STOP distance; the kick skill lining up behind the
 ball, where the planner's way round it makes the more accurate kick).
 
+**Teammates.** The playbook team's robots give way to opponents only (``PlaybookTeam``'s default
+``give_way_to_teammates=False`` builds its controllers with ``teammates=False``): ERRT, the velocity check and the
+close-range test leave our other robots out, and two of ours that meet push each other. A controller built on its
+own plans round teammates too (``teammates=True``, the 2002 behaviour); over 150 fresh games against
+``scripted`` leaving them out gained 0.55 goals per game (docs/benchmarks.md, twenty-fifth session).
+
 A ``direct`` request whose target lies inside a defense area the request must keep out of (a steal at a ball
 just inside our area) is planned like any other: the planner moves the goal to the area's edge. Driven
 straight, a field robot pushed into our area and squeezed the ball between itself and our clearing goalie
