@@ -147,10 +147,6 @@ class Profile2D:
         return self._to_world_array(self.x_axis.acceleration(t), self.y_axis.acceleration(t))
 
 
-def _clamp(alpha: float, lo: float, hi: float) -> float:
-    return lo if alpha < lo else (hi if alpha > hi else alpha)
-
-
 @compiled
 def _exact_split(
     dist: float,
@@ -241,6 +237,49 @@ def plan_2d(
     return _plan_2d(x0, y0, vx0, vy0, x1, y1, vx1, vy1, float(a_max), float(v_max), method, tolerance, max_iterations)
 
 
+@compiled
+def _split(
+    dist: float,
+    c: float,
+    s: float,
+    vx0: float,
+    vy0: float,
+    vx1: float,
+    vy1: float,
+    a: float,
+    vm: float,
+    exact: bool,
+    tolerance: float,
+    max_iterations: int,
+) -> tuple[float, float, float, float, bool, bool, float, float, bool]:
+    """The velocities in the frame whose x axis is ``(c, s)``, which axes are idle, and the acceleration and
+    speed splits ``α``, ``β``: ``(v0x, v0y, v1x, v1y, x_idle, y_idle, α, β, ok)``; ``ok`` False when a target
+    velocity at the speed bound leaves the other axis no share (the caller reports it). Compiled; shared by
+    :func:`_plan_2d` and :func:`_plan_2d_velocity`."""
+    v0x, v0y = c * vx0 + s * vy0, c * vy0 - s * vx0
+    v1x, v1y = c * vx1 + s * vy1, c * vy1 - s * vx1
+    # an axis already in its target state needs no acceleration: it holds (or keeps) its velocity
+    y_idle = abs(v0y - v1y) <= _TINY
+    x_idle = dist <= _TINY and abs(v0x - v1x) <= _TINY
+    # the speed split leaves each axis room for its target velocity (see the module docstring)
+    lo = math.asin(min(abs(v1y) / vm, 1.0))
+    hi = math.acos(min(abs(v1x) / vm, 1.0))
+    if hi < lo:  # pragma: no cover - |v1| <= vm keeps this range non-empty
+        lo = hi
+    if (not y_idle and hi <= 1e-9) or (not x_idle and lo >= _HALF_PI - 1e-9):
+        return v0x, v0y, v1x, v1y, x_idle, y_idle, 0.0, 0.0, False
+    if y_idle:
+        alpha = 0.0
+    elif x_idle:
+        alpha = _HALF_PI
+    elif exact:
+        alpha = _exact_split(dist, v0x, v0y, v1x, v1y, a, vm, lo, hi, tolerance, max_iterations)
+    else:
+        alpha = math.atan2(_time(0.0, v0y, v1y, a, vm), _time(dist, v0x, v1x, a, vm))
+    beta = lo if alpha < lo else (hi if alpha > hi else alpha)
+    return v0x, v0y, v1x, v1y, x_idle, y_idle, alpha, beta, True
+
+
 def _plan_2d(
     x0: float,
     y0: float,
@@ -269,33 +308,15 @@ def _plan_2d(
             norm = math.hypot(ex, ey)
         c, s = (ex / norm, ey / norm) if norm > _TINY else (1.0, 0.0)
     frame_angle = math.atan2(s, c)
-    v0x, v0y = c * vx0 + s * vy0, c * vy0 - s * vx0
-    v1x, v1y = c * vx1 + s * vy1, c * vy1 - s * vx1
-    # an axis already in its target state needs no acceleration: it holds (or keeps) its velocity
-    y_idle = abs(v0y - v1y) <= _TINY
-    x_idle = dist <= _TINY and abs(v0x - v1x) <= _TINY
-    # the speed split leaves each axis room for its target velocity (see the module docstring)
-    lo = math.asin(min(abs(v1y) / vm, 1.0))
-    hi = math.acos(min(abs(v1x) / vm, 1.0))
-    if hi < lo:  # pragma: no cover - |v1| <= vm keeps this range non-empty
-        lo = hi
-    if (not y_idle and hi <= 1e-9) or (not x_idle and lo >= _HALF_PI - 1e-9):
+    v0x, v0y, v1x, v1y, x_idle, y_idle, alpha, beta, ok = _split(
+        dist, c, s, vx0, vy0, vx1, vy1, a, vm, method == "exact", tolerance, max_iterations
+    )
+    if not ok:
         raise ValueError(
             "a target velocity at the speed bound leaves the other axis no share of it, so the start "
             f"velocity across it cannot be cancelled (|target_velocity| = {math.hypot(v1x, v1y):.6g} m/s, "
             f"v_max = {vm:.6g} m/s): ask for a target speed below v_max"
         )
-    if y_idle:
-        alpha = 0.0
-    elif x_idle:
-        alpha = _HALF_PI
-    elif method == "exact":
-        alpha = _exact_split(dist, v0x, v0y, v1x, v1y, a, vm, lo, hi, tolerance, max_iterations)
-    else:
-        tx = _time(dist, v0x, v1x, a, vm)
-        ty = _time(0.0, v0y, v1y, a, vm)
-        alpha = math.atan2(ty, tx)
-    beta = _clamp(alpha, lo, hi)
     ca, sa = math.cos(alpha), math.sin(alpha)
     cb, sb = math.cos(beta), math.sin(beta)
     if x_idle:
@@ -459,25 +480,11 @@ def _plan_2d_velocity(
     dx, dy = x1 - x0, y1 - y0
     c, s = dx / dist, dy / dist
     frame_angle = math.atan2(s, c)
-    v0x, v0y = c * vx0 + s * vy0, c * vy0 - s * vx0
-    v1x, v1y = c * vx1 + s * vy1, c * vy1 - s * vx1
-    y_idle = abs(v0y - v1y) <= _TINY
-    x_idle = dist <= _TINY and abs(v0x - v1x) <= _TINY
-    lo = math.asin(min(abs(v1y) / vm, 1.0))
-    hi = math.acos(min(abs(v1x) / vm, 1.0))
-    if hi < lo:
-        lo = hi
-    if (not y_idle and hi <= 1e-9) or (not x_idle and lo >= _HALF_PI - 1e-9):
+    v0x, v0y, v1x, v1y, x_idle, y_idle, alpha, beta, ok = _split(
+        dist, c, s, vx0, vy0, vx1, vy1, a, vm, exact, tolerance, max_iterations
+    )
+    if not ok:
         return 0.0, 0.0, 0.0, False
-    if y_idle:
-        alpha = 0.0
-    elif x_idle:
-        alpha = _HALF_PI
-    elif exact:
-        alpha = _exact_split(dist, v0x, v0y, v1x, v1y, a, vm, lo, hi, tolerance, max_iterations)
-    else:
-        alpha = math.atan2(_time(0.0, v0y, v1y, a, vm), _time(dist, v0x, v1x, a, vm))
-    beta = lo if alpha < lo else (hi if alpha > hi else alpha)
     ca, sa = math.cos(alpha), math.sin(alpha)
     cb, sb = math.cos(beta), math.sin(beta)
     if x_idle:
