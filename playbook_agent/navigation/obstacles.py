@@ -135,8 +135,27 @@ class Obstacles:
                 raise ValueError("the margin leaves no room inside the bounds")
         for arr in (centers, radii, boxes):
             arr.setflags(write=False)
-        r_eff = radii + margin
         boxes_eff = boxes + np.array([-margin, -margin, margin, margin]) if margin else boxes
+        box_list = tuple(map(tuple, boxes_eff.tolist() if margin else bl))
+        self._fill(centers, radii, boxes, bounds, margin, boxes_eff, box_list, bounds_eff, cx, cy)
+
+    def _fill(
+        self,
+        centers: np.ndarray,
+        radii: np.ndarray,
+        boxes: np.ndarray,
+        bounds: Rect | None,
+        margin: float,
+        boxes_eff: np.ndarray,
+        box_list: tuple[Rect, ...],
+        bounds_eff: Rect | None,
+        cx: list[float],
+        cy: list[float],
+    ) -> None:
+        """Set the (checked) fields and what the fast paths derive from them; ``cx``, ``cy``: the centres' columns
+        as lists."""
+        r_eff = radii + margin
+        r2 = r_eff * r_eff
         set_ = object.__setattr__
         set_(self, "centers", centers)
         set_(self, "radii", radii)
@@ -144,11 +163,11 @@ class Obstacles:
         set_(self, "bounds", bounds)
         set_(self, "margin", margin)
         set_(self, "_r_eff", r_eff)
-        set_(self, "_r2_eff", r_eff * r_eff)
+        set_(self, "_r2_eff", r2)
         set_(self, "_boxes_eff", boxes_eff)
         set_(self, "_bounds_eff", bounds_eff)
-        set_(self, "_circle_list", tuple(zip(cx, cy, (r_eff * r_eff).tolist())))
-        set_(self, "_box_list", tuple(map(tuple, boxes_eff.tolist() if margin else bl)))
+        set_(self, "_circle_list", tuple(zip(cx, cy, r2.tolist())))
+        set_(self, "_box_list", box_list)
         set_(self, "_grid", _LazyGrid())
         set_(self, "_kernel", None)
 
@@ -177,23 +196,8 @@ class Obstacles:
         r = np.array(radii, dtype=float)
         c.setflags(write=False)
         r.setflags(write=False)
-        r_eff = r + margin
-        r2 = r_eff * r_eff
         self = object.__new__(cls)
-        set_ = object.__setattr__
-        set_(self, "centers", c)
-        set_(self, "radii", r)
-        set_(self, "boxes", boxes)
-        set_(self, "bounds", bounds)
-        set_(self, "margin", margin)
-        set_(self, "_r_eff", r_eff)
-        set_(self, "_r2_eff", r2)
-        set_(self, "_boxes_eff", boxes_eff)
-        set_(self, "_bounds_eff", bounds_eff)
-        set_(self, "_circle_list", tuple(zip(c[:, 0].tolist(), c[:, 1].tolist(), r2.tolist())))
-        set_(self, "_box_list", box_list)
-        set_(self, "_grid", _LazyGrid())
-        set_(self, "_kernel", None)
+        self._fill(c, r, boxes, bounds, margin, boxes_eff, box_list, bounds_eff, c[:, 0].tolist(), c[:, 1].tolist())
         return self
 
     def _kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
