@@ -49,6 +49,10 @@ __all__ = [
 ]
 
 
+BETWEEN_FRAMES = ("follow", "replan", "hold")
+"""What a control step without new vision does (``PlaybookTeam(between_frames=...)``)."""
+
+
 def _default_playbook(package_dir: Path) -> Path:
     """The shipped ``default.plb``: ``plays/`` at the top of the source tree (a checkout, an editable install),
     else the copy a wheel installs as the data package ``playbook_agent.book`` (``setup.py``)."""
@@ -133,7 +137,9 @@ class PlaybookTeam:
             lets the robots in transit read their command off the Go2Point profiles of the last decision (no
             planning; robots playing the ball, at the end of a move or whose command the velocity check replaced
             plan again), ``"replan"`` re-runs Go2Point for every robot from the predicted state. Either way the
-            velocity check runs again on the predicted world. Measured (50 games against ``scripted``, seeds
+            velocity check runs again on the predicted world. ``"hold"`` resends the last decision's actions
+            unchanged — one command per camera frame, as the 2002 radio sent them — and skips the world update
+            too (not while a keep-away rule holds, where every step is decided). Measured (50 games against ``scripted``, seeds
             0–49): the same strength (8 / 18 / 24, 32 : 59 against 10 / 18 / 22, 37 : 63; paired −0.02 goals per
             game, −0.52 to +0.48) in 12 % less time; following every robot, the ball players too, scored 0.32
             goals per game fewer (−0.60 to −0.04).
@@ -211,7 +217,10 @@ class PlaybookTeam:
             raise ValueError(f"area_margin must be a distance in metres from 0 to 0.5 (or None), got {area_margin!r}")
         if decide not in ("vision", "every_step"):
             raise ValueError(f"decide must be 'vision' or 'every_step', got {decide!r}")
+        if between_frames not in BETWEEN_FRAMES:
+            raise ValueError(f"between_frames must be one of {BETWEEN_FRAMES}, got {between_frames!r}")
         self.decide = decide
+        self.between_frames = between_frames
         self.model_plays_first = bool(model_plays_first)
         self.context = context
         self.area_margin = float(area_margin)
@@ -245,7 +254,8 @@ class PlaybookTeam:
             "navigation": navigation,
             "motion": motion,
             "close_range": close_range,
-            "between_frames": between_frames,
+            # "hold" resends the team's last actions before any controller is asked (see ``act``)
+            "between_frames": "follow" if between_frames == "hold" else between_frames,
             "teammates": give_way_to_teammates,
         }
         self.controllers = self._make_controllers(seed)
@@ -261,6 +271,7 @@ class PlaybookTeam:
         self.world: WorldModel | None = None
         self.ctx: TacticContext | None = None
         self._sent: np.ndarray | None = None
+        self._held: dict[str, np.ndarray] | None = None
         self.requests: dict[int, MotionRequest] = {}
         self._score: tuple[int, int] | None = None
         self._last_command: RefereeCommand | None = None
@@ -317,6 +328,7 @@ class PlaybookTeam:
         self.executor = None
         self.game = None
         self._sent = None
+        self._held = None
         self._score = None
         self._last_command = None
         self._last_play_command = None
@@ -442,6 +454,12 @@ class PlaybookTeam:
         view = next(iter(observations.values()))
         tc = self.context
         referee = view.referee
+        if self._holds(view, referee):
+            # between_frames="hold": the commands of the last decision again, as the 2002 radio sent one per
+            # camera frame; the tracker learns of them at the next update (sent then, held since)
+            self._credit_events(referee, view.time + self.world_builder.latency)
+            held = self._held
+            return {a: held[a].copy() if a in held else np.zeros(5, dtype=np.float32) for a in observations}
         world = self.world_builder.update_from_view(view, self._sent)
         self.world = world
         now = world.time
@@ -451,6 +469,7 @@ class PlaybookTeam:
         self._credit_events(referee, now)
         if command is RefereeCommand.HALT:
             self._sent = np.zeros((tc.n_robots, 3))
+            self._held = None
             self.requests = {}
             return {a: np.zeros(5, dtype=np.float32) for a in observations}
         if (
@@ -514,7 +533,23 @@ class PlaybookTeam:
             # (not at kickoffs and penalties: the penalty kicker goes to a mark within 0.2 m of their area)
             requests = {r: self._off_their_area(r, q) for r, q in requests.items()}
         self.requests = requests
-        return self._drive(observations, world, requests, repeat=False)
+        actions = self._drive(observations, world, requests, repeat=False)
+        self._held = actions
+        return actions
+
+    def _holds(self, view: Any, referee: Any) -> bool:
+        """This step resends the last decision's actions (``between_frames="hold"``): no new vision, the same
+        referee command as the last decision, play under way and no keep-away rule to enforce."""
+        return (
+            self.between_frames == "hold"
+            and self.decide == "vision"
+            and self._held is not None
+            and not view.frames
+            and bool(self.requests)
+            and referee.command is self._last_play_command
+            and self.executor is not None
+            and not keeps_away(referee.command, self.context.team, referee.ball_in_play)
+        )
 
     def _drive(
         self, observations: dict[str, Any], world: WorldModel, requests: dict[int, MotionRequest], repeat: bool
