@@ -372,6 +372,60 @@ def test_the_team_decides_once_per_vision_frame_and_steers_every_step(decide):
         PlaybookTeam(TeamContext.from_env(env, "blue"), decide="sometimes")
 
 
+def test_holding_between_frames_resends_the_last_decision_and_the_tracker_learns_of_it():
+    """between_frames="hold": a step without vision sends the actions of the last decision again, without
+    asking the world model or any controller; the next update tells the tracker the held command was sent
+    at the decision; keep-away steps are decided every step."""
+    from playbook_agent import PlaybookTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})  # cmdragons2002: 30 Hz vision, 60 Hz control
+    obs, _ = env.reset(seed=3, options={"command": "FORCE_START", "ball": (0.5, 0.3)})
+    team = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=3, between_frames="hold")
+    updates = 0
+    update = team.world_builder.update
+
+    def counted(*args, **kwargs):
+        nonlocal updates
+        updates += 1
+        return update(*args, **kwargs)
+
+    team.world_builder.update = counted
+    previous: dict | None = None
+    held = decided = 0
+    for step in range(120):
+        mine = {a: o for a, o in obs.items() if a.startswith("blue")}
+        fresh = bool(next(iter(mine.values())).frames)
+        before = updates
+        actions = team.act(mine)
+        if not fresh and previous is not None and team.executor is not None and updates == before:
+            held += 1
+            assert set(actions) == set(previous)
+            for a in actions:
+                assert np.array_equal(actions[a], previous[a])
+                assert actions[a] is not previous[a]  # a copy: the caller may change it
+        else:
+            decided += 1
+        previous = actions
+        obs, *_ = env.step(actions)
+    assert held > 40 and decided > 40, (held, decided)
+    # the tracker holds the commands of the decisions (their times one decision apart, not one step)
+    times, _ = team.world_builder.tracker._commands[1].arrays()
+    steps = np.diff(times[-10:]) / team.context.control_dt
+    assert np.all(np.round(steps) >= 1) and np.any(np.round(steps) >= 2), steps
+    # keep-away steps are decided every step even without vision
+    obs, _ = env.reset(seed=3, options={"command": "STOP", "ball": (0.5, 0.3)})
+    team.reset(3)
+    for _ in range(30):
+        mine = {a: o for a, o in obs.items() if a.startswith("blue")}
+        before = updates
+        obs, *_ = env.step(team.act(mine))
+        assert updates == before + 1
+    with pytest.raises(ValueError, match="between_frames must be one of"):
+        PlaybookTeam(TeamContext.from_env(env, "blue"), between_frames="sometimes")
+
+
 def test_at_a_set_piece_only_the_plays_written_for_it_apply():
     from playbook_agent import PlaybookTeam
     from sslenv import ssl_soccer_v0
@@ -396,7 +450,7 @@ def test_the_point_motion_ablation_drives_straight_at_the_target_and_rejects_unk
     with pytest.raises(ValueError, match="motion must be 'paper' or 'point'"):
         RobotController(omnibot(), 1 / 60, FIELD, 4.0, motion="fast")
     with pytest.raises(ValueError, match="between_frames must be one of"):
-        RobotController(omnibot(), 1 / 60, FIELD, 4.0, between_frames="hold")
+        RobotController(omnibot(), 1 / 60, FIELD, 4.0, between_frames="sometimes")
     # an opponent stands on the straight line: the paper's stack plans round it, the ablation drives at it
     ours = (robot(1, -0.5, 0.0),)
     theirs = (RobotState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)
