@@ -39,6 +39,11 @@ _OUTCOME = {"succeeded": "success", "failed": "failure", "success": "success", "
             "completed": "completed", "aborted": "aborted"}  # fmt: skip
 
 
+_PROBES: dict[str, Tactic] = {}
+"""The shoot and clear tactics :meth:`PlayExecutor._opportunism` asks for costs (never ticked; their cost keeps no
+state, so every executor can share them)."""
+
+
 @dataclass(frozen=True)
 class ExecutorConfig:
     """Parameters of the executor.
@@ -185,10 +190,12 @@ class PlayExecutor:
         b = ctx.world.ball
         kind = "shoot" if b.x > -0.25 * ctx.field.half_length else "clear"
         best, best_t = None, math.inf
+        probe = _PROBES.get(kind)
+        if probe is None:  # a tactic whose cost is a pure function of the frame and the robot: one per kind
+            probe = _PROBES[kind] = make_tactic(kind)
         for r in robots:
             if r == active:
                 continue
-            probe = make_tactic("shoot") if kind == "shoot" else make_tactic("clear")
             t = probe.cost(ctx, r)
             if t < best_t:
                 best, best_t = r, t
