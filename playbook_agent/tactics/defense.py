@@ -619,9 +619,18 @@ class _DefenseTactic(Tactic):
         return _field_clamp(x, y, ctx.field)
 
     def target_point(self, ctx: TacticContext, robot_id: int) -> Point | None:
-        me = ctx.robot(robot_id)
+        """The spot of the robot that holds the role (``robot_id``'s when none does or it is not tracked), once
+        per frame: every candidate's cost is its travel time there, as for the positioning tactics. (Computed
+        for each candidate in turn, the spot also left the tactic's state — its aim, whether a shot is on —
+        to the last candidate asked.)"""
+        me = ctx.robot(self.robot_id) if self.robot_id is not None else None
         if me is None:
-            return None
+            me = ctx.robot(robot_id)
+            if me is None:
+                return None
+        return ctx.memo(("defense", "target", id(self), me.id), lambda: self._target_for(ctx, me))
+
+    def _target_for(self, ctx: TacticContext, me: RobotState) -> Point | None:
         spot = self._spot(ctx, me)
         return None if spot is None else self._legal(ctx, spot)
 
