@@ -126,10 +126,15 @@ def distance_to_segment(px: float, py: float, ax: float, ay: float, bx: float, b
 
 
 def _shot_width(ctx: TacticContext, r: RobotState) -> float:
-    """The open width of ``r``'s shot at our goal, our field robots left out (only our goalie blocks)."""
-    field_ids = ctx.memo(("our_field_ids",), lambda: tuple(o.id for o in ctx.world.ours if o.id != ctx.goalie_id))
-    aim = our_goal_threat(ctx.world, (r.x, r.y), ctx.field, exclude_ours=field_ids, exclude_theirs=(r.id,))
-    return aim.width
+    """The open width of ``r``'s shot at our goal, our field robots left out (only our goalie blocks); once per
+    frame and robot (the roles of a play ask again for the robots a lower role left)."""
+    key = ("opponent_shot_width", r.id)
+    width = ctx.cache.get(key)
+    if width is None:
+        field_ids = ctx.memo(("our_field_ids",), lambda: tuple(o.id for o in ctx.world.ours if o.id != ctx.goalie_id))
+        aim = our_goal_threat(ctx.world, (r.x, r.y), ctx.field, exclude_ours=field_ids, exclude_theirs=(r.id,))
+        width = ctx.cache[key] = aim.width
+    return width
 
 
 def _pass_score(ctx: TacticContext, r: RobotState, candidates: list[RobotState]) -> float:
