@@ -496,6 +496,28 @@ def test_status_completed_on_spot_and_cost_is_travel_time():
     assert not in_own_area(req.target.x, req.target.y, GROW - 1e-9)
 
 
+def test_a_roles_cost_is_the_travel_time_to_the_holders_spot_and_leaves_its_state_alone():
+    """Costs of a defense role for the robots that do not hold it: their travel time to the spot of the robot
+    that does (computed once per frame), and the tactic's aim stays the holder's."""
+    ball = (0.3, 0.5)
+    # robot 1 holds the block, standing in the ball's shot at our goal; 2 and 3 are candidates elsewhere
+    ours = [robot(1, -0.75, 0.12), robot(2, 0.6, -0.7), robot(3, -1.0, -0.45)]
+    w = world(ours, ball=ball)
+    block = make_tactic("block", 0.3, 0.7, 0)
+    block.tick(context(w), 1)
+    aim = block.aim
+    ctx = context(w)  # the next frame, the same world
+    holder_spot = block.target_point(ctx, 1)
+    for r in (2, 3):
+        assert block.cost(ctx, r) == pytest.approx(travel_time(ctx.robot(r), holder_spot, RobotSpec()))
+    assert block.aim == aim
+    # what the spot would be with candidate 3 in robot 1's place (robot 1 then blocks): not the same spot
+    alone = make_tactic("block", 0.3, 0.7, 0)
+    assert math.dist(alone.target_point(context(w), 3), holder_spot) > 0.02
+    # a role nobody holds yet: each candidate's own spot
+    assert alone.robot_id is None
+
+
 # ------------------------------------------------------------------------------------------- speed
 
 
