@@ -138,11 +138,12 @@ class PlaybookTeam:
             planning; robots playing the ball, at the end of a move or whose command the velocity check replaced
             plan again), ``"replan"`` re-runs Go2Point for every robot from the predicted state. Either way the
             velocity check runs again on the predicted world. ``"hold"`` resends the last decision's actions
-            unchanged — one command per camera frame, as the 2002 radio sent them — and skips the world update
-            too (not while a keep-away rule holds, where every step is decided). Measured (50 games against ``scripted``, seeds
-            0–49): the same strength (8 / 18 / 24, 32 : 59 against 10 / 18 / 22, 37 : 63; paired −0.02 goals per
-            game, −0.52 to +0.48) in 12 % less time; following every robot, the ball players too, scored 0.32
-            goals per game fewer (−0.60 to −0.04).
+            unchanged — one command per camera frame, as the 2002 radio sent them — and skips the world
+            update too (not while a keep-away rule holds, where every step is decided). Measured for
+            ``"follow"`` against ``"replan"`` (50 games against ``scripted``, seeds 0–49): the same strength
+            (8 / 18 / 24, 32 : 59 against 10 / 18 / 22, 37 : 63; paired −0.02 goals per game, −0.52 to +0.48)
+            in 12 % less time; following every robot, the ball players too, scored 0.32 goals per game fewer
+            (−0.60 to −0.04).
         model_plays_first: Among the applicable plays, choose from those written for a finding of the opponent
             model (an ``opp_*`` predicate other than ``opp_model_ready`` in their APPLICABLE) when there are
             any — a response to this opponent before the general plays. Only matters with the model on.

@@ -38,6 +38,7 @@ KERNEL_SOURCES = (
     "playbook_agent/navigation/_kernels.py",
     "playbook_agent/motion/trapezoid.py",
     "playbook_agent/motion/sync_2d.py",
+    "playbook_agent/evaluation/_kernels.py",
 )
 """Every module with :func:`compiled` functions, relative to the installation root (a test keeps it complete)."""
 

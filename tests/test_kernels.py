@@ -211,3 +211,53 @@ def test_a_cold_cache_is_told_apart_from_a_warm_one(monkeypatch, tmp_path) -> No
     monkeypatch.setattr(_jit, "JIT", False)
     (tmp_path / "navigation_x" / "_kernels.grow_block-1.py311.nbi").unlink()
     assert not _jit.cache_is_cold()  # nothing to compile without numba
+
+
+def test_py_hypot_is_cpythons_math_hypot_bit_for_bit() -> None:
+    from playbook_agent.evaluation._kernels import py_hypot
+
+    rng = np.random.default_rng(12)
+    for scale in (1e-3, 1.0, 5.0, 1e3):
+        for a, b in rng.uniform(-scale, scale, (20000, 2)).tolist():
+            assert py_hypot(a, b) == math.hypot(a, b), (a, b)
+    for a, b in ((0.0, 0.0), (-0.0, 3.0), (3.0, 4.0), (1e-300, 1e-300), (math.inf, 1.0), (1.0, -math.inf)):
+        assert py_hypot(a, b) == math.hypot(a, b), (a, b)
+    assert math.isnan(py_hypot(math.nan, 1.0))
+
+
+def test_compiled_goal_aims_are_the_python_ones() -> None:
+    """The sweep of a world model's robots at either goal mouth, compiled and in Python: the same Aim."""
+    from playbook_agent.evaluation import aim as aim_module
+
+    rng = np.random.default_rng(5)
+    kept = opened = 0
+    for k in range(3000):
+        x = 1.4 if k % 2 else -1.4
+        origin = tuple(rng.uniform((-1.5, -1.2), (1.5, 1.2)).tolist())
+        n = int(rng.integers(0, 11))
+        # robots anywhere, or crowding the mouth (several open gaps)
+        near = sorted((x - 0.8 * math.copysign(1.0, x), x - 0.05 * math.copysign(1.0, x)))
+        lo, hi = ((-1.6, -1.3), (1.6, 1.3)) if k % 4 < 2 else ((near[0], -0.6), (near[1], 0.6))
+        pts = [tuple(p) for p in rng.uniform(lo, hi, (n, 2)).tolist()]
+        if k % 5 == 0 and n:  # a robot on the origin (the cone covers everything)
+            pts[0] = (origin[0] + float(rng.normal(0, 0.05)), origin[1] + float(rng.normal(0, 0.05)))
+        view = aim_module._view(origin, (x, -0.25), (x, 0.25))
+        swept = aim_module._sweep(view, pts, 0.1115, True)
+        previous = None
+        if k % 3 and len(swept) > 1:  # last frame's aim in the narrowest gap: hysteresis may keep it
+            a, b = min(swept, key=lambda iv: iv[1] - iv[0])
+            previous = view.point_at(0.5 * (a + b))
+        elif k % 3:
+            previous = (x, float(rng.uniform(-0.4, 0.4)))
+        min_width = 0.0 if k % 4 else 0.02
+        hysteresis = math.radians(1.0) if k % 7 else 0.3
+        got = aim_module._compiled_aim(origin, (x, -0.25), (x, 0.25), pts, 0.1115, min_width, previous, hysteresis)
+        free = [iv for iv in swept if iv[1] - iv[0] >= min_width]
+        want = aim_module._aim_from(view, free, previous, hysteresis)
+        assert got == want, (k, got, want)
+        kept += want.kept_previous
+        opened += want.is_open
+    assert kept > 20 and 500 < opened < 2900, (kept, opened)  # hysteresis and closed mouths both met
+    # the origin on the target line: no view, as the Python path says
+    on_line = ((1.4, 0.0), (1.4, -0.25), (1.4, 0.25), [], 0.1, 0.0, None, 0.0)
+    assert aim_module._compiled_aim(*on_line) == aim_module._best_aim(*on_line)

@@ -394,7 +394,7 @@ def test_holding_between_frames_resends_the_last_decision_and_the_tracker_learns
     team.world_builder.update = counted
     previous: dict | None = None
     held = decided = 0
-    for step in range(120):
+    for _ in range(120):
         mine = {a: o for a, o in obs.items() if a.startswith("blue")}
         fresh = bool(next(iter(mine.values())).frames)
         before = updates

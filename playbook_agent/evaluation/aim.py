@@ -39,8 +39,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from playbook_agent.evaluation import _checks
+from playbook_agent.evaluation import _checks, _kernels
 from playbook_agent.world import WorldModel
+from sslenv import _jit
 from sslenv.config import PhysicsConfig
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
@@ -371,7 +372,10 @@ def _best_aim(
     trusted: bool = False,
 ) -> Aim:
     """:func:`best_aim` with its numbers checked (``radius`` the sum of both radii); ``trusted``: the obstacles
-    are a world model's robot centres (finite float pairs, see :func:`_sweep`)."""
+    are a world model's robot centres (finite float pairs, see :func:`_sweep`), swept by the compiled
+    :func:`~playbook_agent.evaluation._kernels.aim_sweep` when numba is there (the same numbers)."""
+    if trusted and _jit.JIT:
+        return _compiled_aim(origin, target_a, target_b, obstacles_xy, radius, min_width, previous, hysteresis)
     view = _view(origin, target_a, target_b)
     if view is None:
         ox, oy = float(origin[0]), float(origin[1])
@@ -380,6 +384,35 @@ def _best_aim(
         return Aim((mx, my), angle, 0.0, (angle, angle), 0.0, 0.0, ())
     free = [iv for iv in _sweep(view, obstacles_xy, radius, trusted) if iv[1] - iv[0] >= min_width]
     return _aim_from(view, free, previous, hysteresis)
+
+
+def _compiled_aim(
+    origin: Point,
+    target_a: Point,
+    target_b: Point,
+    obstacles_xy: object,
+    radius: float,
+    min_width: float,
+    previous: Aim | Point | None,
+    hysteresis: float,
+) -> Aim:
+    """:func:`_best_aim` for trusted obstacles, by :func:`~playbook_agent.evaluation._kernels.aim_sweep`."""
+    ox, oy = _checks.point("origin", origin)
+    ax, ay = _checks.point("target_a", target_a)
+    bx, by = _checks.point("target_b", target_b)
+    if ax == bx and ay == by:
+        raise ValueError(f"target_a and target_b must differ, both are {(ax, ay)!r}")
+    if previous is None:
+        has_previous, px, py = False, 0.0, 0.0
+    else:
+        has_previous = True
+        px, py = _checks.point("previous", previous.target if isinstance(previous, Aim) else previous)
+    points = np.array(obstacles_xy, dtype=float).reshape(-1, 2)
+    out = _kernels.aim_sweep(ox, oy, ax, ay, bx, by, points, radius, min_width, has_previous, px, py, hysteresis)
+    kind, tx, ty, angle, width, i_lo, i_hi, fraction, total, kept, n = out[:11].tolist()
+    flat = out[11 : 11 + 2 * int(n)].tolist()
+    intervals = tuple(zip(flat[0::2], flat[1::2]))
+    return Aim((tx, ty), angle, width, (i_lo, i_hi), fraction, total, intervals, kept == 1.0)
 
 
 def obstacles_from_world(
