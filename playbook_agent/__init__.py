@@ -14,14 +14,20 @@ from typing import Any
 
 __all__ = ["PlaybookTeam", "register_playbook_teams"]
 
-_TEAMS = {"playbook": "PlaybookTeam", "playbook-model": "ModelPlaybookTeam", "playbook-point": "PointPlaybookTeam"}
+_TEAMS = {
+    "playbook": "PlaybookTeam",
+    "playbook-model": "ModelPlaybookTeam",
+    "playbook-point": "PointPlaybookTeam",
+    "playbook-ballpoint": "BallPointPlaybookTeam",
+}
 
 
 def register_playbook_teams() -> None:
-    """Register the team names ``playbook``, ``playbook-model`` and ``playbook-point`` (where not registered
-    yet) and, for each, the prefix ``NAME:PATH`` — that team playing the playbook file ``PATH`` instead of the
-    shipped one (:func:`playbook_agent.team.playbook_team_factory`). Lazy: nothing heavy is imported until a
-    team is built. Called by ``experiments`` on import and by the learners' worker processes."""
+    """Register the team names ``playbook``, ``playbook-model``, ``playbook-point`` and ``playbook-ballpoint``
+    (where not registered yet) and, for each, the prefix ``NAME:PATH`` — that team playing the playbook file
+    ``PATH`` instead of the shipped one (:func:`playbook_agent.team.playbook_team_factory`). Lazy: nothing heavy
+    is imported until a team is built. Called by ``experiments`` on import and by the learners' worker
+    processes."""
     from sslenv.policies.base import register_team, register_team_prefix, registered_teams
 
     known = set(registered_teams())

@@ -179,6 +179,14 @@ class PlaybookTeam:
             30 against 37; forced on in games without fouls (a scratch patch, 50 games against ``scripted``)
             it conceded 65 goals against 47, paired −0.76 (−1.42 to −0.10): the ball left beside our area goes
             to their attacker (docs/benchmarks.md, twenty-third session).
+        ball_motion: ``"paper"`` (default): the robot playing the ball (a kick, the dribbler, no keep-out round
+            the ball) is driven as every other robot, by Nav2Point and Go2Point; ``"point"``: by the point
+            controller of the ``motion="point"`` ablation, straight at the skill's target (registered as the
+            team ``playbook-ballpoint``). Measured (docs/benchmarks.md, twenty-sixth session; 150 games of 2 min
+            against ``scripted``, fresh seeds 430–579, paired by seed): 45 / 61 / 44, goals 99 : 101 against
+            40 / 48 / 62, 102 : 144 — **+0.27 goals per game (95 % −0.00 to +0.53)**, nearly all of it in goals
+            against; not yet the default: the ball-chaser and division B are not measured, and an effect at
+            the edge of significance needs fresh seeds to stand.
     """
 
     observation = "frames"
@@ -207,6 +215,7 @@ class PlaybookTeam:
         keep_weights: bool = True,
         give_way_to_teammates: bool = False,
         area_margin: float | None = None,
+        ball_motion: str = "paper",
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -258,6 +267,7 @@ class PlaybookTeam:
             # "hold" resends the team's last actions before any controller is asked (see ``act``)
             "between_frames": "follow" if between_frames == "hold" else between_frames,
             "teammates": give_way_to_teammates,
+            "ball_motion": ball_motion,
         }
         self.controllers = self._make_controllers(seed)
         self.seed = seed
@@ -651,6 +661,15 @@ class PointPlaybookTeam(PlaybookTeam):
 
     def __init__(self, context: TeamContext, **kwargs: Any) -> None:
         kwargs.setdefault("motion", "point")
+        super().__init__(context, **kwargs)
+
+
+class BallPointPlaybookTeam(PlaybookTeam):
+    """The playbook with ``ball_motion="point"`` (registered as ``playbook-ballpoint``): the robot playing the
+    ball is driven by the point controller, every other request by the paper's stack."""
+
+    def __init__(self, context: TeamContext, **kwargs: Any) -> None:
+        kwargs.setdefault("ball_motion", "point")
         super().__init__(context, **kwargs)
 
 

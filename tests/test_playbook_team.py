@@ -467,6 +467,42 @@ def test_the_point_motion_ablation_drives_straight_at_the_target_and_rejects_unk
     assert np.allclose(again.repeat(w, 1).action, point.action)
 
 
+def test_with_ball_motion_point_only_the_robot_playing_the_ball_drives_with_the_point_controller():
+    import dataclasses
+
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics.controller import RobotController
+
+    with pytest.raises(ValueError, match="ball_motion must be 'paper' or 'point'"):
+        RobotController(omnibot(), 1 / 60, FIELD, 4.0, ball_motion="fast")
+    ours = (robot(1, -0.5, 0.0),)
+    theirs = (RobotState(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)  # on the straight line
+    w = WorldModel(1.0, ours, theirs, BallState(1.0, 1.0, 0.0, 0.0, True, 0.0), Team.BLUE, FIELD)
+    go = MotionRequest(MotionTarget(1.5, 0.0, 0.0), label="go")
+    plays = {
+        "kick": dataclasses.replace(go, kick=3.0),
+        "dribble": dataclasses.replace(go, dribble=True),
+        "at the ball": dataclasses.replace(go, avoid_ball=False),
+    }
+    for name, request in [("go", go), *plays.items()]:
+        mixed = RobotController(omnibot(), 1 / 60, FIELD, 4.0, ball_motion="point")
+        point = RobotController(omnibot(), 1 / 60, FIELD, 4.0, motion="point")
+        paper = RobotController(omnibot(), 1 / 60, FIELD, 4.0)
+        got = mixed(w, 1, request).action
+        same_as = point(w, 1, request).action if name != "go" else paper(w, 1, request).action
+        assert np.array_equal(got, same_as), name
+        assert np.array_equal(mixed.repeat(w, 1).action, (point if name != "go" else paper).repeat(w, 1).action)
+    # the team passes it on, and the registered name turns it on
+    import experiments  # noqa: F401  (registers the playbook teams)
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext, make_team
+
+    context = TeamContext.from_env(ssl_soccer_v0.parallel_env(observe={"blue": "frames"}), "blue")
+    assert {c.ball_motion for c in make_team("playbook-ballpoint", context).controllers} == {"point"}
+    assert {c.ball_motion for c in make_team("playbook", context).controllers} == {"paper"}
+
+
 def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robot():
     import dataclasses
 

@@ -79,6 +79,11 @@ class ControlOutput:
     waypoint_final: bool
 
 
+def _plays_ball(request: MotionRequest) -> bool:
+    """The request plays the ball: a kick, the dribbler, or no keep-out round the ball."""
+    return request.kick > 0.0 or request.dribble or not request.avoid_ball
+
+
 class RobotController:
     """Executes motion requests for one robot.
 
@@ -97,9 +102,14 @@ class RobotController:
         teammates: Our other robots count in ERRT, the velocity check and the close-range test for requests
             that ask for it (``MotionRequest.mind_teammates``, the default); False: they never do — a robot gives
             way to opponents only (``PlaybookTeam(give_way_to_teammates=False)``).
+        ball_motion: How a request that plays the ball (a kick, the dribbler, or no keep-out round the ball)
+            is driven with ``motion="paper"``: ``"paper"`` (the default) as every other request, ``"point"``
+            by the point controller of the ablation, straight at its target (see
+            ``PlaybookTeam(ball_motion=...)`` for what it measured).
 
     Raises:
-        ValueError: for an unknown ``motion`` or a ``close_range`` that is not a distance >= 0.
+        ValueError: for an unknown ``motion`` or ``ball_motion``, or a ``close_range`` that is not a distance
+            >= 0.
     """
 
     def __init__(
@@ -114,9 +124,13 @@ class RobotController:
         close_range: float | None = DEFAULT_CLOSE_RANGE,
         between_frames: str = "follow",
         teammates: bool = True,
+        ball_motion: str = "paper",
     ):
         if motion not in ("paper", "point"):
             raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
+        if ball_motion not in ("paper", "point"):
+            raise ValueError(f"ball_motion must be 'paper' or 'point', got {ball_motion!r}")
+        self.ball_motion = ball_motion
         if close_range is not None and not (
             isinstance(close_range, (int, float)) and math.isfinite(close_range) and close_range >= 0
         ):
@@ -176,7 +190,7 @@ class RobotController:
         me = world.our_robot(robot_id)
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
-        if self.motion == "point":
+        if self.motion == "point" or (self.ball_motion == "point" and _plays_ball(request)):
             self._last = (request, request.target, True, None, world.time, None)
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
@@ -209,8 +223,7 @@ class RobotController:
             # a command the velocity check replaced is not Go2Point's, and a robot playing the ball needs the
             # feedback of every step: both plan again on the next step (see ``between_frames``)
             replaced = cmd.safety is not None and cmd.safety.changed
-            touches = request.kick > 0.0 or request.dribble or not request.avoid_ball
-            follow = None if replaced or touches else nav.go2point
+            follow = None if replaced or _plays_ball(request) else nav.go2point
             self._last = (request, cmd.waypoint, final, "full" if request.avoid_robots else None, world.time, follow)
         return self._output(motion, request, final)
 
@@ -265,7 +278,7 @@ class RobotController:
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
         request, waypoint, final, check, planned_at, planner = self._last
-        if self.motion == "point":
+        if self.motion == "point" or (self.ball_motion == "point" and _plays_ball(request)):
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         state = (me.x, me.y, me.theta, me.vx, me.vy, me.omega)
