@@ -79,8 +79,9 @@ def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) ->
 def speed_variants(seconds: float = 20.0, repeats: int = 3) -> dict[str, Any]:
     """Playbook-vs-playbook real-time factors side by side in one run, medians over ``repeats`` seeded games:
     deciding every control step without path reuse, deciding once per camera frame, once per frame with
-    Nav2Point's path reuse and unreachable-goal budget, and that with the robots in transit following their
-    Go2Point plans between frames (the default)."""
+    Nav2Point's path reuse and unreachable-goal budget, that with the robots in transit following their
+    Go2Point plans between frames, and that with each command planned for the camera period and held
+    between frames (the default)."""
     import experiments  # noqa: F401
     from playbook_agent.team import PlaybookTeam
     from sslenv import ssl_soccer_v0
@@ -113,6 +114,7 @@ def speed_variants(seconds: float = 20.0, repeats: int = 3) -> dict[str, Any]:
         "vision": ("vision", False, "replan"),
         "vision_reuse": ("vision", True, "replan"),
         "vision_reuse_follow": ("vision", True, "follow"),
+        "vision_reuse_hold": ("vision", True, "hold"),
     }
     runs: dict[str, list[float]] = {k: [] for k in variants}
     for rep in range(repeats):

@@ -120,7 +120,7 @@ class PlaybookTeam:
             ``{"reuse_path": 0, "unreachable_budget": None}`` for the paper's replanning every frame).
         decide: ``"vision"`` (default): the team decides — play, roles, tactics, ERRT — on control steps that
             bring new vision frames (or a new referee command), as the 2002 system ran once per camera frame;
-            the steps in between only command the robots toward the waypoints already chosen (see
+            the steps in between resend the last decision's commands or steer along it (see
             ``between_frames``). ``"every_step"``: decide on every control step.
         motion: ``"paper"`` (Nav2Point and Go2Point) or ``"point"``, an ablation that drives every request
             straight to its target with the baseline teams' point controller (see
@@ -133,17 +133,21 @@ class PlaybookTeam:
             (SPEC §5). False (the default) keeps every field robot out, the league's rule. Not a measurable gain:
             50 games against ``scripted`` (seeds 0–49, 2 × 60 s) went 8 / 16 / 26, goals 26 : 57, against
             10 / 18 / 22, 37 : 63 without (paired −0.10 goals per game, 95 % −0.60 to +0.40).
-        between_frames: What a step without new vision commands (``decide="vision"``): ``"follow"`` (default)
-            lets the robots in transit read their command off the Go2Point profiles of the last decision (no
-            planning; robots playing the ball, at the end of a move or whose command the velocity check replaced
-            plan again), ``"replan"`` re-runs Go2Point for every robot from the predicted state. Either way the
-            velocity check runs again on the predicted world. ``"hold"`` resends the last decision's actions
-            unchanged — one command per camera frame, as the 2002 radio sent them — and skips the world
-            update too (not while a keep-away rule holds, where every step is decided). Measured for
-            ``"follow"`` against ``"replan"`` (50 games against ``scripted``, seeds 0–49): the same strength
-            (8 / 18 / 24, 32 : 59 against 10 / 18 / 22, 37 : 63; paired −0.02 goals per game, −0.52 to +0.48)
-            in 12 % less time; following every robot, the ball players too, scored 0.32 goals per game fewer
-            (−0.60 to −0.04).
+        between_frames: What a step without new vision does (``decide="vision"``). ``"hold"`` (the default
+            since the twenty-sixth session): one command per camera frame, as the 2002 system sent them —
+            every controller plans its command for the camera period (``context.vision_dt``, in whole control
+            periods: :attr:`command_period`), and the steps in between resend it without updating the world
+            model (not while a keep-away rule holds: those steps are decided; without a known camera period
+            this is ``"follow"``). ``"follow"`` lets the robots in transit read their command off the Go2Point
+            profiles of the last decision (robots playing the ball, at the end of a move or whose command the
+            velocity check replaced plan again), ``"replan"`` re-runs Go2Point for every robot from the
+            predicted state; both run the velocity check again on the predicted world. Measured (150 and 100
+            games of 2 min against ``scripted``, fresh seeds 430–579 and 430–529, paired by seed; twenty-sixth
+            session): holding for 1.2× the speed, **+0.02 goals per game (−0.32 to +0.36)** against
+            ``"follow"``; holding a command planned for one control period instead (half the acceleration
+            and braking) lost 1.02 goals per game (−1.34 to −0.70). ``"follow"`` against ``"replan"`` (50
+            games, seeds 0–49): −0.02 (−0.52 to +0.48) in 12 % less time; following the ball players too
+            scored 0.32 goals per game fewer (−0.60 to −0.04).
         model_plays_first: Among the applicable plays, choose from those written for a finding of the opponent
             model (an ``opp_*`` predicate other than ``opp_model_ready`` in their APPLICABLE) when there are
             any — a response to this opponent before the general plays. Only matters with the model on.
@@ -210,7 +214,7 @@ class PlaybookTeam:
         close_range: float | None = DEFAULT_CLOSE_RANGE,
         ball_in_own_area: bool = False,
         wait_out_of_area: bool = False,
-        between_frames: str = "follow",
+        between_frames: str = "hold",
         model_plays_first: bool = False,
         keep_weights: bool = True,
         give_way_to_teammates: bool = False,
@@ -231,6 +235,13 @@ class PlaybookTeam:
             raise ValueError(f"between_frames must be one of {BETWEEN_FRAMES}, got {between_frames!r}")
         self.decide = decide
         self.between_frames = between_frames
+        # holding needs the camera period to plan each command for (without it: "follow")
+        self._hold = (
+            between_frames == "hold"
+            and decide == "vision"
+            and context.vision_dt is not None
+            and context.vision_dt > 1.5 * context.control_dt
+        )
         self.model_plays_first = bool(model_plays_first)
         self.context = context
         self.area_margin = float(area_margin)
@@ -301,12 +312,22 @@ class PlaybookTeam:
             }  # fmt: skip
         )
 
+    @property
+    def command_period(self) -> float:
+        """How long each command is sent for (s): the control period, or with ``between_frames="hold"`` the
+        camera period (``context.vision_dt``) in whole control periods — the horizon Go2Point plans each
+        command for, so that a held command still accelerates and brakes the robot at its limits."""
+        c = self.context
+        if not self._hold:
+            return c.control_dt
+        return max(1, round(c.vision_dt / c.control_dt)) * c.control_dt
+
     def _make_controllers(self, seed: int) -> list[RobotController]:
         context = self.context
         return [
             RobotController(
                 spec,
-                context.control_dt,
+                self.command_period,
                 self.plan_field,
                 context.kick_max_speed,
                 seed=seed * 16 + i,
@@ -552,8 +573,7 @@ class PlaybookTeam:
         """This step resends the last decision's actions (``between_frames="hold"``): no new vision, the same
         referee command as the last decision, play under way and no keep-away rule to enforce."""
         return (
-            self.between_frames == "hold"
-            and self.decide == "vision"
+            self._hold
             and self._held is not None
             and not view.frames
             and bool(self.requests)

@@ -25,6 +25,6 @@ def test_tiny_agent_bench_reports_its_three_checks_with_consistent_figures() -> 
 
 def test_speed_variants_run_side_by_side() -> None:
     v = speed_variants(seconds=1.0, repeats=1)
-    assert set(v) == {"every_step", "vision", "vision_reuse", "vision_reuse_follow"}
+    assert set(v) == {"every_step", "vision", "vision_reuse", "vision_reuse_follow", "vision_reuse_hold"}
     for entry in v.values():
         assert len(entry["runs"]) == 1 and entry["median"] > 0

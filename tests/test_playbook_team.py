@@ -382,7 +382,12 @@ def test_holding_between_frames_resends_the_last_decision_and_the_tracker_learns
 
     env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})  # cmdragons2002: 30 Hz vision, 60 Hz control
     obs, _ = env.reset(seed=3, options={"command": "FORCE_START", "ball": (0.5, 0.3)})
-    team = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=3, between_frames="hold")
+    context = TeamContext.from_env(env, "blue")
+    assert context.vision_dt == pytest.approx(1 / 30) and context.control_dt == pytest.approx(1 / 60)
+    team = PlaybookTeam(context, seed=3, between_frames="hold")
+    # each command is planned for the camera period it is held for (two control steps)
+    assert team.command_period == pytest.approx(2 * context.control_dt)
+    assert {c.dt for c in team.controllers} == {team.command_period}
     updates = 0
     update = team.world_builder.update
 
@@ -424,6 +429,14 @@ def test_holding_between_frames_resends_the_last_decision_and_the_tracker_learns
         assert updates == before + 1
     with pytest.raises(ValueError, match="between_frames must be one of"):
         PlaybookTeam(TeamContext.from_env(env, "blue"), between_frames="sometimes")
+    # without a known camera period (or deciding every step) nothing is held: "follow"
+    import dataclasses
+
+    for unknown in (
+        PlaybookTeam(dataclasses.replace(context, vision_dt=None)),
+        PlaybookTeam(context, decide="every_step"),
+    ):
+        assert unknown.command_period == context.control_dt and not unknown._hold
 
 
 def test_at_a_set_piece_only_the_plays_written_for_it_apply():

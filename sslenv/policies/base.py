@@ -64,6 +64,8 @@ class TeamContext:
             defense area (and an attacker inside the other one) — the league's rule, optional in the embedded
             simulator (:attr:`~sslenv.config.RefereeConfig.foul_defender_in_area`). A team that knows the rule
             keeps its field robots clear of the areas (the playbook: ``PlaybookTeam(area_margin=...)``).
+        vision_dt: The camera period (s) when it is longer than the control period (the cmdragons2002 realism's
+            30 Hz against 60 Hz control); None when every control step brings a frame, or when it is not known.
     """
 
     team: Team
@@ -77,6 +79,7 @@ class TeamContext:
     latency_s: float = 0.0
     ball_decel: float = 0.3
     defense_area_fouls: bool = False
+    vision_dt: float | None = None
 
     @property
     def n_robots(self) -> int:
@@ -103,6 +106,7 @@ class TeamContext:
             defense_area_fouls=bool(
                 base.referee_config.foul_defender_in_area or base.referee_config.foul_attacker_in_area
             ),
+            vision_dt=None if base.realism.vision_rate_hz is None else 1.0 / base.realism.vision_rate_hz,
         )
 
 
