@@ -1,8 +1,9 @@
 """``ssl-soccer bench agent``: the cost of the whole playbook stack (issue 6).
 
 * A full ``PlaybookTeam`` frame — tracking, play selection and execution, tactics, ERRT, Go2Point, the
-  velocity check — for 5 robots, timed around ``act()`` during a game against the scripted team
-  (``cmdragons2002`` field and realism): median and p99.
+  velocity check — for 5 robots, timed around ``act()`` on the control steps that bring a camera frame (where
+  the team decides) during a game against the scripted team (``cmdragons2002`` field and realism): median
+  and p99; and the mean over every control step (the steps between frames resend the decision).
 * A playbook-vs-playbook 5 v 5 game on one core: simulated seconds per wall-clock second.
 """
 
@@ -32,6 +33,7 @@ def _game(blue: str, yellow: str, seconds: float, seed: int, time_blue: bool) ->
     teams["blue"].reset(seed + 1)
     teams["yellow"].reset(seed + 2)
     frame_times: list[float] = []
+    step_times: list[float] = []
     start = time.perf_counter()
     while env.agents:
         actions: dict[str, np.ndarray] = {}
@@ -40,10 +42,13 @@ def _game(blue: str, yellow: str, seconds: float, seed: int, time_blue: bool) ->
             t0 = time.perf_counter()
             actions.update(team.act(mine))
             if colour == "blue" and time_blue:
-                frame_times.append(time.perf_counter() - t0)
+                took = time.perf_counter() - t0
+                step_times.append(took)
+                if mine and getattr(next(iter(mine.values())), "frames", None):
+                    frame_times.append(took)  # a step with new vision: the team decides
         obs, *_ = env.step(actions)
     wall = time.perf_counter() - start
-    return {"sim_s": env.match.time, "wall_s": wall, "frame_times": frame_times}
+    return {"sim_s": env.match.time, "wall_s": wall, "frame_times": frame_times, "step_times": step_times}
 
 
 def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) -> dict[str, Any]:
@@ -55,6 +60,7 @@ def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) ->
     ft = np.array(timed["frame_times"])
     median_ms = float(statistics.median(ft)) * 1e3
     p99_ms = float(np.percentile(ft, 99)) * 1e3
+    step_mean_ms = float(np.mean(timed["step_times"])) * 1e3
     mirror = _game("playbook", "playbook", seconds, seed, time_blue=False)
     speed = mirror["sim_s"] / mirror["wall_s"]
     extra = {"speed_variants": speed_variants()} if variants else {}
@@ -67,6 +73,8 @@ def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) ->
         "frame_ms_median": median_ms,
         "frame_ms_p99": p99_ms,
         "frame_ms_max": float(ft.max()) * 1e3,
+        "control_steps": len(timed["step_times"]),
+        "step_ms_mean": step_mean_ms,
         "playbook_vs_playbook_real_time_factor": speed,
         "checks": [
             check("PlaybookTeam frame, 5 robots (median)", median_ms, "ms", "<= 5.0"),

@@ -18,9 +18,11 @@ def test_tiny_agent_bench_reports_its_three_checks_with_consistent_figures() -> 
         assert math.isfinite(c["value"]) and c["value"] > 0
         op, bound = c["target"].split()
         assert c["met"] == (c["value"] <= float(bound) if op == "<=" else c["value"] >= float(bound))
-    # 2 s at 60 Hz: one timed act per control step
-    assert abs(r["frames"] - 120) <= 2
+    # 2 s at 60 Hz: one timed act per control step; the frames timed are those with a camera frame (30 Hz)
+    assert abs(r["control_steps"] - 120) <= 2
+    assert abs(r["frames"] - 60) <= 3
     assert r["frame_ms_median"] <= r["frame_ms_p99"] <= r["frame_ms_max"]
+    assert 0 < r["step_ms_mean"] < r["frame_ms_max"]
 
 
 def test_speed_variants_run_side_by_side() -> None:
