@@ -25,18 +25,6 @@ _SPLIT = 134217729.0  # 2**27 + 1, Veltkamp's constant
 
 
 @compiled
-def _square(x: float) -> tuple[float, float]:
-    """``x * x`` as an unevaluated sum ``hi + lo`` (Dekker's exact product)."""
-    t = x * _SPLIT
-    hi = t - (t - x)
-    lo = x - hi
-    p = hi * hi
-    q = hi * lo + lo * hi
-    z = p + q
-    return z, p - z + q + lo * lo
-
-
-@compiled
 def _product(x: float, y: float) -> tuple[float, float]:
     """``x * y`` as an unevaluated sum ``hi + lo`` (Dekker's exact product)."""
     t = x * _SPLIT
@@ -73,13 +61,13 @@ def py_hypot(a: float, b: float) -> float:
     frac1 = 0.0
     frac2 = 0.0
     x *= scale
-    hi, lo = _square(x)
+    hi, lo = _product(x, x)
     s = csum + hi
     frac2 += (csum - s) + hi
     csum = s
     frac1 += lo
     y *= scale
-    hi, lo = _square(y)
+    hi, lo = _product(y, y)
     s = csum + hi
     frac2 += (csum - s) + hi
     csum = s
