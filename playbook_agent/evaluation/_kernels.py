@@ -84,6 +84,21 @@ def py_hypot(a: float, b: float) -> float:
 
 
 @compiled
+def _at_midpoint(out, kind, ox, oy, ax, ay, bx, by):  # pragma: no cover - compiled
+    """``out`` for an aim with nothing open (``kind``): at the segment's midpoint, width 0."""
+    mx = 0.5 * (ax + bx)
+    my = 0.5 * (ay + by)
+    angle = math.atan2(my - oy, mx - ox)
+    out[0] = kind
+    out[1] = mx
+    out[2] = my
+    out[3] = angle
+    out[5] = angle
+    out[6] = angle
+    return out
+
+
+@compiled
 def aim_sweep(
     ox: float,
     oy: float,
@@ -117,16 +132,7 @@ def aim_sweep(
     n = points.shape[0]
     out = np.zeros(11 + 2 * (2 * n + 1))
     if h <= 1e-12:
-        mx = 0.5 * (ax + bx)
-        my = 0.5 * (ay + by)
-        angle = math.atan2(my - oy, mx - ox)
-        out[0] = 0.0
-        out[1] = mx
-        out[2] = my
-        out[3] = angle
-        out[5] = angle
-        out[6] = angle
-        return out
+        return _at_midpoint(out, 0.0, ox, oy, ax, ay, bx, by)
     mx = 0.5 * (ax + bx) - ox
     my = 0.5 * (ay + by) - oy
     m = py_hypot(mx, my)
@@ -217,16 +223,7 @@ def aim_sweep(
     total = hi - lo
     out[8] = total
     if m_free == 0:
-        mx = 0.5 * (ax + bx)
-        my = 0.5 * (ay + by)
-        angle = math.atan2(my - oy, mx - ox)
-        out[0] = 1.0
-        out[1] = mx
-        out[2] = my
-        out[3] = angle
-        out[5] = angle
-        out[6] = angle
-        return out
+        return _at_midpoint(out, 1.0, ox, oy, ax, ay, bx, by)
     best = 0
     best_width = f_hi[0] - f_lo[0]
     for i in range(1, m_free):
