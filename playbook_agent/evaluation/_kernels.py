@@ -40,6 +40,15 @@ def _product(x: float, y: float) -> tuple[float, float]:
 
 
 @compiled
+def _add_product(csum: float, frac1: float, frac2: float, x: float, y: float) -> tuple[float, float, float]:
+    """``x * y`` added to the sum ``csum`` without loss, the rounding errors gathered in ``frac1`` (the
+    product's) and ``frac2`` (the sum's), as CPython's ``vector_norm`` does."""
+    hi, lo = _product(x, y)
+    s = csum + hi
+    return s, frac1 + lo, frac2 + ((csum - s) + hi)
+
+
+@compiled
 def py_hypot(a: float, b: float) -> float:
     """CPython's ``math.hypot(a, b)`` (3.8+, the ``vector_norm`` of ``Modules/mathmodule.c``) for finite
     arguments whose larger magnitude is above about 1e-308 (inf and nan as CPython gives them; below that a plain
@@ -57,27 +66,12 @@ def py_hypot(a: float, b: float) -> float:
     if e < -1023:  # (CPython rescales by the smallest normal and recurses; the sweep never gets here)
         return math.sqrt(x * x + y * y)
     scale = math.ldexp(1.0, -e)
-    csum = 1.0
-    frac1 = 0.0
-    frac2 = 0.0
     x *= scale
-    hi, lo = _product(x, x)
-    s = csum + hi
-    frac2 += (csum - s) + hi
-    csum = s
-    frac1 += lo
     y *= scale
-    hi, lo = _product(y, y)
-    s = csum + hi
-    frac2 += (csum - s) + hi
-    csum = s
-    frac1 += lo
+    csum, frac1, frac2 = _add_product(1.0, 0.0, 0.0, x, x)
+    csum, frac1, frac2 = _add_product(csum, frac1, frac2, y, y)
     h = math.sqrt(csum - 1.0 + (frac1 + frac2))
-    hi, lo = _product(-h, h)
-    s = csum + hi
-    frac2 += (csum - s) + hi
-    csum = s
-    frac1 += lo
+    csum, frac1, frac2 = _add_product(csum, frac1, frac2, -h, h)
     r = csum - 1.0 + (frac1 + frac2)
     h += r / (2.0 * h)
     return h / scale

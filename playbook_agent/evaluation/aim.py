@@ -162,13 +162,22 @@ def _check_common(obstacle_radius: float, ball_radius: float) -> float:
     return float(obstacle_radius) + float(ball_radius)
 
 
-def _view(origin: Point, target_a: Point, target_b: Point) -> _View | None:
+def _checked_view_points(origin: Point, target_a: Point, target_b: Point) -> tuple[float, ...]:
+    """``(ox, oy, ax, ay, bx, by)`` as floats, or a ``ValueError`` naming the bad point."""
     ox, oy = _checks.point("origin", origin)
     ax, ay = _checks.point("target_a", target_a)
     bx, by = _checks.point("target_b", target_b)
     if ax == bx and ay == by:
         raise ValueError(f"target_a and target_b must differ, both are {(ax, ay)!r}")
-    view = _View(ox, oy, ax, ay, bx, by)
+    return ox, oy, ax, ay, bx, by
+
+
+def _previous_point(previous: Aim | Point) -> tuple[float, float]:
+    return _checks.point("previous", previous.target if isinstance(previous, Aim) else previous)
+
+
+def _view(origin: Point, target_a: Point, target_b: Point) -> _View | None:
+    view = _View(*_checked_view_points(origin, target_a, target_b))
     if view.h <= 1e-12:
         return None  # the origin lies on the target line: no view of it
     return view
@@ -276,7 +285,7 @@ def _previous_direction(view: _View, previous: Aim | Point | None) -> float | No
     """Relative angle of the previous aim point seen from the current origin, or None."""
     if previous is None:
         return None
-    px, py = _checks.point("previous", previous.target if isinstance(previous, Aim) else previous)
+    px, py = _previous_point(previous)
     ux, uy = px - view.ox, py - view.oy
     if ux == 0.0 and uy == 0.0:
         return None
@@ -397,16 +406,9 @@ def _compiled_aim(
     hysteresis: float,
 ) -> Aim:
     """:func:`_best_aim` for trusted obstacles, by :func:`~playbook_agent.evaluation._kernels.aim_sweep`."""
-    ox, oy = _checks.point("origin", origin)
-    ax, ay = _checks.point("target_a", target_a)
-    bx, by = _checks.point("target_b", target_b)
-    if ax == bx and ay == by:
-        raise ValueError(f"target_a and target_b must differ, both are {(ax, ay)!r}")
-    if previous is None:
-        has_previous, px, py = False, 0.0, 0.0
-    else:
-        has_previous = True
-        px, py = _checks.point("previous", previous.target if isinstance(previous, Aim) else previous)
+    ox, oy, ax, ay, bx, by = _checked_view_points(origin, target_a, target_b)
+    has_previous = previous is not None
+    px, py = _previous_point(previous) if has_previous else (0.0, 0.0)
     points = np.array(obstacles_xy, dtype=float).reshape(-1, 2)
     out = _kernels.aim_sweep(ox, oy, ax, ay, bx, by, points, radius, min_width, has_previous, px, py, hysteresis)
     kind, tx, ty, angle, width, i_lo, i_hi, fraction, total, kept, n = out[:11].tolist()

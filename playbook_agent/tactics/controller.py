@@ -190,7 +190,7 @@ class RobotController:
         me = world.our_robot(robot_id)
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
-        if self.motion == "point" or (self.ball_motion == "point" and _plays_ball(request)):
+        if self._by_point(request):
             self._last = (request, request.target, True, None, world.time, None)
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
@@ -278,7 +278,7 @@ class RobotController:
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
         request, waypoint, final, check, planned_at, planner = self._last
-        if self.motion == "point" or (self.ball_motion == "point" and _plays_ball(request)):
+        if self._by_point(request):
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         state = (me.x, me.y, me.theta, me.vx, me.vy, me.omega)
@@ -292,6 +292,11 @@ class RobotController:
             mates = request.mind_teammates and self.teammates
             motion, _ = nav.check_velocity(world, robot_id, motion, safety, teammates=mates)
         return self._output(motion, request, final)
+
+    def _by_point(self, request: MotionRequest) -> bool:
+        """The point controller drives this request (``motion="point"``, or ``ball_motion="point"`` and the
+        request plays the ball)."""
+        return self.motion == "point" or (self.ball_motion == "point" and _plays_ball(request))
 
     def _point(self, me: RobotState, request: MotionRequest) -> ControlOutput:
         """``motion="point"``: the proportional point controller straight at the request's target."""
