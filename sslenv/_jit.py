@@ -39,6 +39,7 @@ KERNEL_SOURCES = (
     "playbook_agent/motion/trapezoid.py",
     "playbook_agent/motion/sync_2d.py",
     "playbook_agent/evaluation/_kernels.py",
+    "playbook_agent/tactics/_kernels.py",
 )
 """Every module with :func:`compiled` functions, relative to the installation root (a test keeps it complete)."""
 

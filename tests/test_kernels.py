@@ -261,3 +261,49 @@ def test_compiled_goal_aims_are_the_python_ones() -> None:
     # the origin on the target line: no view, as the Python path says
     on_line = ((1.4, 0.0), (1.4, -0.25), (1.4, 0.25), [], 0.1, 0.0, None, 0.0)
     assert aim_module._compiled_aim(*on_line) == aim_module._best_aim(*on_line)
+
+
+def _numpy_has_svml() -> bool:
+    """NumPy's AVX-512 builds may take arctan2/arcsin from SVML, a ulp away from the C library's."""
+    try:
+        from numpy._core._multiarray_umath import __cpu_features__ as features
+    except ImportError:  # pragma: no cover - older NumPy layouts
+        return True
+    return bool(features.get("AVX512_SKX"))
+
+
+def test_compiled_region_scores_are_the_numpy_ones(monkeypatch) -> None:
+    """Where a robot may stand, the open goal-mouth angle, the pass lanes and every region score: compiled
+    and in NumPy, on random synthetic frames (bit for bit unless NumPy uses SVML)."""
+    from experiments.scenarios_positioning import synthetic_case, synthetic_context
+    from playbook_agent.tactics import positioning as pos
+
+    exact = not _numpy_has_svml()
+    rng = np.random.default_rng(8)
+    checked = allowed = 0
+    for k in range(160):
+        kind = pos.KINDS[k % len(pos.KINDS)]
+        case = synthetic_case(kind, int(rng.integers(0, 1000)))
+        points = np.vstack([case.region.sample(rng, 40), rng.uniform((-2.0, -1.5), (2.0, 1.5), (20, 2))])
+        claims = [tuple(p) for p in rng.uniform((-1.0, -1.0), (1.0, 1.0), (int(rng.integers(0, 3)), 2)).tolist()]
+        robot_id = case.robot_id if k % 3 else None
+        goalie = k % 5 == 0
+
+        def run():
+            ctx = synthetic_context(case.world, np.random.default_rng(0), keep_away=k % 4 == 0)
+            frame = pos.scoring_frame(ctx)
+            ok = pos.allowed_points(points, frame, robot_id, goalie=goalie, claims=claims)
+            scores = pos.score_points(kind, ctx, points, robot_id)
+            lanes = pos.lane_open_fractions(frame, points, robot_id)
+            return ok, scores, lanes
+
+        (ok, scores, lanes), (ok_ref, scores_ref, lanes_ref) = _both(monkeypatch, run)
+        np.testing.assert_array_equal(ok, ok_ref)
+        if exact:
+            np.testing.assert_array_equal(scores, scores_ref)
+            np.testing.assert_array_equal(lanes, lanes_ref)
+        np.testing.assert_allclose(scores, scores_ref, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(lanes, lanes_ref, rtol=0, atol=1e-12)
+        checked += 1
+        allowed += int(ok.sum())
+    assert checked == 160 and 0.2 * 160 * 60 < allowed < 0.9 * 160 * 60, allowed  # both answers met

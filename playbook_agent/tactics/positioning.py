@@ -78,6 +78,8 @@ from playbook_agent.tactics.base import (
     resolve_region,
 )
 from playbook_agent.world import RobotState
+from playbook_agent.tactics import _kernels
+from sslenv import _jit
 from sslenv.field import FieldGeometry
 
 __all__ = [
@@ -125,6 +127,7 @@ CLAIM_CLEARANCE = 0.30  # ... and from points teammates chose this frame (m)
 PASSER_DISTANCE = 0.25  # our robots this close to the ball are the passer: they do not block its lanes (m)
 
 _BLOCK = ROBOT_RADIUS + BALL_RADIUS  # a line must clear a robot centre by this (m)
+_CLAIM_R2 = CLAIM_CLEARANCE * CLAIM_CLEARANCE
 _REACH = ROBOT_RADIUS + BALL_RADIUS  # a robot centre this close to the ball has it (m)
 _FLIGHT_SAMPLES = 8
 _FLIGHT_FRACTIONS = np.linspace(0.0, 1.0, _FLIGHT_SAMPLES)
@@ -262,7 +265,7 @@ class ScoringFrame:
 class _RobotView:
     """One robot's obstacles this frame, in the shapes the vectorised scores use (internal)."""
 
-    __slots__ = ("shot_x", "shot_y", "avoid_x", "avoid_y", "avoid_r2", "lane_x", "lane_y", "lane_half", "bounds")
+    __slots__ = ("shot_x", "shot_y", "avoid_x", "avoid_y", "avoid_r2", "lane_x", "lane_y", "lane_half", "bounds", "bounds_array")
 
     def __init__(self, frame: ScoringFrame, robot_id: int | None, goalie: bool) -> None:
         f = frame.field
@@ -283,6 +286,7 @@ class _RobotView:
             f.half_length - g,
             0.5 * f.goal_width + 0.02 + g,
         )
+        self.bounds_array = np.array(self.bounds)
 
 
 def scoring_frame(ctx: TacticContext) -> ScoringFrame:
@@ -329,8 +333,13 @@ def allowed_points(
     clear of the other robots, the ball and the ``claims`` of teammates.
     """
     view = frame.view(robot_id, goalie)
-    x_max, y_max, d_x, d_y, g_x, g_y = view.bounds
     x, y = points[:, 0], points[:, 1]
+    if _jit.JIT:
+        c = np.asarray(claims, dtype=float).reshape(-1, 2)
+        return _kernels.allowed_mask(
+            x, y, view.bounds_array, view.avoid_x, view.avoid_y, view.avoid_r2, c[:, 0], c[:, 1], _CLAIM_R2
+        )
+    x_max, y_max, d_x, d_y, g_x, g_y = view.bounds
     ax, ay = np.abs(x), np.abs(y)
     ok = (ax <= x_max) & (ay <= y_max) & ((x > d_x) | (ay > d_y))
     if x_max >= g_x:  # the goals stand inside the run-off
@@ -339,7 +348,7 @@ def allowed_points(
     if claims:
         c = np.asarray(claims, dtype=float).reshape(-1, 2)
         d2 = (x[:, None] - c[:, 0]) ** 2 + (y[:, None] - c[:, 1]) ** 2
-        ok &= (d2 >= CLAIM_CLEARANCE * CLAIM_CLEARANCE).all(axis=1)
+        ok &= (d2 >= _CLAIM_R2).all(axis=1)
     return ok
 
 
@@ -377,6 +386,8 @@ _OFFSETS: dict[tuple[int, int], np.ndarray] = {}
 
 def _widest_gap(lo: np.ndarray, hi: np.ndarray, a_lo: np.ndarray, a_hi: np.ndarray) -> np.ndarray:
     """Per row, the widest part of ``[a_lo, a_hi]`` (``(m,)``) outside every interval ``[lo, hi]`` (``(m, k)``)."""
+    if _jit.JIT:
+        return _kernels.widest_gap(lo, hi, a_lo, a_hi)
     m, k = lo.shape
     lo = np.minimum(np.maximum(lo, a_lo[:, None]), a_hi[:, None])
     order = np.argsort(lo, axis=1).ravel()
@@ -407,6 +418,8 @@ def shot_widths(points: np.ndarray, obstacles: np.ndarray | tuple, field: FieldG
     ox, oy = obstacles
     hl, hw = field.half_length, 0.5 * field.goal_width
     px, py = points[:, 0], points[:, 1]
+    if _jit.JIT:
+        return _kernels.shot_widths(px, py, np.asarray(ox, dtype=float), np.asarray(oy, dtype=float), hl, hw, _BLOCK)
     ahead = np.maximum(hl - px, 1e-9)
     ref = np.arctan2(-py, ahead)
     a_lo = np.arctan2(-hw - py, ahead) - ref
