@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import subprocess
@@ -272,10 +273,20 @@ def _numpy_has_svml() -> bool:
     return bool(features.get("AVX512_SKX"))
 
 
+def _region_scores(case, kind, points, claims, robot_id, goalie, keep_away):
+    from experiments.scenarios_positioning import synthetic_context
+    from playbook_agent.tactics import positioning as pos
+
+    ctx = synthetic_context(case.world, np.random.default_rng(0), keep_away=keep_away)
+    frame = pos.scoring_frame(ctx)
+    ok = pos.allowed_points(points, frame, robot_id, goalie=goalie, claims=claims)
+    return ok, pos.score_points(kind, ctx, points, robot_id), pos.lane_open_fractions(frame, points, robot_id)
+
+
 def test_compiled_region_scores_are_the_numpy_ones(monkeypatch) -> None:
     """Where a robot may stand, the open goal-mouth angle, the pass lanes and every region score: compiled
     and in NumPy, on random synthetic frames (bit for bit unless NumPy uses SVML)."""
-    from experiments.scenarios_positioning import synthetic_case, synthetic_context
+    from experiments.scenarios_positioning import synthetic_case
     from playbook_agent.tactics import positioning as pos
 
     exact = not _numpy_has_svml()
@@ -289,14 +300,7 @@ def test_compiled_region_scores_are_the_numpy_ones(monkeypatch) -> None:
         robot_id = case.robot_id if k % 3 else None
         goalie = k % 5 == 0
 
-        def run():
-            ctx = synthetic_context(case.world, np.random.default_rng(0), keep_away=k % 4 == 0)
-            frame = pos.scoring_frame(ctx)
-            ok = pos.allowed_points(points, frame, robot_id, goalie=goalie, claims=claims)
-            scores = pos.score_points(kind, ctx, points, robot_id)
-            lanes = pos.lane_open_fractions(frame, points, robot_id)
-            return ok, scores, lanes
-
+        run = functools.partial(_region_scores, case, kind, points, claims, robot_id, goalie, k % 4 == 0)
         (ok, scores, lanes), (ok_ref, scores_ref, lanes_ref) = _both(monkeypatch, run)
         np.testing.assert_array_equal(ok, ok_ref)
         if exact:

@@ -112,9 +112,7 @@ def shot_widths(px, py, ox, oy, half_length, half_goal, block):  # pragma: no co
 
 
 @compiled
-def allowed_mask(
-    px, py, bounds, avoid_x, avoid_y, avoid_r2, claim_x, claim_y, claim_r2
-):  # pragma: no cover - compiled
+def allowed_mask(px, py, bounds, avoid_x, avoid_y, avoid_r2, claim_x, claim_y, claim_r2):  # pragma: no cover - compiled
     """``positioning.allowed_points`` on the points ``(px, py)``: ``bounds`` = ``(|x| max, |y| max, defense
     area front x, defense area |y|, goal box |x|, goal box |y|)``, circles to stay out of (centres and squared
     radii; a negative one never blocks), and claimed points to keep ``sqrt(claim_r2)`` from."""

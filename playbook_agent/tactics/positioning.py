@@ -67,6 +67,7 @@ from playbook_agent.evaluation import (
 )
 from playbook_agent.motion import MotionTarget, wrap_angle
 from playbook_agent.skills.base import MotionRequest, hold
+from playbook_agent.tactics import _kernels
 from playbook_agent.tactics.base import (
     REQUIRED,
     Param,
@@ -78,7 +79,6 @@ from playbook_agent.tactics.base import (
     resolve_region,
 )
 from playbook_agent.world import RobotState
-from playbook_agent.tactics import _kernels
 from sslenv import _jit
 from sslenv.field import FieldGeometry
 
@@ -265,7 +265,18 @@ class ScoringFrame:
 class _RobotView:
     """One robot's obstacles this frame, in the shapes the vectorised scores use (internal)."""
 
-    __slots__ = ("shot_x", "shot_y", "avoid_x", "avoid_y", "avoid_r2", "lane_x", "lane_y", "lane_half", "bounds", "bounds_array")
+    __slots__ = (
+        "shot_x",
+        "shot_y",
+        "avoid_x",
+        "avoid_y",
+        "avoid_r2",
+        "lane_x",
+        "lane_y",
+        "lane_half",
+        "bounds",
+        "bounds_array",
+    )
 
     def __init__(self, frame: ScoringFrame, robot_id: int | None, goalie: bool) -> None:
         f = frame.field
