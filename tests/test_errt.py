@@ -26,6 +26,7 @@ from playbook_agent.navigation import (
     obstacles_from_world,
     path_length,
     shortcut_path,
+    static_segment_free,
 )
 from playbook_agent.world import BallState, RobotState, WorldModel
 from sslenv.field import get_field
@@ -216,6 +217,31 @@ def test_obstacles_from_world_builds_what_the_constructor_builds_from_the_same_c
             for name in ("bounds", "margin", "_bounds_eff", "_circle_list", "_box_list"):
                 assert getattr(fast, name) == getattr(slow, name), (margin, areas, name)
             assert not fast._boxes_eff.flags.writeable and not fast.centers.flags.writeable
+
+
+def test_the_static_segment_test_answers_what_the_ball_and_areas_set_answers():
+    """The controller's close-range test without building the set: the same answer as the set
+    ``obstacles_from_world(..., robots=False)`` for random robots, balls (moving, near), targets (into the
+    areas, past the walls), margins and area choices; both answers met."""
+    rng = np.random.default_rng(4)
+    answers = {True: 0, False: 0}
+    hl, hw = FIELD.boundary_half_length, FIELD.boundary_half_width
+    for k in range(3000):
+        me = _robot(0, *rng.uniform((-hl, -hw), (hl, hw)).tolist(), *rng.normal(0.0, 1.0, 2).tolist())
+        ball = rng.uniform((-hl, -hw), (hl, hw)) if k % 3 else np.array([me.x, me.y]) + rng.normal(0.0, 0.3, 2)
+        bv = rng.normal(0.0, 1.5, 2) if k % 2 else np.zeros(2)
+        world = WorldModel(0.0, (me,), (), BallState(*ball.tolist(), *bv.tolist(), True, 0.0), Team.BLUE, FIELD)
+        end = tuple((np.array([me.x, me.y]) + rng.normal(0.0, 0.5 if k % 4 else 1.5, 2)).tolist())
+        options = dict(
+            avoid_ball=bool(k % 5), defense_areas=("none", "own", "theirs", "both")[k % 4],
+            robot_radius=0.09, margin=(0.0, 0.02)[k % 2],
+        )  # fmt: skip
+        want = obstacles_from_world(world, 0, FIELD, robots=False, **options)._segment_free_xy(me.x, me.y, *end)
+        assert static_segment_free(world, 0, end, FIELD, **options) is want, (k, end, options)
+        answers[want] += 1
+    assert min(answers.values()) > 300, answers
+    with pytest.raises(ValueError, match="robot 3"):
+        static_segment_free(world, 3, (0.0, 0.0))
 
 
 # ---------------------------------------------------------------------- planner contract

@@ -22,6 +22,7 @@ from playbook_agent.navigation.obstacles import (
     goal_boxes,
     meeting_point,
     obstacles_from_world,
+    static_segment_free,
 )
 from playbook_agent.navigation.safety import SafetyConfig, SafetyResult, VelocitySafety
 from playbook_agent.navigation.smoothing import farthest_visible, greedy_waypoint, shortcut_path
@@ -47,6 +48,7 @@ __all__ = [
     "greedy_waypoint",
     "meeting_point",
     "obstacles_from_world",
+    "static_segment_free",
     "path_length",
     "shortcut_path",
 ]

@@ -48,6 +48,7 @@ __all__ = [
     "Obstacles",
     "Rect",
     "obstacles_from_world",
+    "static_segment_free",
     "meeting_point",
     "ball_clearance",
     "field_bounds",
@@ -351,52 +352,7 @@ class Obstacles:
                     if cell is None:
                         return True  # no obstacle near this cell
                     circles, boxes = cell
-        l2 = dx * dx + dy * dy
-        for cx, cy, r2 in circles:
-            fx = cx - ax
-            fy = cy - ay
-            t = fx * dx + fy * dy
-            if t <= 0.0 or l2 == 0.0:
-                ex, ey = fx, fy
-            elif t >= l2:
-                ex, ey = cx - bx, cy - by
-            else:
-                t /= l2
-                ex = fx - t * dx
-                ey = fy - t * dy
-            if ex * ex + ey * ey < r2:
-                return False
-        for x0, y0, x1, y1 in boxes:  # slabs: blocked when the segment's parameter interval inside is not empty
-            t_in, t_out = 0.0, 1.0
-            if dx == 0.0:
-                if not x0 < ax < x1:
-                    continue
-            else:
-                t1 = (x0 - ax) / dx
-                t2 = (x1 - ax) / dx
-                if t1 > t2:
-                    t1, t2 = t2, t1
-                if t1 > t_in:
-                    t_in = t1
-                if t2 < t_out:
-                    t_out = t2
-                if t_in >= t_out:
-                    continue  # the y slab can only shrink the interval
-            if dy == 0.0:
-                if not y0 < ay < y1:
-                    continue
-            else:
-                t1 = (y0 - ay) / dy
-                t2 = (y1 - ay) / dy
-                if t1 > t2:
-                    t1, t2 = t2, t1
-                if t1 > t_in:
-                    t_in = t1
-                if t2 < t_out:
-                    t_out = t2
-            if t_in < t_out:
-                return False
-        return True
+        return _segment_misses(ax, ay, bx, by, dx, dy, circles, boxes)
 
     def segments_free(
         self, a: np.ndarray | Sequence[Sequence[float]], b: np.ndarray | Sequence[Sequence[float]]
@@ -726,6 +682,66 @@ def ball_clearance(
     return near_radius + s * (far_radius - near_radius)
 
 
+def _segment_misses(
+    ax: float,
+    ay: float,
+    bx: float,
+    by: float,
+    dx: float,
+    dy: float,
+    circles: Sequence[tuple[float, float, float]],
+    boxes: Sequence[Rect],
+) -> bool:
+    """The segment ``a → b`` (``d = b − a``) misses every circle ``(x, y, r²)`` (the inflated ones) and every
+    box (open interiors): :meth:`Obstacles._segment_free_xy` past its bounds test."""
+    l2 = dx * dx + dy * dy
+    for cx, cy, r2 in circles:
+        fx = cx - ax
+        fy = cy - ay
+        t = fx * dx + fy * dy
+        if t <= 0.0 or l2 == 0.0:
+            ex, ey = fx, fy
+        elif t >= l2:
+            ex, ey = cx - bx, cy - by
+        else:
+            t /= l2
+            ex = fx - t * dx
+            ey = fy - t * dy
+        if ex * ex + ey * ey < r2:
+            return False
+    for x0, y0, x1, y1 in boxes:  # slabs: blocked when the segment's parameter interval inside is not empty
+        t_in, t_out = 0.0, 1.0
+        if dx == 0.0:
+            if not x0 < ax < x1:
+                continue
+        else:
+            t1 = (x0 - ax) / dx
+            t2 = (x1 - ax) / dx
+            if t1 > t2:
+                t1, t2 = t2, t1
+            if t1 > t_in:
+                t_in = t1
+            if t2 < t_out:
+                t_out = t2
+            if t_in >= t_out:
+                continue  # the y slab can only shrink the interval
+        if dy == 0.0:
+            if not y0 < ay < y1:
+                continue
+        else:
+            t1 = (y0 - ay) / dy
+            t2 = (y1 - ay) / dy
+            if t1 > t2:
+                t1, t2 = t2, t1
+            if t1 > t_in:
+                t_in = t1
+            if t2 < t_out:
+                t_out = t2
+        if t_in < t_out:
+            return False
+    return True
+
+
 def _add_moving(
     centers: list[tuple[float, float]],
     radii: list[float],
@@ -824,12 +840,66 @@ def obstacles_from_world(
             robot_radius + clearance,
         )
     if avoid_ball:
-        b = world.ball
-        centre = meeting_point(b.position, b.velocity, own_p, own_v, horizon_s)
-        dist = math.hypot(b.x - own_p[0], b.y - own_p[1])
+        centre, radius = _ball_circle(world, own_p, own_v, horizon_s, robot_radius, ball_radius, ball_shrink_distances)
         centers.append(centre)
-        radii.append(robot_radius + ball_clearance(dist, ball_radius[0], ball_radius[1], *ball_shrink_distances))
+        radii.append(radius)
     return Obstacles._of_lists(centers, radii, *_static_effective(fld, defense_areas, robot_radius, float(margin)))
+
+
+def _ball_circle(
+    world: WorldModel,
+    own_p: tuple[float, float],
+    own_v: tuple[float, float],
+    horizon_s: float,
+    robot_radius: float,
+    ball_radius: tuple[float, float],
+    ball_shrink_distances: tuple[float, float],
+) -> tuple[tuple[float, float], float]:
+    """The ball's circle for a robot at ``own_p`` moving at ``own_v``: its meeting point and radius (m)."""
+    b = world.ball
+    centre = meeting_point(b.position, b.velocity, own_p, own_v, horizon_s)
+    dist = math.hypot(b.x - own_p[0], b.y - own_p[1])
+    return centre, robot_radius + ball_clearance(dist, ball_radius[0], ball_radius[1], *ball_shrink_distances)
+
+
+def static_segment_free(
+    world: WorldModel,
+    robot_id: int,
+    end: tuple[float, float],
+    field: FieldGeometry | None = None,
+    *,
+    avoid_ball: bool = True,
+    defense_areas: str = "none",
+    robot_radius: float = 0.09,
+    margin: float = 0.0,
+    horizon_s: float = 0.5,
+    ball_radius: tuple[float, float] = (BALL_RADIUS_FAR, BALL_RADIUS_NEAR),
+    ball_shrink_distances: tuple[float, float] = (0.15, 0.60),
+) -> bool:
+    """Whether the straight line from our robot ``robot_id`` to ``end`` is free of the ball (if
+    ``avoid_ball``), the goals, the forbidden defense areas and the walls: what
+    ``obstacles_from_world(..., robots=False)`` would answer for that segment (the same numbers), without
+    building the set — the controller's close-range test asks it once per frame and robot.
+
+    Raises:
+        ValueError: if our robot ``robot_id`` is not in the world model.
+    """
+    me: RobotState | None = world.our_robot(robot_id)
+    if me is None:
+        raise ValueError(f"our robot {robot_id} is not in the world model")
+    fld = field if field is not None else world.field
+    _, _, _, _, box_list, bnd = _static_effective(fld, defense_areas, robot_radius, float(margin))
+    ax, ay = me.position
+    bx, by = float(end[0]), float(end[1])
+    if not (bnd[0] <= ax <= bnd[2] and bnd[1] <= ay <= bnd[3] and bnd[0] <= bx <= bnd[2] and bnd[1] <= by <= bnd[3]):
+        return False
+    circles: tuple[tuple[float, float, float], ...] = ()
+    if avoid_ball:
+        (cx, cy), r = _ball_circle(world, me.position, me.velocity, horizon_s, robot_radius, ball_radius,
+                                   ball_shrink_distances)  # fmt: skip
+        r_eff = r + float(margin)
+        circles = ((cx, cy, r_eff * r_eff),)
+    return _segment_misses(ax, ay, bx, by, bx - ax, by - ay, circles, box_list)
 
 
 @functools.lru_cache(maxsize=256)

@@ -46,7 +46,7 @@ import numpy as np
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
-from playbook_agent.navigation.obstacles import defense_area_boxes, obstacles_from_world
+from playbook_agent.navigation.obstacles import defense_area_boxes, static_segment_free
 from playbook_agent.skills.base import MotionRequest
 from playbook_agent.tactics.oroles import distance_to_segment
 from playbook_agent.world import RobotState, WorldModel
@@ -258,11 +258,10 @@ class RobotController:
                 continue
             if distance_to_segment(r.x, r.y, me.x, me.y, t.x, t.y) < contact:
                 return False
-        obstacles = obstacles_from_world(
-            world, robot_id, self.field, avoid_ball=request.avoid_ball, defense_areas=request.defense_areas,
-            robot_radius=self.spec.radius, margin=margin, robots=False,
+        return static_segment_free(
+            world, robot_id, (t.x, t.y), self.field, avoid_ball=request.avoid_ball,
+            defense_areas=request.defense_areas, robot_radius=self.spec.radius, margin=margin,
         )  # fmt: skip
-        return obstacles._segment_free_xy(me.x, me.y, t.x, t.y)
 
     def repeat(self, world: WorldModel, robot_id: int) -> ControlOutput | None:
         """The last call's request again without replanning, under the same velocity check. For control steps
