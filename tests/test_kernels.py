@@ -311,3 +311,31 @@ def test_compiled_region_scores_are_the_numpy_ones(monkeypatch) -> None:
         checked += 1
         allowed += int(ok.sum())
     assert checked == 160 and 0.2 * 160 * 60 < allowed < 0.9 * 160 * 60, allowed  # both answers met
+
+
+@pytest.mark.parametrize("field_name", ["cmdragons2002", "division_b"])
+def test_compiled_lead_time_is_the_python_one(monkeypatch, field_name) -> None:
+    """The kick's lead time (the rolling ball followed off the walls, sampled every 0.05 s): compiled and in
+    Python, the same time for random balls — fast ones into the walls and the goal mouths, slow ones, at rest."""
+    from playbook_agent.skills.ball import KickSkill
+    from playbook_agent.world import BallState, RobotState
+    from sslenv.field import get_field
+    from sslenv.robots import RobotSpec
+
+    field = get_field(field_name)
+    skill = KickSkill(RobotSpec(), field)
+    rng = np.random.default_rng(3)
+    hx, hy = field.boundary_half_length, field.boundary_half_width
+    times = set()
+    for k in range(2000):
+        speed = (0.0, 0.3, 2.0, 6.0)[k % 4] * float(rng.random())
+        heading = float(rng.uniform(-math.pi, math.pi))
+        bx, by = rng.uniform((-hx, -hy), (hx, hy)).tolist()
+        ball = BallState(bx, by, speed * math.cos(heading), speed * math.sin(heading), True, 0.0)
+        mx, my = rng.uniform((-hx, -hy), (hx, hy)).tolist() if k % 5 else (bx + 0.05, by)  # or at the ball
+        me = RobotState(mx, my, 0.0, 0.0, 0.0, 0.0, True, 0.0, 1)
+        decel = (0.3, 0.5)[k % 2]
+        got, want = _both(monkeypatch, lambda: skill._lead_time(me, ball, decel))  # noqa: B023
+        assert got == want, (k, ball, me, got, want)
+        times.add(want)
+    assert len(times) > 20 and 1.5 in times and 0.05 in times, sorted(times)  # the first sample, and none

@@ -17,7 +17,7 @@ import numpy as np
 
 from sslenv._jit import compiled
 
-__all__ = ["aim_sweep", "py_hypot"]
+__all__ = ["aim_sweep", "lead_time", "py_hypot"]
 
 _HALF_PI = 0.5 * math.pi
 _TWO_PI = 2.0 * math.pi
@@ -271,3 +271,92 @@ def aim_sweep(
         out[11 + 2 * i] = ref + f_lo[i]
         out[12 + 2 * i] = ref + f_hi[i]
     return out
+
+
+@compiled
+def _exit_distance(px, py, ux, uy, hx, hy):  # pragma: no cover - compiled
+    """``ball.exit_distance``."""
+    if abs(px) > hx or abs(py) > hy:
+        return 0.0
+    out = math.inf
+    if ux > 0.0:
+        out = (hx - px) / ux
+    elif ux < 0.0:
+        out = (-hx - px) / ux
+    if uy > 0.0:
+        v = (hy - py) / uy
+        out = v if v < out else out
+    elif uy < 0.0:
+        v = (-hy - py) / uy
+        out = v if v < out else out
+    return out
+
+
+@compiled
+def _walled(px, py, vx, vy, t, decel, walls, hx, hy, mouth, restitution, max_bounces):  # pragma: no cover
+    """``ball.ball_position_walled`` on checked numbers (``walls`` False: ``ball_position_at``)."""
+    if not walls:
+        s0 = py_hypot(vx, vy)
+        if s0 == 0.0:
+            return px, py
+        stop = s0 / decel
+        t = stop if stop < t else t
+        k = (s0 * t - 0.5 * decel * t * t) / s0
+        return px + vx * k, py + vy * k
+    if abs(py) > mouth:
+        px = -hx if -hx > px else px
+        px = hx if hx < px else px
+    py = -hy if -hy > py else py
+    py = hy if hy < py else py
+    for _ in range(max_bounces + 1):
+        s0 = py_hypot(vx, vy)
+        if s0 == 0.0 or t <= 0.0:
+            return px, py
+        ux = vx / s0
+        uy = vy / s0
+        stop = s0 / decel
+        t_run = stop if stop < t else t
+        d_run = s0 * t_run - 0.5 * decel * t_run * t_run
+        d_wall = _exit_distance(px, py, ux, uy, hx, hy)
+        if d_run <= d_wall:
+            return px + ux * d_run, py + uy * d_run
+        disc = s0 * s0 - 2.0 * decel * d_wall
+        if disc < 0.0:
+            t_wall = math.inf
+        else:
+            t_wall = 2.0 * d_wall / (s0 + math.sqrt(disc)) if d_wall > 0.0 else 0.0
+        qx = px + ux * d_wall
+        qy = py + uy * d_wall
+        s1 = s0 - decel * t_wall
+        s1 = s1 if s1 > 0.0 else 0.0
+        wx = ux * s1
+        wy = uy * s1
+        x_wall = abs(abs(qx) - hx) < 1e-9 and abs(ux) > 0.0
+        if x_wall and abs(qy) < mouth:
+            return qx, qy
+        if x_wall:
+            wx = -restitution * wx
+        if abs(abs(qy) - hy) < 1e-9 and abs(uy) > 0.0:
+            wy = -restitution * wy
+        px, py, vx, vy = qx, qy, wx, wy
+        t -= t_wall
+    return px, py
+
+
+@compiled
+def lead_time(
+    bx, by, bvx, bvy, mx, my, speed, accel, reach, decel, walls, hx, hy, mouth, restitution, max_bounces
+):  # pragma: no cover - compiled
+    """``KickSkill._lead_time``: the first of the times 0.05, 0.10, ..., 1.5 s at which a robot at
+    ``(mx, my)`` (at rest, ``speed``, ``accel``, within ``reach``) can be at the rolling ball; 1.5 s when none."""
+    d_ramp = 0.5 * speed * speed / accel
+    for k in range(1, 31):
+        t = 0.05 * k
+        x, y = _walled(bx, by, bvx, bvy, t, decel, walls, hx, hy, mouth, restitution, max_bounces)
+        d = py_hypot(x - mx, y - my) - reach
+        d = d if d > 0.0 else 0.0
+        d = py_hypot(d - 0.0, 0.0 - 0.0)  # robot_time_to_point((0, 0), (d, 0))
+        need = math.sqrt(2.0 * d / accel) if d <= d_ramp else d / speed + 0.5 * speed / accel
+        if need <= t:
+            return t
+    return 1.5

@@ -14,10 +14,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from playbook_agent.evaluation import _kernels
+from playbook_agent.evaluation.ball import BALL_RADIUS as _WALL_BALL_RADIUS
 from playbook_agent.evaluation.ball import ball_position_walled, robot_time_to_point
 from playbook_agent.motion import MotionTarget
 from playbook_agent.skills.base import MotionRequest, SkillStatus
 from playbook_agent.world import RobotState, WorldModel
+from sslenv import _jit
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 
@@ -264,6 +267,18 @@ class KickSkill:
         accel = max(self.spec.max_accel, 0.1)
         reach = self.spec.radius + BALL_RADIUS
         p, v = (ball.x, ball.y), (ball.vx, ball.vy)
+        f = self.field
+        numbers = (ball.x, ball.y, ball.vx, ball.vy, me.x, me.y, ball_decel)
+        if _jit.JIT and math.isfinite(sum(numbers)) and isinstance(ball_decel, (int, float)) and ball_decel > 0:
+            # compiled: the same samples and numbers (bad input takes the Python path, which says what is wrong)
+            walls = f is not None and f.walls
+            r = _WALL_BALL_RADIUS  # ball_position_walled's
+            hx, hy, mouth = (
+                (f.boundary_half_length - r, f.boundary_half_width - r, f.goal_width / 2 - r) if walls else (0.0,) * 3
+            )
+            return _kernels.lead_time(
+                *map(float, numbers[:6]), speed, accel, reach, float(ball_decel), walls, hx, hy, mouth, 0.6, 4
+            )
         for k in range(1, 31):
             t = 0.05 * k
             x, y = ball_position_walled(p, v, t, ball_decel, self.field)
