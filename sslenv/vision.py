@@ -77,18 +77,25 @@ class VisionFrame:
 
     def to_detection_frame(self, n_blue: int) -> DetectionFrame:
         """The structured frame, with blue robots ``0..n_blue-1`` and yellow robots after them."""
-        robots: list[RobotDetection] = []
-        for i in np.flatnonzero(self.robot_seen):
-            x, y, th = self.robot_pose[i]
-            rid = int(i) if i < n_blue else int(i) - n_blue
-            th = (float(th) + math.pi) % (2 * math.pi) - math.pi
-            robots.append(RobotDetection(rid, float(x), float(y), th, 1.0))
-        blue = tuple(r for r, i in zip(robots, np.flatnonzero(self.robot_seen)) if i < n_blue)
-        yellow = tuple(r for r, i in zip(robots, np.flatnonzero(self.robot_seen)) if i >= n_blue)
+        blue: list[RobotDetection] = []
+        yellow: list[RobotDetection] = []
+        poses = self.robot_pose.tolist()
+        two_pi = 2 * math.pi
+        for i, seen in enumerate(self.robot_seen.tolist()):
+            if seen:
+                x, y, th = poses[i]
+                th = (th + math.pi) % two_pi - math.pi
+                if i < n_blue:
+                    blue.append(RobotDetection(i, x, y, th, 1.0))
+                else:
+                    yellow.append(RobotDetection(i - n_blue, x, y, th, 1.0))
         balls = tuple(
-            BallDetection(float(x), float(y), float(c)) for (x, y), c in zip(self.balls, self.ball_confidence)
+            BallDetection(x, y, c)
+            for (x, y), c in zip(self.balls.reshape(-1, 2).tolist(), self.ball_confidence.tolist())
         )
-        return DetectionFrame(self.frame_number, self.t_capture, self.t_sent, self.camera_id, balls, blue, yellow)
+        return DetectionFrame(
+            self.frame_number, self.t_capture, self.t_sent, self.camera_id, balls, tuple(blue), tuple(yellow)
+        )
 
 
 class VisionSystem:
