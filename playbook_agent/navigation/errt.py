@@ -616,13 +616,15 @@ class ERRTPlanner:
         assert cache is not None
         points = tree_path[1:]  # the start is where the robot already is
         reached = status in ("trivial", "reached")
-        if points and (reached or self._rng.random() < self._config.cache_write_probability):
-            slots = self._rng.integers(0, cache.shape[0], len(points)).tolist()
-            for k, q in zip(slots, points):
-                self._set_slot(k, q)
+        rng, n = self._rng, cache.shape[0]
+        # uniform slots as floor(u * n) of uniform doubles: Generator.integers costs ten times as much per call
+        # for the few numbers drawn here, and every plan (most of them trivial) draws
+        if points and (reached or rng.random() < self._config.cache_write_probability):
+            for u, q in zip(rng.random(len(points)).tolist(), points):
+                self._set_slot(min(int(u * n), n - 1), q)
         else:
-            k = int(self._rng.integers(0, cache.shape[0]))
-            u, v = self._rng.random(2).tolist()
+            w, u, v = rng.random(3).tolist()
+            k = min(int(w * n), n - 1)
             q = (box[0] + u * (box[2] - box[0]), box[1] + v * (box[3] - box[1]))
             cache[k] = q  # the array holds the slots' random states, the list what the search uses
             self._set_slot(k, None if self._config.fresh_random_states else q)
