@@ -33,7 +33,7 @@ import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -79,6 +79,7 @@ _GRID_REACH = 0.125  # segments at most this long in x and in y are tested again
 _GRID_CELL = 0.25  # grid cell side (m)
 _GRID_AFTER = 12  # build an obstacle set's grid on its 12th short-segment test (most sets never see that many)
 _ESCAPE_EPS = 1e-6  # how far past an obstacle's edge a moved point is put (m)
+_LAZY_ARRAYS = frozenset({"centers", "radii", "_r_eff", "_r2_eff"})  # made on first use by _of_lists' sets
 
 
 @dataclass(frozen=True, eq=False)
@@ -193,13 +194,42 @@ class Obstacles:
                 raise ValueError("circle radii must be finite and >= 0 m, centres finite")
         if len(centers) != len(radii):
             raise ValueError(f"centers has {len(centers)} rows but radii has {len(radii)}")
-        c = np.array(centers, dtype=float).reshape(-1, 2)
-        r = np.array(radii, dtype=float)
+        # the circle arrays (centers, radii and their inflated forms) are made on first use (__getattr__): the
+        # planner reads the tuples, and most sets are used for a few segment tests and dropped
+        r2 = [(r + margin) * (r + margin) for r in radii]  # as the array arithmetic: (r + margin)², in float64
+        self = object.__new__(cls)
+        set_ = object.__setattr__
+        set_(self, "_lists", (centers, radii))
+        set_(self, "boxes", boxes)
+        set_(self, "bounds", bounds)
+        set_(self, "margin", margin)
+        set_(self, "_boxes_eff", boxes_eff)
+        set_(self, "_bounds_eff", bounds_eff)
+        set_(self, "_circle_list", tuple((x, y, q) for (x, y), q in zip(centers, r2)))
+        set_(self, "_box_list", box_list)
+        set_(self, "_grid", _LazyGrid())
+        set_(self, "_kernel", None)
+        return self
+
+    def __getattr__(self, name: str) -> Any:
+        """The circle arrays of a set made by :meth:`_of_lists`, built on first use (the same arrays as the
+        constructor's)."""
+        if name not in _LAZY_ARRAYS:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        lists = self.__dict__.get("_lists")
+        if lists is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        c = np.array(lists[0], dtype=float).reshape(-1, 2)
+        r = np.array(lists[1], dtype=float)
         c.setflags(write=False)
         r.setflags(write=False)
-        self = object.__new__(cls)
-        self._fill(c, r, boxes, bounds, margin, boxes_eff, box_list, bounds_eff, c[:, 0].tolist(), c[:, 1].tolist())
-        return self
+        r_eff = r + self.margin
+        set_ = object.__setattr__
+        set_(self, "centers", c)
+        set_(self, "radii", r)
+        set_(self, "_r_eff", r_eff)
+        set_(self, "_r2_eff", r_eff * r_eff)
+        return getattr(self, name)
 
     def _kernel_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The effective bounds (4,) (NaN when none), circles (K, 3) as ``(x, y, r²)`` and boxes (M, 4), as
