@@ -18,7 +18,7 @@ import numpy as np
 from sslenv._jit import compiled
 from sslenv.tracking.kalman import _covariance, _toward_rate, _toward_velocity
 
-__all__ = ["move_commanded"]
+__all__ = ["move_commanded", "move_commanded_packed"]
 
 
 @compiled
@@ -86,3 +86,13 @@ def move_commanded(
             i += 1
     if t < t1:
         _predict(s, t1 - t, q, qw)
+
+
+@compiled
+def move_commanded_packed(s, times, values, t0, t1, p):  # pragma: no cover - compiled
+    """:func:`move_commanded` with its twelve parameters in one array ``p`` = ``(vmax, amax, wmax, alpha,
+    lateral (0 or 1), tau, period, q, qw, q_opp, qw_opp, eps)``: a call from Python costs less with fewer
+    arguments to convert."""
+    move_commanded(
+        s, times, values, t0, t1, p[0], p[1], p[2], p[3], p[4] != 0.0, p[5], p[6], p[7], p[8], p[9], p[10], p[11]
+    )

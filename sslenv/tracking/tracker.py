@@ -482,6 +482,7 @@ class Tracker:
             True,
         )
         self._limits: dict[int, tuple[float, float, float, float, bool]] = {}
+        self._command_params: dict[int, tuple[tuple, np.ndarray]] = {}  # move_commanded's, per robot
         for i, spec in enumerate(our_specs or ()):
             self._limits[i] = (
                 spec.max_speed,
@@ -769,19 +770,23 @@ class Tracker:
         """Integrate the sent commands from ``t0`` to ``t1`` (one piece per control period):
         :func:`sslenv.tracking._kernels.move_commanded` on the filters' packed state, compiled when numba is
         there (its Python source otherwise; the same arithmetic either way)."""
-        vmax, amax, wmax, alpha, lateral = self._limits.get(robot_id, self._default_limits)
+        params = self._command_params.get(robot_id)
+        if params is None:
+            vmax, amax, wmax, alpha, lateral = self._limits.get(robot_id, self._default_limits)
+            c = self.config
+            numbers = (vmax, amax, wmax, alpha, lateral, c.command_time_constant_s, c.control_period_s)
+            numbers += (self._q_own, self._qw_own, self._q_opp, self._qw_opp, _EPS)
+            params = self._command_params[robot_id] = (numbers, np.array(numbers, dtype=float))
         s = np.array(
             [pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv]
             + [heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww]
         )
-        integrate = _kernels.move_commanded
-        if not _jit.JIT:
-            integrate = getattr(integrate, "py_func", integrate)
         times, values = queue.arrays()
-        integrate(
-            s, times, values, t0, t1, vmax, amax, wmax, alpha, lateral, self.config.command_time_constant_s,
-            self.config.control_period_s, self._q_own, self._qw_own, self._q_opp, self._qw_opp, _EPS,
-        )  # fmt: skip
+        if _jit.JIT:  # one array of parameters: numba's call costs grow with the arguments' count
+            _kernels.move_commanded_packed(s, times, values, t0, t1, params[1])
+        else:
+            integrate = _kernels.move_commanded
+            getattr(integrate, "py_func", integrate)(s, times, values, t0, t1, *params[0])
         pose.x, pose.y, pose.vx, pose.vy, pose.p_pp, pose.p_pv, pose.p_vv = s[:7].tolist()
         heading.theta, heading.omega, heading.p_aa, heading.p_aw, heading.p_ww = s[7:].tolist()
 
