@@ -25,6 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sslenv._fast import fast_init
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 from sslenv.tracking import TrackedBall, TrackedRobot, Tracker, TrackerConfig, wrap_angle
@@ -77,6 +78,7 @@ class _Moving:
         return math.hypot(self.vx, self.vy)
 
 
+@fast_init
 @dataclass(frozen=True)
 class RobotState(_Moving):
     """A robot in the team frame (own goal at −x), at the world model's time.
@@ -106,6 +108,7 @@ class RobotState(_Moving):
     position_sigma: float = 0.0
 
 
+@fast_init
 @dataclass(frozen=True)
 class BallState(_Moving):
     """The ball in the team frame, at the world model's time.
@@ -134,6 +137,7 @@ class BallState(_Moving):
     carrier_is_ours: bool = False
 
 
+@fast_init
 @dataclass(frozen=True)
 class WorldModel:
     """What the team believes about the world at ``time`` (team frame).

@@ -9,6 +9,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum, IntEnum
 
+from sslenv._fast import fast_init
+
 __all__ = [
     "Team",
     "RefereeCommand",
@@ -102,6 +104,7 @@ class Stage(IntEnum):
     POST_GAME = 13
 
 
+@fast_init
 @dataclass(frozen=True)
 class RefereeState:
     """What the referee box broadcasts, plus the auto-referee's game state.
@@ -146,6 +149,7 @@ class RefereeState:
         return self.blue_on_positive_half == (team is Team.BLUE)
 
 
+@fast_init
 @dataclass(frozen=True)
 class RobotDetection:
     """One robot seen by a camera (league frame)."""
@@ -157,6 +161,7 @@ class RobotDetection:
     confidence: float = 1.0
 
 
+@fast_init
 @dataclass(frozen=True)
 class BallDetection:
     """One ball candidate seen by a camera (league frame); may be a false detection."""
@@ -166,6 +171,7 @@ class BallDetection:
     confidence: float = 1.0
 
 
+@fast_init
 @dataclass(frozen=True)
 class DetectionFrame:
     """One camera frame as delivered to the AI.

@@ -42,6 +42,7 @@ import numpy as np
 from playbook_agent.evaluation import _checks, _kernels
 from playbook_agent.world import WorldModel
 from sslenv import _jit
+from sslenv._fast import fast_init
 from sslenv.config import PhysicsConfig
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
@@ -73,6 +74,7 @@ _TWO_PI = 2.0 * math.pi
 Point = Sequence[float]
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class Aim:
     """Where to aim at a target segment, and how open it is.

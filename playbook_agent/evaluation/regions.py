@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from playbook_agent.evaluation import _checks
+from sslenv._fast import fast_init
 
 __all__ = ["Circle", "Rect", "Region", "BestPoint", "best_point"]
 
@@ -158,6 +159,7 @@ def _count(n: int) -> int:
     return int(n)
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class BestPoint:
     """The chosen point of a region.

@@ -42,6 +42,7 @@ from playbook_agent.motion.sync_2d import (
     wrap_angle,
 )
 from playbook_agent.motion.trapezoid import DEFAULT_SAFETY_FACTOR, Profile1D, _build, _time
+from sslenv._fast import fast_init
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 
@@ -51,6 +52,7 @@ _PI = math.pi
 _TARGET_SPEED_SHARE = 0.99  # the target speed stays below the bound, leaving the lateral axis some speed
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class MotionTarget:
     """Where Go2Point should take the robot (world frame).
@@ -70,6 +72,7 @@ class MotionTarget:
     speed: float = 0.0
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class MotionCommand:
     """One control period's command.

@@ -82,6 +82,7 @@ from playbook_agent.navigation import _kernels
 from playbook_agent.navigation.obstacles import Obstacles, Rect
 from playbook_agent.navigation.smoothing import shortcut_path
 from sslenv import _jit
+from sslenv._fast import fast_init
 
 __all__ = ["ERRTConfig", "PlanResult", "PlanStatus", "ERRTPlanner", "RRTPlanner", "path_length"]
 
@@ -155,6 +156,7 @@ class ERRTConfig:
             raise ValueError(f"time_budget_s must be >= 0 s or None, got {self.time_budget_s}")
 
 
+@fast_init
 @dataclass(frozen=True)
 class PlanResult:
     """The outcome of one plan.

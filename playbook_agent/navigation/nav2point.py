@@ -17,12 +17,14 @@ from playbook_agent.navigation.errt import ERRTConfig, ERRTPlanner, PlanResult
 from playbook_agent.navigation.obstacles import Obstacles, field_bounds, obstacles_from_world
 from playbook_agent.navigation.safety import SafetyConfig, SafetyResult, VelocitySafety
 from playbook_agent.world import WorldModel
+from sslenv._fast import fast_init
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 
 __all__ = ["Nav2Point", "NavCommand"]
 
 
+@fast_init
 @dataclass(frozen=True)
 class NavCommand:
     """One period's navigation output.

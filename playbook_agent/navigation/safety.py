@@ -31,6 +31,7 @@ import numpy as np
 
 from playbook_agent.navigation import _kernels
 from sslenv import _jit
+from sslenv._fast import fast_init
 
 __all__ = ["SafetyConfig", "SafetyResult", "VelocitySafety"]
 
@@ -66,6 +67,7 @@ class SafetyConfig:
             raise ValueError(f"speeds must be fractions in (0, 1], got {self.speeds!r}")
 
 
+@fast_init
 @dataclass(frozen=True)
 class SafetyResult:
     """The checked command.

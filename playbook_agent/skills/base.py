@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from playbook_agent.motion import MotionTarget
+from sslenv._fast import fast_init
 
 __all__ = ["MotionRequest", "SkillStatus", "hold"]
 
@@ -25,6 +26,7 @@ class SkillStatus(str, Enum):
     FAILED = "failed"
 
 
+@fast_init
 @dataclass(frozen=True, slots=True)
 class MotionRequest:
     """One robot's request for the next control period (team frame).

@@ -50,6 +50,7 @@ from playbook_agent.navigation.obstacles import defense_area_boxes, static_segme
 from playbook_agent.skills.base import MotionRequest
 from playbook_agent.tactics.oroles import distance_to_segment
 from playbook_agent.world import RobotState, WorldModel
+from sslenv._fast import fast_init
 from sslenv.field import FieldGeometry
 from sslenv.policies.control import go_to
 from sslenv.robots import RobotSpec
@@ -62,6 +63,7 @@ _BETWEEN_FRAMES = ("follow", "replan")
 _CONTEST_SLACK = 0.07  # a robot this close to contact with the target spot is contesting it (m)
 
 
+@fast_init
 @dataclass(frozen=True)
 class ControlOutput:
     """A robot's action for the env and the command to tell the tracker.

@@ -75,6 +75,7 @@ import gymnasium
 import numpy as np
 from pettingzoo import ParallelEnv
 
+from sslenv._fast import fast_init
 from sslenv.config import PhysicsConfig, RefereeConfig, get_realism
 from sslenv.field import FieldGeometry, get_field
 from sslenv.match import Match
@@ -111,6 +112,7 @@ def _observe_modes(observe: str | Mapping[str, str]) -> dict[Team, str]:
     return modes
 
 
+@fast_init
 @dataclass(frozen=True)
 class TeamFrames:
     """The observation of a team in ``observe="frames"`` mode (the same object for all its agents).

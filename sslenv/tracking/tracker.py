@@ -52,6 +52,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from sslenv import _jit
+from sslenv._fast import fast_init
 from sslenv.tracking import _kernels
 from sslenv.tracking.kalman import GATE_CHI2_2DOF, AngleFilter, BallFilter, PlanarFilter, noise_density
 from sslenv.types import DetectionFrame, RobotCommand, Team
@@ -223,6 +224,7 @@ class TrackerConfig:
         return cls(**values)  # type: ignore[arg-type]
 
 
+@fast_init
 @dataclass(frozen=True)
 class TrackedRobot:
     """A robot's estimated state at a query time (league frame, SI).
@@ -256,6 +258,7 @@ class TrackedRobot:
     orientation_sigma: float
 
 
+@fast_init
 @dataclass(frozen=True)
 class TrackedBall:
     """The ball's estimated state at a query time (league frame, SI).
@@ -283,6 +286,7 @@ class TrackedBall:
     carrier: tuple[Team, int] | None = None
 
 
+@fast_init
 @dataclass(frozen=True)
 class TrackerSnapshot:
     """Everything the tracker believes at one time.
