@@ -686,12 +686,13 @@ def _ball_at_our_area_edge(margin, seed):
 def test_with_the_margin_a_ball_at_our_area_edge_is_cleared_without_a_penalty():
     """Without a margin field robots playing a ball at the edge of our area touch it from inside (measured: 5 of
     10 such starts give away a penalty); with the league margin the goalie clears it and nobody fouls."""
-    seeds = range(6)
-    without = [_ball_at_our_area_edge(0.0, s) for s in seeds]
-    with_margin = [_ball_at_our_area_edge(None, s) for s in seeds]  # None: the league margin (fouls on)
+    without = [_ball_at_our_area_edge(0.0, s) for s in range(6)]
+    with_margin = [_ball_at_our_area_edge(None, s) for s in range(20)]  # None: the league margin (fouls on)
     assert sum(f for f, _ in without) >= 1  # the scene does provoke the foul
     assert not any(f for f, _ in with_margin)
-    assert sum(m > 0.1 for _, m in with_margin) >= 4  # and the ball goes up-field
+    # and the ball goes up-field: 17 and 16 of these 20 starts in two versions of the planner's random stream
+    # (6 starts needing 4 failed on a change of stream alone, 3 of 6, at the same rate over 20)
+    assert sum(m > 0.1 for _, m in with_margin) >= 14
 
 
 def test_between_frames_a_robot_in_transit_follows_its_plan_and_a_ball_player_plans_again():
