@@ -4,7 +4,10 @@
   velocity check — for 5 robots, timed around ``act()`` on the control steps that bring a camera frame (where
   the team decides) during a game against the scripted team (``cmdragons2002`` field and realism): median
   and p99; and the mean over every control step (the steps between frames resend the decision).
-* A playbook-vs-playbook 5 v 5 game on one core: simulated seconds per wall-clock second.
+* Playbook-vs-playbook 5 v 5 games on one core: simulated seconds per wall-clock second, over ``games``
+  seeded games (seeds ``seed``, ``seed + 1``, ...; default 3) and for each game. One game's figure depends on
+  what happens in it: the same code ran seed 0's minute at 7.2–7.5× and six other seeds' half minutes at
+  9.0–9.3× side by side (twenty-seventh session), and a change of any random stream picks another game.
 """
 
 from __future__ import annotations
@@ -51,9 +54,12 @@ def _game(blue: str, yellow: str, seconds: float, seed: int, time_blue: bool) ->
     return {"sim_s": env.match.time, "wall_s": wall, "frame_times": frame_times, "step_times": step_times}
 
 
-def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) -> dict[str, Any]:
+def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False, games: int = 3) -> dict[str, Any]:
     """Time the playbook team; returns the record with its ``checks`` (and, with ``variants``, the real-time
-    factors of :func:`speed_variants`)."""
+    factors of :func:`speed_variants`). The real-time factor is the simulated time over the wall time of
+    ``games`` playbook-vs-playbook games of ``seconds`` each (seeds from ``seed``)."""
+    if not (isinstance(games, int) and games >= 1):
+        raise ValueError(f"games must be an int >= 1, got {games!r}")
     from experiments.bench import check
 
     timed = _game("playbook", "scripted", seconds, seed, time_blue=True)
@@ -61,8 +67,9 @@ def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) ->
     median_ms = float(statistics.median(ft)) * 1e3
     p99_ms = float(np.percentile(ft, 99)) * 1e3
     step_mean_ms = float(np.mean(timed["step_times"])) * 1e3
-    mirror = _game("playbook", "playbook", seconds, seed, time_blue=False)
-    speed = mirror["sim_s"] / mirror["wall_s"]
+    mirrors = [_game("playbook", "playbook", seconds, seed + k, time_blue=False) for k in range(games)]
+    speed = sum(m["sim_s"] for m in mirrors) / sum(m["wall_s"] for m in mirrors)
+    per_game = [m["sim_s"] / m["wall_s"] for m in mirrors]
     extra = {"speed_variants": speed_variants()} if variants else {}
     return {
         **extra,
@@ -76,10 +83,17 @@ def bench_agent(seconds: float = 60.0, seed: int = 0, variants: bool = False) ->
         "control_steps": len(timed["step_times"]),
         "step_ms_mean": step_mean_ms,
         "playbook_vs_playbook_real_time_factor": speed,
+        "playbook_vs_playbook_games": games,
+        "playbook_vs_playbook_per_game": per_game,
         "checks": [
             check("PlaybookTeam frame, 5 robots (median)", median_ms, "ms", "<= 5.0"),
             check("PlaybookTeam frame, 5 robots (p99)", p99_ms, "ms", "<= 15.0"),
-            check("playbook vs playbook 5v5 match, one core: simulated / wall time", speed, "x", ">= 10.0"),
+            check(
+                f"playbook vs playbook 5v5 match, one core: simulated / wall time ({games} seeded games)",
+                speed,
+                "x",
+                ">= 10.0",
+            ),
         ],
     }
 

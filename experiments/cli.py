@@ -63,7 +63,11 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--trials", type=int, help="tactics: seeded trials per scenario (default 30)")
     b.add_argument("--seed", type=int, help="seed (default 0)")
     b.add_argument("--variants", action="store_const", const=True, help="agent: also the speed variants side by side")
-    b.add_argument("--games", type=int, help="opponent-model: games per opponent and arm (50); train: tournament games")
+    b.add_argument(
+        "--games",
+        type=int,
+        help="opponent-model: games per opponent and arm (50); train: tournament games; agent: mirror games (3)",
+    )
     b.add_argument("--minutes", type=float, help="opponent-model: length of each game (default 2)")
     b.add_argument("--workers", type=int, help="opponent-model: worker processes (default 1)")
     b.add_argument("--opponents", help="opponent-model: comma-separated opponents (default: the four built for it)")
@@ -216,7 +220,7 @@ _BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
     "motion": ("moves", "seed"),
     "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
     "tactics": ("trials", "seed"),
-    "agent": ("seconds", "seed", "variants"),
+    "agent": ("seconds", "seed", "variants", "games"),
     "opponent-model": ("games", "minutes", "workers", "opponents", "arms", "seed", "keep_weights", "pool"),
     "hardware": ("seconds", "seed"),
     "train": ("steps", "games", "seconds", "seed"),

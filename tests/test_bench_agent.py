@@ -9,8 +9,12 @@ from experiments.bench_agent import bench_agent, speed_variants
 
 
 def test_tiny_agent_bench_reports_its_three_checks_with_consistent_figures() -> None:
-    r = bench_agent(seconds=2.0)
+    r = bench_agent(seconds=2.0, games=2)
     json.dumps(r)  # JSON-ready
+    # the real-time factor pools the mirror games: between the slowest and the fastest of them
+    assert r["playbook_vs_playbook_games"] == 2 and len(r["playbook_vs_playbook_per_game"]) == 2
+    speed = r["playbook_vs_playbook_real_time_factor"]
+    assert min(r["playbook_vs_playbook_per_game"]) <= speed <= max(r["playbook_vs_playbook_per_game"])
     names = [c["name"] for c in r["checks"]]
     assert len(names) == 3 and any("median" in n for n in names) and any("p99" in n for n in names)
     for c in r["checks"]:
@@ -30,3 +34,10 @@ def test_speed_variants_run_side_by_side() -> None:
     assert set(v) == {"every_step", "vision", "vision_reuse", "vision_reuse_follow", "vision_reuse_hold"}
     for entry in v.values():
         assert len(entry["runs"]) == 1 and entry["median"] > 0
+
+
+def test_the_mirror_game_count_is_checked() -> None:
+    import pytest
+
+    with pytest.raises(ValueError, match="games must be"):
+        bench_agent(seconds=1.0, games=0)
