@@ -186,11 +186,13 @@ class PlaybookTeam:
         ball_motion: ``"paper"`` (default): the robot playing the ball (a kick, the dribbler, no keep-out round
             the ball) is driven as every other robot, by Nav2Point and Go2Point; ``"point"``: by the point
             controller of the ``motion="point"`` ablation, straight at the skill's target (registered as the
-            team ``playbook-ballpoint``). Measured (docs/benchmarks.md, twenty-sixth session; 150 games of 2 min
-            against ``scripted``, fresh seeds 430–579, paired by seed): 45 / 61 / 44, goals 99 : 101 against
-            40 / 48 / 62, 102 : 144 — **+0.27 goals per game (95 % −0.00 to +0.53)**, nearly all of it in goals
-            against; not yet the default: the ball-chaser and division B are not measured, and an effect at
-            the edge of significance needs fresh seeds to stand.
+            team ``playbook-ballpoint``). Measured (docs/benchmarks.md, issue 6; 2 min games against
+            ``scripted``, paired by seed): on the 2002 field, fresh seeds 430–579 45 / 61 / 44, goals 99 : 101
+            against 40 / 48 / 62, 102 : 144, **+0.27 goals per game (95 % −0.00 to +0.53)**, and fresh seeds
+            660–809 45 / 51 / 54, 91 : 115 against 38 / 39 / 73, 100 : 169, **+0.30 (−0.04 to +0.64)** —
+            nearly all of it in goals against; but on division B (100 games, seeds 810–909) 41 / 43 / 16,
+            76 : 44 against 49 / 41 / 10, 84 : 30, **−0.22 (−0.48 to +0.04)**, and against the ball-chaser
+            (80 games) −0.12 (−0.71 to +0.46). Not the default: the gain does not carry to the larger field.
     """
 
     observation = "frames"
