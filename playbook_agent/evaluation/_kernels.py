@@ -17,7 +17,7 @@ import numpy as np
 
 from sslenv._jit import compiled
 
-__all__ = ["aim_sweep", "lead_time", "py_hypot"]
+__all__ = ["aim_sweep", "exit_distance", "lead_time", "py_hypot"]
 
 _HALF_PI = 0.5 * math.pi
 _TWO_PI = 2.0 * math.pi
@@ -274,8 +274,11 @@ def aim_sweep(
 
 
 @compiled
-def _exit_distance(px, py, ux, uy, hx, hy):  # pragma: no cover - compiled
-    """``ball.exit_distance``."""
+def exit_distance(px: float, py: float, ux: float, uy: float, hx: float, hy: float) -> float:
+    """Path length from inside the box ``|x| <= hx, |y| <= hy`` along unit ``(ux, uy)`` to its edge (0 if out).
+
+    :func:`playbook_agent.evaluation.exit_distance` is this function's Python source (``py_func``), and the
+    compiled lead time calls it compiled."""
     if abs(px) > hx or abs(py) > hy:
         return 0.0
     out = math.inf
@@ -317,7 +320,7 @@ def _walled(px, py, vx, vy, t, decel, walls, hx, hy, mouth, restitution, max_bou
         stop = s0 / decel
         t_run = stop if stop < t else t
         d_run = s0 * t_run - 0.5 * decel * t_run * t_run
-        d_wall = _exit_distance(px, py, ux, uy, hx, hy)
+        d_wall = exit_distance(px, py, ux, uy, hx, hy)
         if d_run <= d_wall:
             return px + ux * d_run, py + uy * d_run
         disc = s0 * s0 - 2.0 * decel * d_wall

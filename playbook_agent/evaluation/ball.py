@@ -41,7 +41,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from playbook_agent.evaluation import _checks
+from playbook_agent.evaluation import _checks, _kernels
 from playbook_agent.evaluation.aim import BALL_RADIUS, ROBOT_RADIUS, Aim, best_aim
 from sslenv.config import PhysicsConfig
 from sslenv.field import FieldGeometry
@@ -292,20 +292,9 @@ class Intercept:
     reachable: bool
 
 
-def exit_distance(px: float, py: float, ux: float, uy: float, hx: float, hy: float) -> float:
-    """Path length from inside the box ``|x| <= hx, |y| <= hy`` along unit ``(ux, uy)`` to its edge (0 if out)."""
-    if abs(px) > hx or abs(py) > hy:
-        return 0.0
-    out = math.inf
-    if ux > 0.0:
-        out = (hx - px) / ux
-    elif ux < 0.0:
-        out = (-hx - px) / ux
-    if uy > 0.0:
-        out = min(out, (hy - py) / uy)
-    elif uy < 0.0:
-        out = min(out, (-hy - py) / uy)
-    return out
+exit_distance = getattr(_kernels.exit_distance, "py_func", _kernels.exit_distance)
+"""Path length from inside the box ``|x| <= hx, |y| <= hy`` along unit ``(ux, uy)`` to its edge (0 if out): the
+Python source of :func:`playbook_agent.evaluation._kernels.exit_distance`, which the compiled lead time runs."""
 
 
 def intercept(
