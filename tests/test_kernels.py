@@ -339,3 +339,6 @@ def test_compiled_lead_time_is_the_python_one(monkeypatch, field_name) -> None:
         assert got == want, (k, ball, me, got, want)
         times.add(want)
     assert len(times) > 20 and 1.5 in times and 0.05 in times, sorted(times)  # the first sample, and none
+    for bad in ("0.3", -1.0, math.nan):  # bad input leaves the compiled path for the Python one, which says why
+        with pytest.raises(ValueError, match="decel must be"):
+            skill._lead_time(me, ball, bad)

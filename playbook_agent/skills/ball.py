@@ -269,7 +269,8 @@ class KickSkill:
         p, v = (ball.x, ball.y), (ball.vx, ball.vy)
         f = self.field
         numbers = (ball.x, ball.y, ball.vx, ball.vy, me.x, me.y, ball_decel)
-        if _jit.JIT and math.isfinite(sum(numbers)) and isinstance(ball_decel, (int, float)) and ball_decel > 0:
+        numeric = all(isinstance(v, (int, float)) for v in numbers)
+        if _jit.JIT and numeric and math.isfinite(sum(numbers)) and ball_decel > 0:
             # compiled: the same samples and numbers (bad input takes the Python path, which says what is wrong)
             walls = f is not None and f.walls
             r = _WALL_BALL_RADIUS  # ball_position_walled's
