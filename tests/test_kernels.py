@@ -70,6 +70,30 @@ def test_compiled_nearest_free_point_is_the_reference_one(monkeypatch) -> None:
     assert moved > 200
 
 
+def test_compiled_ring_search_is_the_reference_one(monkeypatch) -> None:
+    """The fallback of nearest_free_point when no candidate is free: crowded scenes, points deep inside them,
+    some with nothing free within the search radius, one scene without bounds."""
+    rng = np.random.default_rng(13)
+    scenes = [_scene(rng, int(rng.integers(20, 60)), int(rng.integers(0, 4))) for _ in range(12)]
+    scenes.append(Obstacles.from_circles(rng.uniform(-0.5, 0.5, (30, 2)), np.full(30, 0.25)))
+    points = rng.uniform((-3.3, -2.3), (3.3, 2.3), (len(scenes), 12, 2))
+    searches = (2.0, 0.05, 0.5)
+
+    def run():
+        out = []
+        for obs, pts in zip(scenes, points):
+            for k, (px, py) in enumerate(pts.tolist()):
+                bx, by = obs.clamp_to_bounds((px, py))
+                out.append(obs._ring_search(px, py, bx, by, searches[k % 3]))
+        return out
+
+    compiled, reference = _both(monkeypatch, run)
+    assert compiled == reference
+    clamped = [scenes[i].clamp_to_bounds(tuple(p)) for i in range(len(scenes)) for p in points[i].tolist()]
+    assert sum(q != c for q, c in zip(compiled, clamped)) > 50  # found a free point (not the fallback)
+    assert any(q == c and not scenes[i // 12].point_free(q) for i, (q, c) in enumerate(zip(compiled, clamped)))
+
+
 @pytest.mark.parametrize("planner_cls", [ERRTPlanner, RRTPlanner])
 def test_compiled_tree_search_is_the_reference_one_plan_for_plan(monkeypatch, planner_cls) -> None:
     rng = np.random.default_rng(11)

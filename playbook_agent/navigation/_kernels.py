@@ -18,7 +18,15 @@ import numpy as np
 
 from sslenv._jit import compiled
 
-__all__ = ["grow_block", "nearest_free_candidate", "point_free", "safety_check", "safety_penalties", "segment_free"]
+__all__ = [
+    "grow_block",
+    "nearest_free_candidate",
+    "point_free",
+    "ring_search",
+    "safety_check",
+    "safety_penalties",
+    "segment_free",
+]
 
 
 @compiled
@@ -510,3 +518,31 @@ def nearest_free_candidate(px, py, bounds, circles, radii, boxes, eps):  # pragm
             _try(bx, y0 - eps, px, py, bounds, circles, boxes, best)
             _try(bx, y1 + eps, px, py, bounds, circles, boxes, best)
     return best[0] > 0.0, best[1], best[2]
+
+
+@compiled
+def ring_search(px, py, bx, by, radii, ring, bounds, circles, boxes):  # pragma: no cover - compiled
+    """:meth:`Obstacles._ring_search`: rings of ``ring`` (unit directions, ``(m, 2)``) at ``radii`` round the
+    clamped point ``(bx, by)``, 20 radii at a time, each point clamped into the bounds; of the first batch
+    holding a free point, the free point nearest ``(px, py)`` (the first of equals, in the reference's row
+    order). Returns ``(found, x, y)``."""
+    n = radii.shape[0]
+    m = ring.shape[0]
+    for start in range(0, n, 20):
+        stop = min(start + 20, n)
+        best = math.inf
+        hx = 0.0
+        hy = 0.0
+        for i in range(start, stop):
+            r = radii[i]
+            for j in range(m):
+                qx, qy = _clamped(bx + r * ring[j, 0], by + r * ring[j, 1], bounds)
+                if point_free(qx, qy, bounds, circles, boxes):
+                    d = math.hypot(qx - px, qy - py)
+                    if d < best:
+                        best = d
+                        hx = qx
+                        hy = qy
+        if best < math.inf:
+            return True, hx, hy
+    return False, bx, by

@@ -527,12 +527,15 @@ class Obstacles:
         return self._ring_search(px, py, bx, by, max_search_m)
 
     def _ring_search(self, px: float, py: float, bx: float, by: float, max_search_m: float) -> tuple[float, float]:
-        """:meth:`nearest_free_point`'s fallback: rings of 72 points every 5 mm round the clamped point."""
+        """:meth:`nearest_free_point`'s fallback: rings of 72 points every 5 mm round the clamped point
+        (compiled: :func:`~playbook_agent.navigation._kernels.ring_search`, the same points in the same order)."""
+        radii, ring = _rings(max_search_m)
+        if _jit.JIT:
+            bounds, circles, boxes = self._kernel_arrays()
+            _, x, y = _kernels.ring_search(px, py, bx, by, radii, ring, bounds, circles, boxes)
+            return (float(x), float(y))
         p = np.array([px, py])
         base = np.array([bx, by])
-        radii = np.arange(0.005, max_search_m + 1e-9, 0.005)
-        ang = np.linspace(0.0, 2 * math.pi, 72, endpoint=False)
-        ring = np.stack([np.cos(ang), np.sin(ang)], axis=1)
         for start in range(0, radii.shape[0], 20):
             rr = radii[start : start + 20]
             q = (base[None, None, :] + rr[:, None, None] * ring[None, :, :]).reshape(-1, 2)
@@ -546,6 +549,25 @@ class Obstacles:
                 hit = q[np.argmin(np.hypot(q[:, 0] - p[0], q[:, 1] - p[1]))]
                 return (float(hit[0]), float(hit[1]))
         return (float(base[0]), float(base[1]))
+
+
+_RINGS: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _rings(max_search_m: float) -> tuple[np.ndarray, np.ndarray]:
+    """The ring search's radii (every 5 mm up to ``max_search_m``) and its 72 unit directions (kept per
+    radius, read-only)."""
+    rings = _RINGS.get(max_search_m)
+    if rings is None:
+        radii = np.arange(0.005, max_search_m + 1e-9, 0.005)
+        ang = np.linspace(0.0, 2 * math.pi, 72, endpoint=False)
+        ring = np.stack([np.cos(ang), np.sin(ang)], axis=1)
+        radii.setflags(write=False)
+        ring.setflags(write=False)
+        rings = (radii, ring)
+        if len(_RINGS) < 64:
+            _RINGS[max_search_m] = rings
+    return rings
 
 
 class _LazyGrid:
