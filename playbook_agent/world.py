@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -164,7 +165,13 @@ class WorldModel:
 
     def our_robot(self, robot_id: int) -> RobotState | None:
         """Our robot ``robot_id``, or None when it has no track."""
-        return _find(self.ours, robot_id)
+        return self._ours_by_id.get(robot_id)
+
+    @cached_property
+    def _ours_by_id(self) -> dict[int, RobotState]:
+        """``ours`` by id (the first of a repeated id, as a scan would find), made on first use: a frame asks
+        for our robots by id some forty times."""
+        return {r.id: r for r in reversed(self.ours)}
 
     def their_robot(self, robot_id: int) -> RobotState | None:
         """Their robot ``robot_id``, or None when it has no track."""

@@ -7,6 +7,7 @@ other), y along the width, metres. Which team defends which side is decided by t
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import cached_property
 
 __all__ = ["FieldGeometry", "FIELD_PRESETS", "get_field"]
 
@@ -62,22 +63,25 @@ class FieldGeometry:
         if self.walls and (self.touch_runoff or self.goal_runoff):
             raise ValueError("a walled field has its walls on the lines: run-off must be 0")
 
-    @property
+    # The derived lengths are read hundreds of thousands of times a game: each is computed on first use and then
+    # kept in the instance's dict (``cached_property`` writes there directly, past the frozen ``__setattr__``).
+
+    @cached_property
     def half_length(self) -> float:
         """Distance from the centre to a goal line (m)."""
         return self.length / 2
 
-    @property
+    @cached_property
     def half_width(self) -> float:
         """Distance from the centre to a touch line (m)."""
         return self.width / 2
 
-    @property
+    @cached_property
     def boundary_half_length(self) -> float:
         """x of the boundary wall (m): the goal line plus the run-off."""
         return self.half_length + self.goal_runoff
 
-    @property
+    @cached_property
     def boundary_half_width(self) -> float:
         """y of the boundary wall (m): the touch line plus the run-off."""
         return self.half_width + self.touch_runoff

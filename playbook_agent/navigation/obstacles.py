@@ -712,11 +712,21 @@ def meeting_point(
         own_velocity: Planning robot velocity (m/s).
         horizon_s: Cap on the look-ahead (s).
     """
-    rx, ry = position[0] - own_position[0], position[1] - own_position[1]
-    wx, wy = velocity[0] - own_velocity[0], velocity[1] - own_velocity[1]
-    w2 = wx * wx + wy * wy
-    t = 0.0 if w2 < 1e-12 else min(max(-(rx * wx + ry * wy) / w2, 0.0), horizon_s)
+    t = _meeting_time(
+        position[0] - own_position[0],
+        position[1] - own_position[1],
+        velocity[0] - own_velocity[0],
+        velocity[1] - own_velocity[1],
+        horizon_s,
+    )
     return (position[0] + velocity[0] * t, position[1] + velocity[1] * t)
+
+
+def _meeting_time(rx: float, ry: float, wx: float, wy: float, horizon_s: float) -> float:
+    """:func:`meeting_point`'s time of closest approach for the relative position ``(rx, ry)`` and velocity
+    ``(wx, wy)``, clipped to ``[0, horizon_s]`` (s)."""
+    w2 = wx * wx + wy * wy
+    return 0.0 if w2 < 1e-12 else min(max(-(rx * wx + ry * wy) / w2, 0.0), horizon_s)
 
 
 def ball_clearance(
@@ -869,28 +879,21 @@ def obstacles_from_world(
     me: RobotState | None = world.our_robot(robot_id)
     if me is None:
         raise ValueError(f"our robot {robot_id} is not in the world model")
-    own_p, own_v = me.position, me.velocity
+    mx, my, mvx, mvy = me.x, me.y, me.vx, me.vy
+    own_p, own_v = (mx, my), (mvx, mvy)
     centers: list[tuple[float, float]] = []
     radii: list[float] = []
     for r in world.ours if teammates and robots else ():
         if r.id == robot_id:
             continue
-        _add_moving(
-            centers,
-            radii,
-            r.position,
-            meeting_point(r.position, r.velocity, own_p, own_v, horizon_s),
-            robot_radius + teammate_radius,
-        )
+        x, y, vx, vy = r.x, r.y, r.vx, r.vy
+        t = _meeting_time(x - mx, y - my, vx - mvx, vy - mvy, horizon_s)
+        _add_moving(centers, radii, (x, y), (x + vx * t, y + vy * t), robot_radius + teammate_radius)
     for r in world.theirs if robots else ():
         clearance = goalie_radius if their_goalie_id is not None and r.id == their_goalie_id else opponent_radius
-        _add_moving(
-            centers,
-            radii,
-            r.position,
-            meeting_point(r.position, r.velocity, own_p, own_v, horizon_s),
-            robot_radius + clearance,
-        )
+        x, y, vx, vy = r.x, r.y, r.vx, r.vy
+        t = _meeting_time(x - mx, y - my, vx - mvx, vy - mvy, horizon_s)
+        _add_moving(centers, radii, (x, y), (x + vx * t, y + vy * t), robot_radius + clearance)
     if avoid_ball:
         centre, radius = _ball_circle(world, own_p, own_v, horizon_s, robot_radius, ball_radius, ball_shrink_distances)
         centers.append(centre)
