@@ -366,3 +366,15 @@ def test_compiled_lead_time_is_the_python_one(monkeypatch, field_name) -> None:
     for bad in ("0.3", -1.0, math.nan):  # bad input leaves the compiled path for the Python one, which says why
         with pytest.raises(ValueError, match="decel must be"):
             skill._lead_time(me, ball, bad)
+
+
+def test_compiled_interp_is_numpys() -> None:
+    """The safety score's table lookup: NumPy's number at the knots, between them, past both ends, for NaN."""
+    from playbook_agent.tactics import _kernels as tk
+    from playbook_agent.tactics.positioning import _cover_table
+
+    xp, fp = _cover_table(2.0, 3.0)
+    rng = np.random.default_rng(4)
+    xs = np.concatenate([xp, rng.uniform(-1.0, 70.0, 500), rng.uniform(0.0, xp[-2], 500), [np.nan, -0.0, 1e300]])
+    got = np.array([tk.interp(float(x), xp, fp) for x in xs])
+    np.testing.assert_array_equal(got, np.interp(xs, xp, fp))

@@ -4,7 +4,9 @@
 that small each NumPy call costs more in its fixed overhead than in arithmetic, and the three steps most
 tactics share — where a robot may stand (:func:`allowed_mask`), the open angle of their goal mouth
 (:func:`shot_widths`) and the widest gap between blocked intervals (:func:`widest_gap`, also the pass
-lanes') — took about half of a region choice. Here they are loops over the points with the same operations
+lanes') — took about half of a region choice; the pass lanes' open share (:func:`lane_open`), the passes'
+safety against the opponents' reach (:func:`pass_safety`, with NumPy's ``interp`` as :func:`interp`) and
+the loose ball's times to its path (:func:`times_to_path`) were most of the rest. Here they are loops over the points with the same operations
 in the same order: ``math.atan2``, ``math.asin`` and ``math.hypot`` are the C library's, as NumPy's
 ``arctan2``, ``arcsin`` and ``hypot`` are on a machine whose NumPy has no AVX-512 (SVML) loops for them, and
 there the results are NumPy's bit for bit (``tests/test_kernels.py``; within 1e-12 rad elsewhere). NaN
@@ -19,7 +21,7 @@ import numpy as np
 
 from sslenv._jit import compiled
 
-__all__ = ["allowed_mask", "shot_widths", "widest_gap"]
+__all__ = ["allowed_mask", "interp", "lane_open", "pass_safety", "shot_widths", "times_to_path", "widest_gap"]
 
 
 @compiled
@@ -143,4 +145,127 @@ def allowed_mask(px, py, bounds, avoid_x, avoid_y, avoid_r2, claim_x, claim_y, c
                     ok = False
                     break
         out[i] = ok
+    return out
+
+
+@compiled
+def lane_open(ux, uy, dist, lane_x, lane_y, lane_half, robot_radius, block):  # pragma: no cover - compiled
+    """``positioning._lane_open``: the open share of each pass target (``2 r`` wide, ``r`` in front of the
+    point at ``dist`` along ``(ux, uy)`` from the ball) past the robots at ``(lane_x, lane_y)`` relative to
+    the ball, each blocking ``lane_half`` either side of its direction when it stands before the target."""
+    m = ux.shape[0]
+    k = lane_x.shape[0]
+    out = np.empty(m)
+    lo = np.empty(k)
+    hi = np.empty(k)
+    for i in range(m):
+        reach = _max(dist[i] - robot_radius, 1e-6)
+        alpha = math.atan2(robot_radius, reach)
+        u = ux[i]
+        v = uy[i]
+        for j in range(k):
+            ox = lane_x[j]
+            oy = lane_y[j]
+            along = u * ox + v * oy
+            rel = math.atan2(u * oy - v * ox, along)
+            half = lane_half[j] if along - block < reach else -4.0
+            lo[j] = rel - half
+            hi[j] = rel + half
+        out[i] = _gap(lo, hi, k, -alpha, alpha) / (2.0 * alpha)
+    return out
+
+
+@compiled
+def interp(x, xp, fp):  # pragma: no cover - compiled
+    """``np.interp(x, xp, fp)`` for one float and increasing ``xp``, by NumPy's steps (its slope, its fallbacks
+    for a NaN result), so the same number."""
+    n = xp.shape[0]
+    if x != x:
+        return x
+    if x > xp[n - 1]:
+        return fp[n - 1]
+    if x < xp[0]:
+        return fp[0]
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:  # xp[lo] <= x < xp[hi], or x == xp[n - 1]
+        mid = (lo + hi) >> 1
+        if xp[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    j = n - 1 if x == xp[n - 1] else lo
+    if j == n - 1:
+        return fp[j]
+    if xp[j] == x:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    out = slope * (x - xp[j]) + fp[j]
+    if out != out:
+        out = slope * (x - xp[j + 1]) + fp[j + 1]
+        if out != out and fp[j] == fp[j + 1]:
+            out = fp[j]
+    return out
+
+
+@compiled
+def pass_safety(
+    ux, uy, dist, bx, by, decel, kick_max, arrive_speed, fractions, cover_t, cover_d, opp_x, opp_y, reach, scale
+):  # pragma: no cover - compiled
+    """``positioning._safety``: each pass's smallest clearance from the opponents' reach over its sampled
+    flight (the kick that arrives at ``arrive_speed``, capped at ``kick_max``), over ``scale`` (0-1); 0 for a
+    pass the capped kick cannot take that far."""
+    m = ux.shape[0]
+    k = opp_x.shape[0]
+    nt = fractions.shape[0]
+    out = np.empty(m)
+    two_decel = 2.0 * decel
+    half_decel = 0.5 * decel
+    for i in range(m):
+        d = dist[i]
+        s0 = _min(math.sqrt(arrive_speed * arrive_speed + two_decel * d), kick_max)
+        disc = s0 * s0 - two_decel * d
+        if k == 0:
+            out[i] = 1.0 if disc >= 0.0 else 0.0
+            continue
+        arrival = 2.0 * d / (s0 + math.sqrt(_max(disc, 0.0)))
+        clearance = math.inf
+        for j in range(nt):
+            t = arrival * fractions[j]
+            along = t * (s0 - half_decel * t)
+            covered = interp(t, cover_t, cover_d)
+            qx = bx + ux[i] * along
+            qy = by + uy[i] * along
+            for o in range(k):
+                c = math.hypot(qx - opp_x[o], qy - opp_y[o]) - covered
+                clearance = _min(clearance, c)
+        safety = _min(_max((clearance - reach) * (1.0 / scale), 0.0), 1.0)
+        out[i] = 0.0 if disc < 0.0 else safety
+    return out
+
+
+@compiled
+def times_to_path(sx, sy, path_x, path_y, times, reach, speed, accel):  # pragma: no cover - compiled
+    """``positioning._times_to_path``: each start's earliest time at the ball on its sampled path (the first
+    sample it reaches no later than the ball, else its arrival at the last one), under the robot model
+    (``positioning._robot_times``)."""
+    m = sx.shape[0]
+    n = path_x.shape[0]
+    out = np.empty(m)
+    d_ramp = 0.5 * speed * speed / accel
+    tail = 0.5 * speed / accel
+    for i in range(m):
+        best = math.inf
+        for j in range(n):
+            d = math.hypot(sx[i] - path_x[j], sy[i] - path_y[j]) - reach
+            if d <= d_ramp:
+                arrive = math.sqrt(2.0 * _max(d, 0.0) / accel)
+            else:
+                arrive = d / speed + tail
+            if j == n - 1:
+                meet = _max(arrive, times[j])
+            else:
+                meet = times[j] if arrive <= times[j] else math.inf
+            best = _min(best, meet)
+        out[i] = best
     return out

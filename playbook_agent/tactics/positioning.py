@@ -158,6 +158,7 @@ class ScoringFrame:
         our_ids: Our robots' ids, in the order of ``ours``.
         ours: Our robots' centres, shape ``(n, 2)`` (m).
         theirs: Their robots' centres, shape ``(k, 2)`` (m).
+        theirs_x: Their x coordinates, contiguous, shape ``(k,)`` (m); ``theirs_y`` likewise.
         field: Field geometry.
         decel: Ball rolling deceleration (m/s²).
         kick_max_speed: Largest kick speed (m/s).
@@ -177,6 +178,8 @@ class ScoringFrame:
         "our_ids",
         "ours",
         "theirs",
+        "theirs_x",
+        "theirs_y",
         "field",
         "decel",
         "kick_max_speed",
@@ -213,6 +216,8 @@ class ScoringFrame:
         self.our_ids = our_ids
         self.ours = ours
         self.theirs = theirs
+        self.theirs_x = np.ascontiguousarray(theirs[:, 0])
+        self.theirs_y = np.ascontiguousarray(theirs[:, 1])
         self.field = field
         self.decel = decel
         self.kick_max_speed = kick_max_speed
@@ -457,6 +462,8 @@ def _lane_geometry(frame: ScoringFrame, points: np.ndarray) -> tuple[np.ndarray,
 def _lane_open(view: _RobotView, ux: np.ndarray, uy: np.ndarray, dist: np.ndarray) -> np.ndarray:
     if not len(view.lane_x):
         return np.ones(len(ux))
+    if _jit.JIT:
+        return _kernels.lane_open(ux, uy, dist, view.lane_x, view.lane_y, view.lane_half, ROBOT_RADIUS, _BLOCK)
     reach = np.maximum(dist - ROBOT_RADIUS, 1e-6)
     alpha = np.arctan2(ROBOT_RADIUS, reach)  # half the target's angle
     ux, uy = ux[:, None], uy[:, None]
@@ -480,6 +487,12 @@ def _safety(frame: ScoringFrame, ux: np.ndarray, uy: np.ndarray, dist: np.ndarra
     disc = s0 * s0 - 2.0 * decel * dist
     if not len(frame.theirs):
         return (disc >= 0.0).astype(float)
+    if _jit.JIT:
+        cover_t, cover_d = frame._cover
+        return _kernels.pass_safety(
+            ux, uy, dist, frame.ball[0], frame.ball[1], decel, frame.kick_max_speed, _ARRIVE_SPEED,
+            _FLIGHT_FRACTIONS, cover_t, cover_d, frame.theirs_x, frame.theirs_y, _REACH, _CLEARANCE_SCALE,
+        )  # fmt: skip
     arrival = 2.0 * dist / (s0 + np.sqrt(np.maximum(disc, 0.0)))
     t = arrival[:, None] * _FLIGHT_FRACTIONS  # (m, t)
     along = t * (s0[:, None] - 0.5 * decel * t)
@@ -576,6 +589,11 @@ def _times_to_path(
     """Earliest time each start point (``(m, 2)``) can be at the ball on its sampled path (s, ``(m,)``): the
     first sample it reaches no later than the ball, else its arrival at the last one (where the ball stops,
     or meets the wall)."""
+    if _jit.JIT:
+        return _kernels.times_to_path(
+            np.ascontiguousarray(starts[:, 0]), np.ascontiguousarray(starts[:, 1]),
+            np.ascontiguousarray(path[:, 0]), np.ascontiguousarray(path[:, 1]), times, _REACH, speed, accel,
+        )  # fmt: skip
     d = np.hypot(starts[:, None, 0] - path[:, 0], starts[:, None, 1] - path[:, 1]) - _REACH
     arrive = _robot_times(d, speed, accel)
     meet = np.where(arrive <= times, times, math.inf)
