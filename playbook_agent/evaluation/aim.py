@@ -411,7 +411,7 @@ def _compiled_aim(
     ox, oy, ax, ay, bx, by = _checked_view_points(origin, target_a, target_b)
     has_previous = previous is not None
     px, py = _previous_point(previous) if has_previous else (0.0, 0.0)
-    points = np.array(obstacles_xy, dtype=float).reshape(-1, 2)
+    points = obstacles_xy if type(obstacles_xy) is np.ndarray else np.array(obstacles_xy, dtype=float).reshape(-1, 2)
     out = _kernels.aim_sweep(ox, oy, ax, ay, bx, by, points, radius, min_width, has_previous, px, py, hysteresis)
     kind, tx, ty, angle, width, i_lo, i_hi, fraction, total, kept, n = out[:11].tolist()
     flat = out[11 : 11 + 2 * int(n)].tolist()
@@ -430,6 +430,21 @@ def obstacles_from_world(
     return out
 
 
+def _centres_array(world: WorldModel, exclude_ours: Collection[int], exclude_theirs: Collection[int]) -> np.ndarray:
+    """:func:`obstacles_from_world` as an ``(n, 2)`` array."""
+    flat: list[float] = []
+    add = flat.append
+    for r in world.ours:
+        if r.id not in exclude_ours:
+            add(r.x)
+            add(r.y)
+    for r in world.theirs:
+        if r.id not in exclude_theirs:
+            add(r.x)
+            add(r.y)
+    return np.array(flat, dtype=float).reshape(-1, 2)
+
+
 def _goal_aim(
     world_or_points: WorldModel | object,
     origin: Point | None,
@@ -444,7 +459,10 @@ def _goal_aim(
     hysteresis: float,
 ) -> Aim:
     if isinstance(world_or_points, WorldModel):
-        obstacles: object = obstacles_from_world(world_or_points, exclude_ours, exclude_theirs)
+        if _jit.JIT:  # the compiled sweep takes an array: made from a flat list, a third of the time from pairs
+            obstacles: object = _centres_array(world_or_points, exclude_ours, exclude_theirs)
+        else:
+            obstacles = obstacles_from_world(world_or_points, exclude_ours, exclude_theirs)
         field = field if field is not None else world_or_points.field
         if origin is None:
             origin = world_or_points.ball.position

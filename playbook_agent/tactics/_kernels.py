@@ -1,16 +1,16 @@
 """The region tactics' vectorised scores, compiled (:func:`sslenv._jit.compiled`).
 
-:mod:`playbook_agent.tactics.positioning` scores 17 points per region tactic and frame with NumPy; on arrays
-that small each NumPy call costs more in its fixed overhead than in arithmetic, and the three steps most
-tactics share — where a robot may stand (:func:`allowed_mask`), the open angle of their goal mouth
-(:func:`shot_widths`) and the widest gap between blocked intervals (:func:`widest_gap`, also the pass
-lanes') — took about half of a region choice; the pass lanes' open share (:func:`lane_open`), the passes'
-safety against the opponents' reach (:func:`pass_safety`, with NumPy's ``interp`` as :func:`interp`) and
-the loose ball's times to its path (:func:`times_to_path`) were most of the rest. Here they are loops over the points with the same operations
-in the same order: ``math.atan2``, ``math.asin`` and ``math.hypot`` are the C library's, as NumPy's
-``arctan2``, ``arcsin`` and ``hypot`` are on a machine whose NumPy has no AVX-512 (SVML) loops for them, and
-there the results are NumPy's bit for bit (``tests/test_kernels.py``; within 1e-12 rad elsewhere). NaN
-inputs propagate as they do through ``np.maximum``/``np.minimum``.
+:mod:`playbook_agent.tactics.positioning` scores 17 points per region tactic and frame with NumPy; on arrays that
+small each NumPy call costs more in its fixed overhead than in arithmetic, and the three steps most tactics share
+— where a robot may stand (:func:`allowed_mask`), the open angle of their goal mouth (:func:`shot_widths`) and the
+widest gap between blocked intervals (:func:`widest_gap`, also the pass lanes') — took about half of a region
+choice; the pass lanes' open share (:func:`lane_open`), the passes' safety against the opponents' reach
+(:func:`pass_safety`, with NumPy's ``interp`` as :func:`interp`) and the loose ball's times to its path
+(:func:`times_to_path`) were most of the rest. Here they are loops over the points with the same operations in the
+same order: ``math.atan2``, ``math.asin`` and ``math.hypot`` are the C library's, as NumPy's ``arctan2``,
+``arcsin`` and ``hypot`` are on a machine whose NumPy has no AVX-512 (SVML) loops for them, and there the results
+are NumPy's bit for bit (``tests/test_kernels.py``; within 1e-12 rad elsewhere). NaN inputs propagate as they do
+through ``np.maximum``/``np.minimum``.
 """
 
 from __future__ import annotations
