@@ -236,11 +236,26 @@ class Obstacles:
         the compiled segment test takes them (:mod:`playbook_agent.navigation._kernels`); made once per set."""
         if self._kernel is None:
             b = self._bounds_eff
-            bounds = np.array(b if b is not None else (math.nan,) * 4, dtype=float)
-            circles = np.array(self._circle_list, dtype=float).reshape(-1, 3)
-            boxes = np.array(self._box_list, dtype=float).reshape(-1, 4)
-            object.__setattr__(self, "_kernel", (bounds, circles, boxes))
+            key = (b, self._box_list)
+            static = _KERNEL_STATIC.get(key)
+            if static is None:  # a field's static part: the same for every set planned on it
+                bounds = np.array(b if b is not None else (math.nan,) * 4, dtype=float)
+                boxes = np.array(self._box_list, dtype=float).reshape(-1, 4)
+                static = (bounds, boxes)  # shared: nothing writes to them (writable, as numba's signatures expect)
+                if len(_KERNEL_STATIC) < 256:
+                    _KERNEL_STATIC[key] = static
+            circles = np.array([v for c in self._circle_list for v in c], dtype=float).reshape(-1, 3)
+            object.__setattr__(self, "_kernel", (static[0], circles, static[1]))
         return self._kernel  # type: ignore[return-value]
+
+    def _radii_eff(self) -> np.ndarray:
+        """The inflated radii (K,) (m): ``_r_eff``, or for a set from lists whose arrays are not made yet, that
+        array alone (the same sums)."""
+        r = self.__dict__.get("_r_eff")
+        if r is None:
+            m = self.margin
+            r = np.array([v + m for v in self._lists[1]], dtype=float)
+        return r
 
     # ------------------------------------------------------------------ construction
 
@@ -491,7 +506,8 @@ class Obstacles:
         bx, by = self.clamp_to_bounds((px, py))
         if _jit.JIT:  # the candidates compiled (the same ones, in the same order)
             bounds, circles, boxes = self._kernel_arrays()
-            found, x, y = _kernels.nearest_free_candidate(px, py, bounds, circles, self._r_eff, boxes, _ESCAPE_EPS)
+            radii = self._radii_eff()
+            found, x, y = _kernels.nearest_free_candidate(px, py, bounds, circles, radii, boxes, _ESCAPE_EPS)
             if found:
                 return (float(x), float(y))
             return self._ring_search(px, py, bx, by, max_search_m)
@@ -552,6 +568,7 @@ class Obstacles:
 
 
 _RINGS: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+_KERNEL_STATIC: dict[tuple, tuple[np.ndarray, np.ndarray]] = {}  # (bounds, boxes) arrays by their tuples
 
 
 def _rings(max_search_m: float) -> tuple[np.ndarray, np.ndarray]:
