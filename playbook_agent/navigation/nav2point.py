@@ -12,6 +12,8 @@ import math
 import time
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.navigation.errt import ERRTConfig, ERRTPlanner, PlanResult
 from playbook_agent.navigation.obstacles import Obstacles, field_bounds, obstacles_from_world
@@ -256,13 +258,19 @@ class Nav2Point:
         others = mates + list(world.theirs)
         c, s = math.cos(me.theta), math.sin(me.theta)
         wvx, wvy = c * motion.vx - s * motion.vy, s * motion.vx + c * motion.vy
+        # the others as arrays made from flat lists (a third of the time of lists of pairs)
+        positions: list[float] = []
+        velocities: list[float] = []
+        for r in others:
+            positions += (r.x, r.y)
+            velocities += (r.vx, r.vy)
         verdict = check.check(
             (me.x, me.y),
             (me.vx, me.vy),
             (wvx, wvy),
-            [(r.x, r.y) for r in others],
-            [(r.vx, r.vy) for r in others],
-            [self.spec.radius] * len(others),
+            np.array(positions, dtype=float).reshape(-1, 2),
+            np.array(velocities, dtype=float).reshape(-1, 2),
+            np.full(len(others), float(self.spec.radius)),
             heading=me.theta,
             bounds=self._bounds,
         )

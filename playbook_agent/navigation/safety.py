@@ -123,6 +123,7 @@ class VelocitySafety:
         self.forward_only = forward_only
         cfg = self.config
         self._t = np.linspace(cfg.horizon_s / cfg.samples, cfg.horizon_s, cfg.samples)
+        self._boxes: dict[tuple[float, float, float, float] | None, np.ndarray] = {}  # bounds arrays, by bounds
         angles = np.linspace(0.0, 2 * math.pi, cfg.directions, endpoint=False)
         speeds = np.asarray(cfg.speeds) * self.max_speed
         fan = (speeds[:, None] * np.exp(1j * angles)[None, :]).ravel()
@@ -221,7 +222,12 @@ class VelocitySafety:
         v0x, v0y = float(velocity[0]), float(velocity[1])
         if _jit.JIT:
             cx, cy = self._candidates(heading)
-            box = np.array(bounds if bounds is not None else (math.nan,) * 4, dtype=float)
+            keyed = bounds is None or type(bounds) is tuple
+            box = self._boxes.get(bounds) if keyed else None
+            if box is None:  # a robot's bounds are the field's: one array each
+                box = np.array(bounds if bounds is not None else (math.nan,) * 4, dtype=float)
+                if keyed and len(self._boxes) < 16:
+                    self._boxes[bounds] = box
             changed, vx, vy, safe, ttv = _kernels.safety_check(
                 p0x, p0y, v0x, v0y, rx, ry, others, ov, orad, self.radius, cfg.clearance, cfg.horizon_s,
                 self.max_speed, self._t, self.max_accel, cx, cy, box,
