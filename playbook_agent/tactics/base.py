@@ -362,8 +362,11 @@ def travel_time(me: RobotState, point: Sequence[float], spec: RobotSpec) -> floa
         return math.hypot(me.vx, me.vy) / a
     along = (me.vx * dx + me.vy * dy) / d
     across = abs(me.vx * dy - me.vy * dx) / d
-    # 1D from speed `along` over distance d, ending at rest
-    v0 = max(min(along, v), -v)
+    # 1D from speed `along` over distance d, ending at rest (max(min(along, v), -v), as the builtins pick; this
+    # runs for every role and robot each frame)
+    v0 = v if v < along else along
+    if -v > v0:
+        v0 = -v
     if v0 < 0:
         t_back = -v0 / a
         d += v0 * v0 / (2 * a)
@@ -379,7 +382,8 @@ def travel_time(me: RobotState, point: Sequence[float], spec: RobotSpec) -> floa
         t = max(vp - v0, 0.0) / a + vp / a
         if vp < v0:  # overshoot: brake, come back
             t = v0 / a + math.sqrt(max(v0 * v0 / (2 * a) - d, 0.0) / a) * 2
-    return t_back + max(t, across / a)
+    turn = across / a
+    return t_back + (turn if turn > t else t)
 
 
 # --------------------------------------------------------------------------------------------- registry
