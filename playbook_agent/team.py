@@ -193,6 +193,10 @@ class PlaybookTeam:
             nearly all of it in goals against; but on division B (100 games, seeds 810–909) 41 / 43 / 16,
             76 : 44 against 49 / 41 / 10, 84 : 30, **−0.22 (−0.48 to +0.04)**, and against the ball-chaser
             (80 games) −0.12 (−0.71 to +0.46). Not the default: the gain does not carry to the larger field.
+        turn: How Go2Point times a turn: ``"with_translation"`` (default; SPEC §8, the 2002 rule: the turn
+            ends with the move, at the least angular acceleration that does so) or ``"fastest"`` (the
+            time-optimal turn: a robot faces where its tactic asks at once). See docs/benchmarks.md,
+            twenty-eighth session, for what each measured.
     """
 
     observation = "frames"
@@ -222,6 +226,7 @@ class PlaybookTeam:
         give_way_to_teammates: bool = False,
         area_margin: float | None = None,
         ball_motion: str = "paper",
+        turn: str = "with_translation",
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -281,6 +286,7 @@ class PlaybookTeam:
             "between_frames": "follow" if between_frames == "hold" else between_frames,
             "teammates": give_way_to_teammates,
             "ball_motion": ball_motion,
+            "turn": turn,
         }
         self.controllers = self._make_controllers(seed)
         self.seed = seed

@@ -409,3 +409,37 @@ def test_follow_reads_the_profiles_the_last_command_planned() -> None:
     assert (followed.vx, followed.vy, followed.omega) == (first.vx, first.vy, first.omega)
     go.command(MotionTarget(-1.0, 0.0, 0.0), state)
     assert go._plans[0].x_axis.x1 == pytest.approx(1.0)  # the new move is 1 m long, in its own frame
+
+
+def test_fastest_rotation_turns_at_once_and_still_arrives_facing_the_target() -> None:
+    """``rotation="fastest"``: on a long move the turn runs at the angular limit from the first period (the
+    default spreads it over the move) and ends long before the robot arrives; both end at the target angle."""
+    from sslenv.robots import omnibot
+
+    spec = omnibot()
+    dt = 1 / 60
+    target = MotionTarget(2.0, 0.0, math.pi / 2)
+    with pytest.raises(ValueError, match="rotation"):
+        Go2PointConfig(rotation="slowest")
+    ends = {}
+    for rotation in ("with_translation", "fastest"):
+        go = Go2Point(spec, dt, Go2PointConfig(rotation=rotation))
+        state = np.zeros(6)
+        first = None
+        turned_at = None
+        for k in range(600):
+            cmd = go(target, state)
+            first = cmd.omega if first is None else first
+            c, s = math.cos(state[2]), math.sin(state[2])
+            state[3:5] = (c * cmd.vx - s * cmd.vy, s * cmd.vx + c * cmd.vy)
+            state[5] = cmd.omega
+            state[:3] += state[3:] * dt
+            if turned_at is None and abs(wrap_angle(state[2] - target.theta)) < 0.02:
+                turned_at = k * dt
+        ends[rotation] = (first, turned_at, state.copy())
+    (w_sync, t_sync, end_sync), (w_fast, t_fast, end_fast) = ends["with_translation"], ends["fastest"]
+    assert w_fast == pytest.approx(spec.max_angular_accel * dt, rel=1e-6)
+    assert 0 < w_sync < 0.5 * w_fast
+    assert t_fast < 0.5 * t_sync
+    for end in (end_sync, end_fast):
+        assert math.hypot(end[0] - 2.0, end[1]) < 0.02 and abs(wrap_angle(end[2] - target.theta)) < 0.02

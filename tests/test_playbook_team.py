@@ -516,6 +516,26 @@ def test_with_ball_motion_point_only_the_robot_playing_the_ball_drives_with_the_
     assert {c.ball_motion for c in make_team("playbook", context).controllers} == {"paper"}
 
 
+def test_turn_option_reaches_every_controllers_go2point() -> None:
+    """``PlaybookTeam(turn=...)``: every controller's Go2Point times its turns so, also under a speed cap; an
+    unknown name is refused by the team and by the controller."""
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.tactics.controller import RobotController
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    context = TeamContext.from_env(ssl_soccer_v0.parallel_env(observe={"blue": "frames"}), "blue")
+    team = PlaybookTeam(context, turn="fastest")
+    for c in team.controllers:
+        for cap in (None, 1.0):
+            assert c._capped(cap, None)[1].config.rotation == "fastest"
+    assert {c._capped(None, None)[1].config.rotation for c in PlaybookTeam(context).controllers} == {"with_translation"}
+    with pytest.raises(ValueError, match="turn"):
+        PlaybookTeam(context, turn="slowly")
+    with pytest.raises(ValueError, match="turn"):
+        RobotController(omnibot(), 1 / 60, FIELD, 4.0, turn="slowly")
+
+
 def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robot():
     import dataclasses
 

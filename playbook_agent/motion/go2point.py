@@ -46,7 +46,7 @@ from sslenv._fast import fast_init
 from sslenv.field import FieldGeometry
 from sslenv.robots import RobotSpec
 
-__all__ = ["Go2Point", "Go2PointConfig", "MotionCommand", "MotionTarget"]
+__all__ = ["ROTATIONS", "Go2Point", "Go2PointConfig", "MotionCommand", "MotionTarget"]
 
 _PI = math.pi
 _TARGET_SPEED_SHARE = 0.99  # the target speed stays below the bound, leaving the lateral axis some speed
@@ -111,6 +111,10 @@ class MotionCommand:
         return np.array([min(max(v, -1.0), 1.0) for v in raw])  # np.clip's values, without its call overhead
 
 
+ROTATIONS = ("with_translation", "fastest")
+"""How an omnidirectional robot's turn is timed (:attr:`Go2PointConfig.rotation`)."""
+
+
 @dataclass(frozen=True)
 class Go2PointConfig:
     """Parameters of Go2Point.
@@ -121,6 +125,9 @@ class Go2PointConfig:
         sync_method: ``"exact"`` (binary search on the split) or ``"one_shot"`` (the 2002 split).
         sync_tolerance: The exact split's agreement of the axis times (s).
         angular_safety_factor: Rotations plan with the angular acceleration bound divided by this.
+        rotation: ``"with_translation"`` (SPEC §8, the 2002 rule): the turn finishes with the translation, at the
+            smallest angular acceleration that does so; ``"fastest"``: the time-optimal turn whatever the
+            translation takes (a robot faces where it is asked to at once, e.g. toward the ball it guards).
         arrive_distance: Within this of the target, and slow, the robot holds position and turns (m).
         diff_stopped_speed: A diffbot slower than this counts as stopped: it may turn in place (m/s).
         diff_turn_first_angle: A stopped diffbot facing more than this away from its direction of travel
@@ -139,6 +146,7 @@ class Go2PointConfig:
     sync_method: SyncMethod = "exact"
     sync_tolerance: float = DEFAULT_SYNC_TOLERANCE_S
     angular_safety_factor: float = 1.0
+    rotation: str = "with_translation"
     arrive_distance: float = 0.01
     diff_stopped_speed: float = 0.2
     diff_turn_first_angle: float = math.radians(45.0)
@@ -154,6 +162,8 @@ class Go2PointConfig:
                 raise ValueError(f"Go2PointConfig.{name} must be a finite number >= 1, got {value!r}")
         if self.max_speed is not None and not (math.isfinite(self.max_speed) and self.max_speed > 0):
             raise ValueError(f"Go2PointConfig.max_speed must be a finite speed > 0 m/s or None, got {self.max_speed!r}")
+        if self.rotation not in ROTATIONS:
+            raise ValueError(f"Go2PointConfig.rotation must be one of {ROTATIONS}, got {self.rotation!r}")
         if self.sync_method not in ("exact", "one_shot"):
             raise ValueError(f"Go2PointConfig.sync_method must be 'exact' or 'one_shot', got {self.sync_method!r}")
         for name in (
@@ -217,6 +227,7 @@ class Go2Point:
         self.config = config or Go2PointConfig()
         self.field = field
         cfg = self.config
+        self._turn_with_move = cfg.rotation == "with_translation"
         speed = spec.max_speed if cfg.max_speed is None else min(spec.max_speed, cfg.max_speed)
         rows = tuple(tuple(float(v) for v in row) for row in spec.wheel_matrix())
         self._limits = _Limits(
@@ -357,8 +368,9 @@ class Go2Point:
                 wx, wy = plan.state(dt)[2:4]
                 t_move = plan.duration
             wx, wy = self._capped(wx, wy, vx, vy)
-        rotation = (th, w, goal.theta, t_move, lim.alpha, lim.omega, 1e-4)
-        omega, t_turn = _rotation_rate(th, w, goal.theta, t_move, lim.alpha, lim.omega, 1e-4, dt)
+        t_sync = t_move if self._turn_with_move else 0.0  # 0: nothing to finish with, the fastest turn
+        rotation = (th, w, goal.theta, t_sync, lim.alpha, lim.omega, 1e-4)
+        omega, t_turn = _rotation_rate(th, w, goal.theta, t_sync, lim.alpha, lim.omega, 1e-4, dt)
         c, s = math.cos(th), math.sin(th)
         cvx, cvy = c * wx + s * wy, c * wy - s * wx
         eta = t_move if t_move > t_turn else t_turn

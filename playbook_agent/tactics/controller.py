@@ -45,6 +45,7 @@ from typing import Any
 import numpy as np
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
+from playbook_agent.motion.go2point import ROTATIONS
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
 from playbook_agent.navigation.obstacles import defense_area_boxes, static_segment_free
 from playbook_agent.skills.base import MotionRequest
@@ -108,10 +109,12 @@ class RobotController:
             is driven with ``motion="paper"``: ``"paper"`` (the default) as every other request, ``"point"``
             by the point controller of the ablation, straight at its target (see
             ``PlaybookTeam(ball_motion=...)`` for what it measured).
+        turn: How Go2Point times an omnidirectional robot's turn (:attr:`Go2PointConfig.rotation`):
+            ``"with_translation"`` (SPEC §8, the default) or ``"fastest"``.
 
     Raises:
-        ValueError: for an unknown ``motion`` or ``ball_motion``, or a ``close_range`` that is not a distance
-            >= 0.
+        ValueError: for an unknown ``motion``, ``ball_motion`` or ``turn``, or a ``close_range`` that is not a
+            distance >= 0.
     """
 
     def __init__(
@@ -127,7 +130,11 @@ class RobotController:
         between_frames: str = "follow",
         teammates: bool = True,
         ball_motion: str = "paper",
+        turn: str = "with_translation",
     ):
+        if turn not in ROTATIONS:
+            raise ValueError(f"turn must be one of {ROTATIONS}, got {turn!r}")
+        self.turn = turn
         if motion not in ("paper", "point"):
             raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
         if ball_motion not in ("paper", "point"):
@@ -148,7 +155,8 @@ class RobotController:
         self.field = field
         self.kick_max_speed = float(kick_max_speed)
         self._nav_options = dict(navigation or {})
-        self.nav = Nav2Point(spec, dt, field, seed=seed, **self._nav_options)
+        turning = {} if turn == "with_translation" else {"motion": Go2PointConfig(rotation=turn)}
+        self.nav = Nav2Point(spec, dt, field, seed=seed, **turning, **self._nav_options)
         self._go: dict[tuple[float | None, float | None], Go2Point] = {(None, None): self.nav.go2point}
         self._navs: dict[tuple[float | None, float | None], Nav2Point] = {(None, None): self.nav}
         self._seed = seed
@@ -181,7 +189,9 @@ class RobotController:
                     max_angular_speed=min(spec.max_angular_speed, math.sqrt(max_accel / arm)),
                     max_angular_accel=min(spec.max_angular_accel, max_accel / arm),
                 )
-            config = Go2PointConfig(max_speed=max_speed) if max_speed is not None else None
+            config = None
+            if max_speed is not None or self.turn != "with_translation":
+                config = Go2PointConfig(max_speed=max_speed, rotation=self.turn)
             nav = Nav2Point(spec, self.dt, self.field, motion=config, seed=self._seed, **self._nav_options)
             self._navs[key] = nav
             self._go[key] = nav.go2point
