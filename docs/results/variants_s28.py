@@ -80,3 +80,11 @@ class NonBallPointGoRot(PlaybookTeam):
 
     def _make_controllers(self, seed):
         return [_Wrapped(c, False, "point", "go2point") for c in super()._make_controllers(seed)]
+
+
+class FastTurn(PlaybookTeam):
+    """The shipped team with Go2Point's time-optimal turns (``PlaybookTeam(turn="fastest")``)."""
+
+    def __init__(self, context, **kwargs):
+        kwargs.setdefault("turn", "fastest")
+        super().__init__(context, **kwargs)
