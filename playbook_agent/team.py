@@ -195,8 +195,10 @@ class PlaybookTeam:
             (80 games) −0.12 (−0.71 to +0.46). Not the default: the gain does not carry to the larger field.
         turn: How Go2Point times a turn: ``"with_translation"`` (default; SPEC §8, the 2002 rule: the turn
             ends with the move, at the least angular acceleration that does so) or ``"fastest"`` (the
-            time-optimal turn: a robot faces where its tactic asks at once). See docs/benchmarks.md,
-            twenty-eighth session, for what each measured.
+            time-optimal turn: a robot faces where its tactic asks at once). Measured (docs/benchmarks.md,
+            twenty-eighth session; 2 min games against ``scripted``, paired by seed): +0.01 goals per game over
+            150 games on the 2002 field (−0.28 to +0.31), +0.05 over 60 on division B (−0.24 to +0.34) — not the
+            default (for a robot driven straight at its spot the turn was worth +0.29).
     """
 
     observation = "frames"
