@@ -534,6 +534,8 @@ def test_turn_option_reaches_every_controllers_go2point() -> None:
         PlaybookTeam(context, turn="slowly")
     with pytest.raises(ValueError, match="turn"):
         RobotController(omnibot(), 1 / 60, FIELD, 4.0, turn="slowly")
+    with pytest.raises(ValueError, match="must not set 'motion'"):
+        RobotController(omnibot(), 1 / 60, FIELD, 4.0, navigation={"motion": None})
 
 
 def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robot():

@@ -155,8 +155,12 @@ class RobotController:
         self.field = field
         self.kick_max_speed = float(kick_max_speed)
         self._nav_options = dict(navigation or {})
-        turning = {} if turn == "with_translation" else {"motion": Go2PointConfig(rotation=turn)}
-        self.nav = Nav2Point(spec, dt, field, seed=seed, **turning, **self._nav_options)
+        if "motion" in self._nav_options:
+            raise ValueError(
+                "navigation must not set 'motion': the controller makes each Go2Point's config itself (speed caps "
+                "from the requests, turns from turn=...)"
+            )
+        self.nav = Nav2Point(spec, dt, field, motion=self._motion_config(None), seed=seed, **self._nav_options)
         self._go: dict[tuple[float | None, float | None], Go2Point] = {(None, None): self.nav.go2point}
         self._navs: dict[tuple[float | None, float | None], Nav2Point] = {(None, None): self.nav}
         self._seed = seed
@@ -189,13 +193,17 @@ class RobotController:
                     max_angular_speed=min(spec.max_angular_speed, math.sqrt(max_accel / arm)),
                     max_angular_accel=min(spec.max_angular_accel, max_accel / arm),
                 )
-            config = None
-            if max_speed is not None or self.turn != "with_translation":
-                config = Go2PointConfig(max_speed=max_speed, rotation=self.turn)
+            config = self._motion_config(max_speed)
             nav = Nav2Point(spec, self.dt, self.field, motion=config, seed=self._seed, **self._nav_options)
             self._navs[key] = nav
             self._go[key] = nav.go2point
         return self._navs[key], self._go[key]
+
+    def _motion_config(self, max_speed: float | None) -> Go2PointConfig | None:
+        """Go2Point's config for a request's speed cap and the controller's ``turn`` (None: the defaults)."""
+        if max_speed is None and self.turn == "with_translation":
+            return None
+        return Go2PointConfig(max_speed=max_speed, rotation=self.turn)
 
     def __call__(self, world: WorldModel, robot_id: int, request: MotionRequest) -> ControlOutput:
         """The action for our robot ``robot_id`` (which must be in ``world``)."""
