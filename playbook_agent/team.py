@@ -199,6 +199,8 @@ class PlaybookTeam:
             twenty-eighth session; 2 min games against ``scripted``, paired by seed): +0.01 goals per game over
             150 games on the 2002 field (−0.28 to +0.31), +0.05 over 60 on division B (−0.24 to +0.34) — not the
             default (for a robot driven straight at its spot the turn was worth +0.29).
+        approach_gain: Go2Point's proportional final approach (:attr:`Go2PointConfig.approach_gain`, 1/s); None
+            (default): time-optimal to the end, as in 2002.
     """
 
     observation = "frames"
@@ -229,6 +231,7 @@ class PlaybookTeam:
         area_margin: float | None = None,
         ball_motion: str = "paper",
         turn: str = "with_translation",
+        approach_gain: float | None = None,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -289,6 +292,7 @@ class PlaybookTeam:
             "teammates": give_way_to_teammates,
             "ball_motion": ball_motion,
             "turn": turn,
+            "approach_gain": approach_gain,
         }
         self.controllers = self._make_controllers(seed)
         self.seed = seed

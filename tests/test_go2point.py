@@ -443,3 +443,48 @@ def test_fastest_rotation_turns_at_once_and_still_arrives_facing_the_target() ->
     assert t_fast < 0.5 * t_sync
     for end in (end_sync, end_fast):
         assert math.hypot(end[0] - 2.0, end[1]) < 0.02 and abs(wrap_angle(end[2] - target.theta)) < 0.02
+
+
+@pytest.mark.parametrize("make", [omnibot, diffbot])
+def test_proportional_approach_holds_speed_to_gain_times_distance_and_still_arrives(make) -> None:
+    """``approach_gain=k``: the commanded speed never exceeds ``k`` × the distance left, except while braking at
+    the traction limit down to it (the time-optimal default is far above it near the end, braking late onto the
+    spot), and the robot still ends on the target."""
+    spec = make()
+    dt = 1 / 60
+    target = MotionTarget(1.0, 0.2, 0.0)
+    with pytest.raises(ValueError, match="approach_gain"):
+        Go2PointConfig(approach_gain=0.0)
+    with pytest.raises(ValueError, match="approach_gain"):
+        Go2PointConfig(approach_gain=float("nan"))
+    worst = {}
+    step = spec.max_accel * dt
+    for gain in (None, 3.0):
+        go = Go2Point(spec, dt, Go2PointConfig(approach_gain=gain))
+        state = np.zeros(6)
+        state[2] = math.atan2(0.2, 1.0)  # a diffbot facing its target
+        ratio = 0.0
+        for _ in range(900):
+            cmd = go(target, state)
+            dist = math.hypot(target.x - state[0], target.y - state[1])
+            speed, commanded = math.hypot(state[3], state[4]), math.hypot(cmd.vx, cmd.vy)
+            if dist > 0.02 and commanded >= speed - 0.99 * step:  # (braking as hard as it can is not counted)
+                ratio = max(ratio, commanded / dist)
+            c, s = math.cos(state[2]), math.sin(state[2])
+            state[3:5] = (c * cmd.vx - s * cmd.vy, s * cmd.vx + c * cmd.vy)
+            state[5] = cmd.omega
+            state[:3] += state[3:] * dt
+        worst[gain] = ratio
+        assert math.hypot(state[0] - target.x, state[1] - target.y) < 0.02, (gain, state)
+    assert worst[3.0] <= 3.0 + 1e-9
+    assert worst[None] > 4.0  # the default brakes at the traction limit: far above 3 /s near the end
+
+
+def test_proportional_approach_applies_to_follow_as_to_command() -> None:
+    spec = omnibot()
+    go = Go2Point(spec, 1 / 60, Go2PointConfig(approach_gain=3.0))
+    state = (0.9, 0.0, 0.0, 1.5, 0.0, 0.0)  # 0.1 m short of the target, fast
+    cmd = go(MotionTarget(1.0, 0.0, 0.0), state)
+    followed = go.follow(state, 0.0)
+    assert (followed.vx, followed.vy) == pytest.approx((cmd.vx, cmd.vy))
+    assert math.hypot(cmd.vx, cmd.vy) < 1.5  # braking harder than time-optimal toward 0.3 m/s

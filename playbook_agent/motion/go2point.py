@@ -128,6 +128,11 @@ class Go2PointConfig:
         rotation: ``"with_translation"`` (SPEC §8, the 2002 rule): the turn finishes with the translation, at the
             smallest angular acceleration that does so; ``"fastest"``: the time-optimal turn whatever the
             translation takes (a robot faces where it is asked to at once, e.g. toward the ball it guards).
+        approach_gain: ``None`` (the 2002 rule): the plan is time-optimal to the end, braking at the traction limit
+            onto the target; a gain ``k`` (1/s): a target to stop at is approached proportionally at the end —
+            the commanded speed is held to ``k`` × the distance left, an exponential final approach with time
+            constant ``1 / k`` (for a spot that moves every frame, e.g. a defender's, which a time-optimal stop
+            keeps overshooting). 3 is the baseline teams' point controller's.
         arrive_distance: Within this of the target, and slow, the robot holds position and turns (m).
         diff_stopped_speed: A diffbot slower than this counts as stopped: it may turn in place (m/s).
         diff_turn_first_angle: A stopped diffbot facing more than this away from its direction of travel
@@ -147,6 +152,7 @@ class Go2PointConfig:
     sync_tolerance: float = DEFAULT_SYNC_TOLERANCE_S
     angular_safety_factor: float = 1.0
     rotation: str = "with_translation"
+    approach_gain: float | None = None
     arrive_distance: float = 0.01
     diff_stopped_speed: float = 0.2
     diff_turn_first_angle: float = math.radians(45.0)
@@ -162,6 +168,12 @@ class Go2PointConfig:
                 raise ValueError(f"Go2PointConfig.{name} must be a finite number >= 1, got {value!r}")
         if self.max_speed is not None and not (math.isfinite(self.max_speed) and self.max_speed > 0):
             raise ValueError(f"Go2PointConfig.max_speed must be a finite speed > 0 m/s or None, got {self.max_speed!r}")
+        if self.approach_gain is not None and not (
+            isinstance(self.approach_gain, (int, float)) and math.isfinite(self.approach_gain) and self.approach_gain > 0
+        ):
+            raise ValueError(
+                f"Go2PointConfig.approach_gain must be a finite gain > 0 (1/s) or None, got {self.approach_gain!r}"
+            )
         if self.rotation not in ROTATIONS:
             raise ValueError(f"Go2PointConfig.rotation must be one of {ROTATIONS}, got {self.rotation!r}")
         if self.sync_method not in ("exact", "one_shot"):
@@ -228,6 +240,7 @@ class Go2Point:
         self.field = field
         cfg = self.config
         self._turn_with_move = cfg.rotation == "with_translation"
+        self._gain = None if cfg.approach_gain is None else float(cfg.approach_gain)
         speed = spec.max_speed if cfg.max_speed is None else min(spec.max_speed, cfg.max_speed)
         rows = tuple(tuple(float(v) for v in row) for row in spec.wheel_matrix())
         self._limits = _Limits(
@@ -326,6 +339,15 @@ class Go2Point:
             wx, wy = vx + ex * k, vy + ey * k
         return wx, wy
 
+    def _approach(self, wx: float, wy: float, dist: float) -> tuple[float, float]:
+        """A planned velocity held to ``approach_gain`` × the distance left (the proportional final approach)."""
+        cap = self._gain * dist
+        speed = math.hypot(wx, wy)
+        if speed > cap:
+            k = cap / speed
+            return wx * k, wy * k
+        return wx, wy
+
     def _reachable_speed(self, vt: float, vx: float, vy: float, dx: float, dy: float, dist: float) -> float:
         """The target speed, capped at what accelerating all the way there gives: a pass-through speed the
         robot cannot reach in the distance left would make the plan back away for a run-up first (measured:
@@ -367,6 +389,8 @@ class Go2Point:
                 plan = _plan_2d(*translation)
                 wx, wy = plan.state(dt)[2:4]
                 t_move = plan.duration
+            if self._gain is not None and vt == 0.0:
+                wx, wy = self._approach(wx, wy, dist)
             wx, wy = self._capped(wx, wy, vx, vy)
         t_sync = t_move if self._turn_with_move else 0.0  # 0: nothing to finish with, the fastest turn
         rotation = (th, w, goal.theta, t_sync, lim.alpha, lim.omega, 1e-4)
@@ -407,12 +431,15 @@ class Go2Point:
         if not (math.isfinite(elapsed) and elapsed >= 0.0):
             raise ValueError(f"elapsed must be a finite time >= 0 s, got {elapsed!r}")
         plan, rotation, goal, clamped, holding, eta = plans
-        _, _, th, vx, vy, _ = self._state(state)
+        x, y, th, vx, vy, _ = self._state(state)
         t = elapsed + self.dt
         if plan is None:
             wx = wy = 0.0
         else:
-            wx, wy = self._capped(*plan.state(t)[2:4], vx, vy)
+            wx, wy = plan.state(t)[2:4]
+            if self._gain is not None and goal.speed == 0.0:
+                wx, wy = self._approach(wx, wy, math.hypot(goal.x - x, goal.y - y))
+            wx, wy = self._capped(wx, wy, vx, vy)
         omega = rotation.state(t)[1]
         c, s = math.cos(th), math.sin(th)
         cvx, cvy = c * wx + s * wy, c * wy - s * wx
@@ -451,7 +478,11 @@ class Go2Point:
         if stopped and dist <= cfg.diff_creep_distance and abs(across) < cfg.arrive_distance * 0.9 and vt == 0.0:
             # nearly there and the target on the heading line: drive straight to it, no turning
             creep = _build(0.0, v_fwd, along, 0.0, lim.accel_plan, lim.speed)
-            v_cmd = min(max(creep.state(dt)[1], v_lo), v_hi)
+            v_cmd = creep.state(dt)[1]
+            if self._gain is not None:
+                cap = self._gain * abs(along)
+                v_cmd = cap if v_cmd > cap else (-cap if v_cmd < -cap else v_cmd)
+            v_cmd = min(max(v_cmd, v_lo), v_hi)
             turn = _build(0.0, w, 0.0, 0.0, lim.alpha, lim.omega_in_place)
             omega = turn.state(dt)[1]
             final_turn = _time(wrap_angle(goal.theta - th), 0.0, 0.0, lim.alpha, lim.omega_in_place)
@@ -506,6 +537,9 @@ class Go2Point:
             return MotionCommand(v_cmd, 0.0, omega, self._wheels(v_cmd, 0.0, omega), eta, goal, clamped, True, False)
 
         v_cmd = c * pvx + s * pvy  # the plan's velocity along the heading
+        if self._gain is not None and vt == 0.0:
+            cap = self._gain * dist
+            v_cmd = cap if v_cmd > cap else (-cap if v_cmd < -cap else v_cmd)
         if abs(error) > 0.5 * _PI:
             # the plan points behind the way it moves: brake along the heading, stop turning
             error = 0.0

@@ -111,6 +111,8 @@ class RobotController:
             ``PlaybookTeam(ball_motion=...)`` for what it measured).
         turn: How Go2Point times an omnidirectional robot's turn (:attr:`Go2PointConfig.rotation`):
             ``"with_translation"`` (SPEC §8, the default) or ``"fastest"``.
+        approach_gain: Go2Point's proportional final approach (:attr:`Go2PointConfig.approach_gain`); None (the
+            default): time-optimal to the end.
 
     Raises:
         ValueError: for an unknown ``motion``, ``ball_motion`` or ``turn``, or a ``close_range`` that is not a
@@ -131,10 +133,13 @@ class RobotController:
         teammates: bool = True,
         ball_motion: str = "paper",
         turn: str = "with_translation",
+        approach_gain: float | None = None,
     ):
         if turn not in ROTATIONS:
             raise ValueError(f"turn must be one of {ROTATIONS}, got {turn!r}")
         self.turn = turn
+        Go2PointConfig(approach_gain=approach_gain)  # its check, before anything is built
+        self.approach_gain = approach_gain
         if motion not in ("paper", "point"):
             raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
         if ball_motion not in ("paper", "point"):
@@ -201,9 +206,9 @@ class RobotController:
 
     def _motion_config(self, max_speed: float | None) -> Go2PointConfig | None:
         """Go2Point's config for a request's speed cap and the controller's ``turn`` (None: the defaults)."""
-        if max_speed is None and self.turn == "with_translation":
+        if max_speed is None and self.turn == "with_translation" and self.approach_gain is None:
             return None
-        return Go2PointConfig(max_speed=max_speed, rotation=self.turn)
+        return Go2PointConfig(max_speed=max_speed, rotation=self.turn, approach_gain=self.approach_gain)
 
     def __call__(self, world: WorldModel, robot_id: int, request: MotionRequest) -> ControlOutput:
         """The action for our robot ``robot_id`` (which must be in ``world``)."""
