@@ -162,6 +162,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_train_parser(sub)
     sub.add_parser("teams", help="list the registered teams")
+    fp = sub.add_parser(
+        "fingerprint", help="digest of every action of a seeded game's first seconds (same digest: same games)"
+    )
+    fp.add_argument("--blue", default="playbook")
+    fp.add_argument("--yellow", default="playbook")
+    fp.add_argument("--seconds", type=float, default=20.0, help="simulated seconds (default 20)")
+    fp.add_argument("--seed", type=int, default=0)
+    fp.add_argument("--field", default="cmdragons2002", choices=sorted(FIELD_PRESETS))
+    fp.add_argument("--realism", default="cmdragons2002", choices=sorted(REALISM_PRESETS))
     return parser
 
 
@@ -439,6 +448,13 @@ def _cmd_teams(_: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_fingerprint(args: argparse.Namespace) -> int:
+    from experiments.fingerprint import action_fingerprint
+
+    print(action_fingerprint(args.blue, args.yellow, args.seconds, args.seed, args.field, args.realism))
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``ssl-soccer``."""
     args = build_parser().parse_args(argv)
@@ -453,6 +469,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         "tournament": _cmd_tournament,
         "adapt": _cmd_adapt,
         "teams": _cmd_teams,
+        "fingerprint": _cmd_fingerprint,
     }
     compiles = "playbook" in " ".join(str(v) for v in vars(args).values()) or (
         args.command == "bench" and getattr(args, "name", "") not in ("env", "train")
