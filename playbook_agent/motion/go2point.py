@@ -168,9 +168,8 @@ class Go2PointConfig:
                 raise ValueError(f"Go2PointConfig.{name} must be a finite number >= 1, got {value!r}")
         if self.max_speed is not None and not (math.isfinite(self.max_speed) and self.max_speed > 0):
             raise ValueError(f"Go2PointConfig.max_speed must be a finite speed > 0 m/s or None, got {self.max_speed!r}")
-        if self.approach_gain is not None and not (
-            isinstance(self.approach_gain, (int, float)) and math.isfinite(self.approach_gain) and self.approach_gain > 0
-        ):
+        gain = self.approach_gain
+        if gain is not None and not (isinstance(gain, (int, float)) and math.isfinite(gain) and gain > 0):
             raise ValueError(
                 f"Go2PointConfig.approach_gain must be a finite gain > 0 (1/s) or None, got {self.approach_gain!r}"
             )
