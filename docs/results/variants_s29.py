@@ -25,3 +25,24 @@ class Approach3Fast(PlaybookTeam):
         kwargs.setdefault("approach_gain", 3.0)
         kwargs.setdefault("turn", "fastest")
         super().__init__(context, **kwargs)
+
+
+def _point_for(prefixes: tuple[str, ...]):
+    """A team whose requests labelled with one of ``prefixes`` (the tactic's name: ``goalie``, ``block``, ...)
+    are driven by the point controller straight at their target, every other as shipped."""
+    import types
+
+    class _Team(PlaybookTeam):
+        def _make_controllers(self, seed):
+            controllers = super()._make_controllers(seed)
+            for c in controllers:
+                c._by_point = types.MethodType(lambda self, request: request.label.startswith(prefixes), c)
+            return controllers
+
+    return _Team
+
+
+GoaliePoint = _point_for(("goalie",))
+GoaliePoint.__doc__ = "The goalie's requests under the point controller."
+DefendersPoint = _point_for(("goalie", "block", "mark", "defend"))
+DefendersPoint.__doc__ = "The defensive tactics' requests (goalie, block, mark, defend_*) under the point controller."
