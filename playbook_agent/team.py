@@ -201,6 +201,10 @@ class PlaybookTeam:
             default (for a robot driven straight at its spot the turn was worth +0.29).
         approach_gain: Go2Point's proportional final approach (:attr:`Go2PointConfig.approach_gain`, 1/s); None
             (default): time-optimal to the end, as in 2002.
+        drive_limited: With ``between_frames="hold"``, each held command asks for no more change of velocity than
+            the drive gets over the camera period without losing traction in its last control period
+            (:attr:`Go2PointConfig.drive_period` = the control period). False: the plan's change over the camera
+            period, which the drive cannot follow without slipping.
     """
 
     observation = "frames"
@@ -232,6 +236,7 @@ class PlaybookTeam:
         ball_motion: str = "paper",
         turn: str = "with_translation",
         approach_gain: float | None = None,
+        drive_limited: bool = False,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -293,6 +298,7 @@ class PlaybookTeam:
             "ball_motion": ball_motion,
             "turn": turn,
             "approach_gain": approach_gain,
+            "drive_period": context.control_dt if drive_limited and self._hold else None,
         }
         self.controllers = self._make_controllers(seed)
         self.seed = seed

@@ -46,3 +46,12 @@ GoaliePoint = _point_for(("goalie",))
 GoaliePoint.__doc__ = "The goalie's requests under the point controller."
 DefendersPoint = _point_for(("goalie", "block", "mark", "defend"))
 DefendersPoint.__doc__ = "The defensive tactics' requests (goalie, block, mark, defend_*) under the point controller."
+
+
+class DriveLimited(PlaybookTeam):
+    """Held commands ask for no more velocity change than the drive gets without slipping at the end
+    (``PlaybookTeam(drive_limited=True)``)."""
+
+    def __init__(self, context, **kwargs):
+        kwargs.setdefault("drive_limited", True)
+        super().__init__(context, **kwargs)

@@ -133,6 +133,14 @@ class Go2PointConfig:
             the commanded speed is held to ``k`` × the distance left, an exponential final approach with time
             constant ``1 / k`` (for a spot that moves every frame, e.g. a defender's, which a time-optimal stop
             keeps overshooting). 3 is the baseline teams' point controller's.
+        drive_period: The period at which the robot's drive applies a command (s), when one command is held over
+            several of them (a radio that sends one per camera frame); None: the command period itself. A
+            drive reaches for the commanded velocity every period within the traction limit, and a larger
+            change slips (the robot gets only ``spec.slip_factor`` of the limit that period). Held over ``n``
+            drive periods, the command asks for at most ``1 + slip_factor · (n − 1)`` drive periods' worth of
+            the traction limit: it slips in the first ``n − 1`` and reaches the command in the last — the most
+            a held command gets. (The plan's own change over two 30 Hz periods, ``2 / 1.1`` of the limit's, slips
+            in both and gets ``1.4``; this gets ``1.7``.)
         arrive_distance: Within this of the target, and slow, the robot holds position and turns (m).
         diff_stopped_speed: A diffbot slower than this counts as stopped: it may turn in place (m/s).
         diff_turn_first_angle: A stopped diffbot facing more than this away from its direction of travel
@@ -153,6 +161,7 @@ class Go2PointConfig:
     angular_safety_factor: float = 1.0
     rotation: str = "with_translation"
     approach_gain: float | None = None
+    drive_period: float | None = None
     arrive_distance: float = 0.01
     diff_stopped_speed: float = 0.2
     diff_turn_first_angle: float = math.radians(45.0)
@@ -173,6 +182,9 @@ class Go2PointConfig:
             raise ValueError(
                 f"Go2PointConfig.approach_gain must be a finite gain > 0 (1/s) or None, got {self.approach_gain!r}"
             )
+        period = self.drive_period
+        if period is not None and not (isinstance(period, (int, float)) and math.isfinite(period) and period > 0):
+            raise ValueError(f"Go2PointConfig.drive_period must be a finite period > 0 s or None, got {period!r}")
         if self.rotation not in ROTATIONS:
             raise ValueError(f"Go2PointConfig.rotation must be one of {ROTATIONS}, got {self.rotation!r}")
         if self.sync_method not in ("exact", "one_shot"):
@@ -200,6 +212,7 @@ class _Limits:
 
     accel: float  # traction limit, for the command (m/s²)
     accel_plan: float  # traction limit / safety factor, for the plans (m/s²)
+    step: float  # the largest change of velocity one command asks for (m/s)
     speed: float  # speed bound of the plans and the command (m/s)
     target_speed: float  # largest speed at the target (m/s)
     alpha: float  # angular acceleration of the rotation plans (rad/s²)
@@ -242,9 +255,14 @@ class Go2Point:
         self._gain = None if cfg.approach_gain is None else float(cfg.approach_gain)
         speed = spec.max_speed if cfg.max_speed is None else min(spec.max_speed, cfg.max_speed)
         rows = tuple(tuple(float(v) for v in row) for row in spec.wheel_matrix())
+        step = spec.max_accel * self.dt
+        if cfg.drive_period is not None and cfg.drive_period < self.dt:
+            held = max(1, round(self.dt / cfg.drive_period))  # drive periods per command
+            step = spec.max_accel * cfg.drive_period * (1.0 + spec.slip_factor * (held - 1))
         self._limits = _Limits(
             accel=spec.max_accel,
             accel_plan=spec.max_accel / cfg.safety_factor,
+            step=step,
             speed=speed,
             target_speed=_TARGET_SPEED_SHARE * speed,
             alpha=spec.max_angular_accel / cfg.angular_safety_factor,
@@ -330,7 +348,7 @@ class Go2Point:
         speed = math.hypot(wx, wy)
         if speed > lim.speed:
             wx, wy = wx * lim.speed / speed, wy * lim.speed / speed
-        step = lim.accel * self.dt
+        step = lim.step
         ex, ey = wx - vx, wy - vy
         need = math.hypot(ex, ey)
         if need > step:
@@ -367,7 +385,7 @@ class Go2Point:
         vt = goal.speed if goal.speed < lim.target_speed else lim.target_speed
         if vt > 0.0:
             vt = self._reachable_speed(vt, vx, vy, dx, dy, dist)
-        step = lim.accel * dt
+        step = lim.step
         holding = vt == 0.0 and dist <= cfg.arrive_distance and math.hypot(vx, vy) <= step
         translation: tuple | None = None
         if holding:
@@ -457,7 +475,7 @@ class Go2Point:
         vt = goal.speed if goal.speed < lim.target_speed else lim.target_speed
         if vt > 0.0:
             vt = self._reachable_speed(vt, vx, vy, dx, dy, dist)
-        step = lim.accel * dt * 0.999
+        step = lim.step * 0.999
         # forward speeds reachable within the traction limit in one period: |v_cmd·h − v| <= step
         lateral = c * vy - s * vx
         reach = math.sqrt(step * step - lateral * lateral) if abs(lateral) < step else 0.0

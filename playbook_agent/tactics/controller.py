@@ -113,6 +113,9 @@ class RobotController:
             ``"with_translation"`` (SPEC §8, the default) or ``"fastest"``.
         approach_gain: Go2Point's proportional final approach (:attr:`Go2PointConfig.approach_gain`); None (the
             default): time-optimal to the end.
+        drive_period: The drive's period when each command is held over several (``dt`` a multiple of it):
+            Go2Point then asks for no more velocity change than a held command gets
+            (:attr:`Go2PointConfig.drive_period`); None: ``dt``.
 
     Raises:
         ValueError: for an unknown ``motion``, ``ball_motion`` or ``turn``, or a ``close_range`` that is not a
@@ -134,12 +137,14 @@ class RobotController:
         ball_motion: str = "paper",
         turn: str = "with_translation",
         approach_gain: float | None = None,
+        drive_period: float | None = None,
     ):
         if turn not in ROTATIONS:
             raise ValueError(f"turn must be one of {ROTATIONS}, got {turn!r}")
         self.turn = turn
-        Go2PointConfig(approach_gain=approach_gain)  # its check, before anything is built
+        Go2PointConfig(approach_gain=approach_gain, drive_period=drive_period)  # their checks, before anything is built
         self.approach_gain = approach_gain
+        self.drive_period = drive_period
         if motion not in ("paper", "point"):
             raise ValueError(f"motion must be 'paper' or 'point', got {motion!r}")
         if ball_motion not in ("paper", "point"):
@@ -207,8 +212,11 @@ class RobotController:
     def _motion_config(self, max_speed: float | None) -> Go2PointConfig | None:
         """Go2Point's config for a request's speed cap and the controller's ``turn`` (None: the defaults)."""
         if max_speed is None and self.turn == "with_translation" and self.approach_gain is None:
-            return None
-        return Go2PointConfig(max_speed=max_speed, rotation=self.turn, approach_gain=self.approach_gain)
+            if self.drive_period is None:
+                return None
+        return Go2PointConfig(
+            max_speed=max_speed, rotation=self.turn, approach_gain=self.approach_gain, drive_period=self.drive_period
+        )
 
     def __call__(self, world: WorldModel, robot_id: int, request: MotionRequest) -> ControlOutput:
         """The action for our robot ``robot_id`` (which must be in ``world``)."""
