@@ -488,3 +488,32 @@ def test_proportional_approach_applies_to_follow_as_to_command() -> None:
     followed = go.follow(state, 0.0)
     assert (followed.vx, followed.vy) == pytest.approx((cmd.vx, cmd.vy))
     assert math.hypot(cmd.vx, cmd.vy) < 1.5  # braking harder than time-optimal toward 0.3 m/s
+
+
+def test_a_command_held_over_two_drive_periods_asks_only_what_the_drive_gets_without_slipping(envs) -> None:
+    """One command per camera frame (two drive periods): planned over the frame, the change of velocity slips in
+    both periods (the drive gets 0.7 of its limit); with ``drive_period`` it asks for 1 + 0.7 periods' worth
+    and the robot gains speed about 1.2x faster (the physics: ``sslenv.physics.world``)."""
+    env = envs["omni"]
+    spec = omnibot()
+    ctrl = 1 / 60
+    with pytest.raises(ValueError, match="drive_period"):
+        Go2PointConfig(drive_period=-1.0)
+    reached = {}
+    for drive in (None, ctrl):
+        _clear_field(env, (-1.0, 0.0, 0.0))
+        world = env.unwrapped.match.world
+        go = Go2Point(spec, 2 * ctrl, Go2PointConfig(drive_period=drive))
+        action = None
+        for k in range(18):  # 0.3 s
+            if k % 2 == 0:
+                state = tuple(float(v) for v in world.robots[1])
+                action = go(MotionTarget(1.0, 0.0, 0.0), state).to_action(spec)
+            env.step({a: (action if a == "blue_1" else np.zeros(5)) for a in env.agents})
+        reached[drive] = math.hypot(*world.robots[1][3:5])
+    slipping = spec.slip_factor * spec.max_accel * 0.3
+    assert reached[None] == pytest.approx(slipping, rel=0.03)  # slips all the way
+    assert reached[ctrl] == pytest.approx((1 + spec.slip_factor) / 2 * spec.max_accel * 0.3, rel=0.03)
+    assert reached[ctrl] > 1.15 * reached[None]
+    # one command per drive period: nothing changes
+    assert Go2Point(spec, ctrl, Go2PointConfig(drive_period=ctrl))._limits.step == spec.max_accel * ctrl

@@ -538,6 +538,29 @@ def test_turn_option_reaches_every_controllers_go2point() -> None:
         RobotController(omnibot(), 1 / 60, FIELD, 4.0, navigation={"motion": None})
 
 
+def test_approach_and_drive_options_reach_every_controllers_go2point() -> None:
+    """``approach_gain`` and ``drive_limited`` reach each Go2Point (also under a speed cap); ``drive_limited``
+    sets the drive period to the control period only where commands are held over a camera frame."""
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.tactics.controller import RobotController
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    context = TeamContext.from_env(ssl_soccer_v0.parallel_env(observe={"blue": "frames"}), "blue")
+    assert context.vision_dt > 1.5 * context.control_dt  # the 2002 camera: one command per two drive periods
+    team = PlaybookTeam(context, approach_gain=3.0, drive_limited=True)
+    for c in team.controllers:
+        for cap in (None, 1.0):
+            config = c._capped(cap, None)[1].config
+            assert (config.approach_gain, config.drive_period) == (3.0, context.control_dt)
+    plain = PlaybookTeam(context).controllers[0]._capped(None, None)[1].config
+    assert (plain.approach_gain, plain.drive_period) == (None, None)
+    following = PlaybookTeam(context, drive_limited=True, between_frames="follow").controllers[0]
+    assert following._capped(None, None)[1].config.drive_period is None  # one command per drive period
+    with pytest.raises(ValueError, match="approach_gain"):
+        RobotController(omnibot(), 1 / 60, FIELD, 4.0, approach_gain=-1.0)
+
+
 def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robot():
     import dataclasses
 
