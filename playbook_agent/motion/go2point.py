@@ -139,8 +139,9 @@ class Go2PointConfig:
             change slips (the robot gets only ``spec.slip_factor`` of the limit that period). Held over ``n``
             drive periods, the command asks for at most ``1 + slip_factor · (n − 1)`` drive periods' worth of
             the traction limit: it slips in the first ``n − 1`` and reaches the command in the last — the most
-            a held command gets. (The plan's own change over two 30 Hz periods, ``2 / 1.1`` of the limit's, slips
-            in both and gets ``1.4``; this gets ``1.7``.)
+            a held command gets, and the plans use no more than that acceleration either (``0.85`` of the limit
+            for two periods, below the safety factor's ``1 / 1.1``). (The plan's own change over two 30 Hz
+            periods, ``2 / 1.1`` of the limit's, slips in both and gets ``1.4``; this gets ``1.7``.)
         arrive_distance: Within this of the target, and slow, the robot holds position and turns (m).
         diff_stopped_speed: A diffbot slower than this counts as stopped: it may turn in place (m/s).
         diff_turn_first_angle: A stopped diffbot facing more than this away from its direction of travel
@@ -259,9 +260,12 @@ class Go2Point:
         if cfg.drive_period is not None and cfg.drive_period < self.dt:
             held = max(1, round(self.dt / cfg.drive_period))  # drive periods per command
             step = spec.max_accel * cfg.drive_period * (1.0 + spec.slip_factor * (held - 1))
+        # the plans accelerate no harder than the held commands can make the robot (with the drive period)
+        # (1 % below it: a change of exactly the step leaves the drive's last period on the edge of slipping)
+        accel_plan = min(spec.max_accel / cfg.safety_factor, 0.99 * step / self.dt)
         self._limits = _Limits(
             accel=spec.max_accel,
-            accel_plan=spec.max_accel / cfg.safety_factor,
+            accel_plan=accel_plan,
             step=step,
             speed=speed,
             target_speed=_TARGET_SPEED_SHARE * speed,
