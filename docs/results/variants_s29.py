@@ -55,3 +55,33 @@ class DriveLimited(PlaybookTeam):
     def __init__(self, context, **kwargs):
         kwargs.setdefault("drive_limited", True)
         super().__init__(context, **kwargs)
+
+
+def _direct_for(prefixes: tuple[str, ...]):
+    """A team whose requests labelled with one of ``prefixes`` go straight at their target under Go2Point (no
+    ERRT, no velocity check: ``MotionRequest.direct``), every other as shipped."""
+    from dataclasses import replace
+
+    class _Controller:
+        def __init__(self, inner) -> None:
+            self._inner = inner
+
+        def __getattr__(self, name):
+            return getattr(self._inner, name)
+
+        def __call__(self, world, robot_id, request):
+            if request.label.startswith(prefixes) and not request.direct:
+                request = replace(request, direct=True)
+            return self._inner(world, robot_id, request)
+
+    class _Team(PlaybookTeam):
+        def _make_controllers(self, seed):
+            return [_Controller(c) for c in super()._make_controllers(seed)]
+
+    return _Team
+
+
+DefendersDirect = _direct_for(("goalie", "block", "mark", "defend"))
+DefendersDirect.__doc__ = "The defensive tactics' requests straight at their target under Go2Point."
+MarkersDirect = _direct_for(("mark",))
+MarkersDirect.__doc__ = "The mark tactic's requests straight at their target under Go2Point."
