@@ -193,6 +193,11 @@ class PlaybookTeam:
             nearly all of it in goals against; but on division B (100 games, seeds 810–909) 41 / 43 / 16,
             76 : 44 against 49 / 41 / 10, 84 : 30, **−0.22 (−0.48 to +0.04)**, and against the ball-chaser
             (80 games) −0.12 (−0.71 to +0.46). Not the default: the gain does not carry to the larger field.
+        defense_motion: How the defense tactics' robots (goalie, block, mark, defend point, line and lane:
+            ``MotionRequest.defends``) are driven: ``"paper"`` (default) as every other robot, ``"direct"``
+            straight at their spots under Go2Point (no ERRT, no velocity check), ``"point"`` by the point
+            controller of the ``motion="point"`` ablation, straight at them (docs/benchmarks.md, twenty-ninth
+            session).
         turn: How Go2Point times a turn: ``"with_translation"`` (default; SPEC §8, the 2002 rule: the turn
             ends with the move, at the least angular acceleration that does so) or ``"fastest"`` (the
             time-optimal turn: a robot faces where its tactic asks at once). Measured (docs/benchmarks.md,
@@ -234,6 +239,7 @@ class PlaybookTeam:
         give_way_to_teammates: bool = False,
         area_margin: float | None = None,
         ball_motion: str = "paper",
+        defense_motion: str = "paper",
         turn: str = "with_translation",
         approach_gain: float | None = None,
         drive_limited: bool = False,
@@ -296,6 +302,7 @@ class PlaybookTeam:
             "between_frames": "follow" if between_frames == "hold" else between_frames,
             "teammates": give_way_to_teammates,
             "ball_motion": ball_motion,
+            "defense_motion": defense_motion,
             "turn": turn,
             "approach_gain": approach_gain,
             "drive_period": context.control_dt if drive_limited and self._hold else None,
@@ -644,6 +651,7 @@ class PlaybookTeam:
             return MotionRequest(
                 request.target, 0.0, False, True, request.avoid_robots, False, request.defense_areas,
                 request.max_speed, request.max_accel, request.label + " (waiting for the start)",
+                defends=request.defends,
             )  # fmt: skip
         b = ctx.world.ball
         t = request.target
@@ -659,7 +667,7 @@ class PlaybookTeam:
         speed = min(request.max_speed or _STOP_SPEED, _STOP_SPEED)
         return MotionRequest(
             MotionTarget(x, y, t.theta, 0.0), 0.0, False, True, request.avoid_robots, False, request.defense_areas,
-            speed, request.max_accel, request.label + " (keep away)", give_way=True,
+            speed, request.max_accel, request.label + " (keep away)", give_way=True, defends=request.defends,
         )  # fmt: skip
 
     # ---------------------------------------------------------------------------------------------- report

@@ -606,6 +606,44 @@ def test_within_the_close_range_a_robot_drives_straight_and_gives_way_to_no_robo
             controller(close_range=bad)
 
 
+def test_defense_motion_drives_the_defense_tactics_requests_straight_or_by_the_point_controller():
+    """``defense_motion``: a request marked ``defends`` goes straight through a robot standing on the way
+    ("direct": Go2Point, "point": the point controller, the same command as ``motion="point"``), where the
+    planner goes round it; a request not marked so is planned as before; the defense tactics mark theirs, the
+    offensive screen does not."""
+    import dataclasses
+
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics import defense
+    from playbook_agent.tactics.controller import RobotController
+
+    def controller(**kw):
+        return RobotController(omnibot(), 1 / 60, FIELD, 4.0, **kw)
+
+    def straight(out):
+        t = out.motion.target
+        return out.waypoint_final and (t.x, t.y) == (0.6, 0.0) and abs(out.command[1]) < 1e-6
+
+    ball = BallState(1.0, 1.0, 0.0, 0.0, True, 0.0)
+    blocker = (RobotState(0.15, 0.0, 0.0, 0.0, 0.0, 0.0, True, 0.0, 0),)  # on the way, far from the target
+    w = WorldModel(1.0, (robot(1, -0.3, 0.0),), blocker, ball, Team.BLUE, FIELD)
+    guard = MotionRequest(MotionTarget(0.6, 0.0, 0.0), label="mark", defends=True)
+    assert not straight(controller()(w, 1, guard))  # the paper's stack goes round
+    assert straight(controller(defense_motion="direct")(w, 1, guard))
+    by_point = controller(defense_motion="point")(w, 1, guard)
+    assert np.allclose(by_point.action, controller(motion="point")(w, 1, guard).action)
+    other = dataclasses.replace(guard, defends=False)
+    for motion in ("direct", "point"):
+        assert not straight(controller(defense_motion=motion)(w, 1, other))
+    with pytest.raises(ValueError, match="defense_motion"):
+        controller(defense_motion="fast")
+    assert all(
+        getattr(defense, name).defends for name in ("Goalie", "Block", "Mark", "DefendPoint", "DefendLine", "DefendLane")
+    )
+    assert not defense.Screen.defends
+
+
 def test_robots_can_be_told_to_give_way_to_opponents_only():
     from playbook_agent import PlaybookTeam
     from playbook_agent.motion import MotionTarget

@@ -803,3 +803,25 @@ def test_goalie_and_field_reflex_kicks_follow_the_config():
             DefenseConfig(goalie_reflex_kick=bad)
         with pytest.raises(ValueError, match="field_reflex_kick"):
             DefenseConfig(field_reflex_kick=bad)
+
+
+def test_defense_tactics_mark_their_requests_as_defending_and_the_screen_does_not() -> None:
+    """``MotionRequest.defends`` (for ``PlaybookTeam(defense_motion=...)``): set by every defense tactic's
+    request, holding ones included, not by the screen (it works for our attack)."""
+    w = world(
+        [robot(0, -HL + 0.2, 0.0), robot(1, -0.5, 0.3)], [robot(1, 0.4, 0.2), robot(2, 0.8, -0.3)], ball=(0.5, 0.1)
+    )
+    ctx = context(w)
+    for args in (
+        ("goalie",),
+        ("block",),
+        ("mark", 1),
+        ("defend_point", (-1.0, 0.0), 0.4, 0.8),
+        ("defend_lane", (-1.0, -0.3), (-1.0, 0.3)),
+    ):
+        rid = 0 if args[0] == "goalie" else 1
+        assert make_tactic(*args).tick(ctx, rid).defends, args
+    assert not make_tactic("screen", 1).tick(ctx, 1).defends
+    nobody = context(world([robot(1, -0.5, 0.3)], [], ball=(0.5, 0.1)))
+    holding = make_tactic("mark", 1).tick(nobody, 1)  # no opponent to mark: it holds its spot
+    assert "holding" in holding.label and holding.defends

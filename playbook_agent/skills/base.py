@@ -48,6 +48,8 @@ class MotionRequest:
             requests do not: field robots keep out of its area and give way to it, and a goalie that planned
             round a teammate heading for the area's edge took a detour 0.2 m the wrong way for a 3 cm move and
             was still braking when the ball went in.
+        defends: The request holds a defensive spot (the defense tactics: goalie, block, mark, defend point,
+            line and lane; not the offensive screen), for ``PlaybookTeam(defense_motion=...)``.
     """
 
     target: MotionTarget
@@ -62,6 +64,7 @@ class MotionRequest:
     label: str = ""
     give_way: bool = False
     mind_teammates: bool = True
+    defends: bool = False
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.kick) and self.kick >= 0):

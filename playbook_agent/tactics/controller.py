@@ -39,7 +39,7 @@ ball off its dribbler); those are built once per cap and kept.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -82,6 +82,10 @@ class ControlOutput:
     waypoint_final: bool
 
 
+DEFENSE_MOTIONS = ("paper", "direct", "point")
+"""How the defense tactics' requests are driven (``RobotController(defense_motion=...)``)."""
+
+
 def _plays_ball(request: MotionRequest) -> bool:
     """The request plays the ball: a kick, the dribbler, or no keep-out round the ball."""
     return request.kick > 0.0 or request.dribble or not request.avoid_ball
@@ -109,6 +113,9 @@ class RobotController:
             is driven with ``motion="paper"``: ``"paper"`` (the default) as every other request, ``"point"``
             by the point controller of the ablation, straight at its target (see
             ``PlaybookTeam(ball_motion=...)`` for what it measured).
+        defense_motion: How a request of a defense tactic (``MotionRequest.defends``) is driven with
+            ``motion="paper"``: ``"paper"`` (the default) as every other, ``"direct"`` straight at its spot under
+            Go2Point (no ERRT, no velocity check), ``"point"`` by the point controller straight at it.
         turn: How Go2Point times an omnidirectional robot's turn (:attr:`Go2PointConfig.rotation`):
             ``"with_translation"`` (SPEC §8, the default) or ``"fastest"``.
         approach_gain: Go2Point's proportional final approach (:attr:`Go2PointConfig.approach_gain`); None (the
@@ -135,6 +142,7 @@ class RobotController:
         between_frames: str = "follow",
         teammates: bool = True,
         ball_motion: str = "paper",
+        defense_motion: str = "paper",
         turn: str = "with_translation",
         approach_gain: float | None = None,
         drive_period: float | None = None,
@@ -150,6 +158,9 @@ class RobotController:
         if ball_motion not in ("paper", "point"):
             raise ValueError(f"ball_motion must be 'paper' or 'point', got {ball_motion!r}")
         self.ball_motion = ball_motion
+        if defense_motion not in DEFENSE_MOTIONS:
+            raise ValueError(f"defense_motion must be one of {DEFENSE_MOTIONS}, got {defense_motion!r}")
+        self.defense_motion = defense_motion
         if close_range is not None and not (
             isinstance(close_range, (int, float)) and math.isfinite(close_range) and close_range >= 0
         ):
@@ -226,6 +237,8 @@ class RobotController:
         if self._by_point(request):
             self._last = (request, request.target, True, None, world.time, None)
             return self._point(me, request)
+        if self.defense_motion == "direct" and request.defends and not request.direct:
+            request = replace(request, direct=True)
         nav, go = self._capped(request.max_speed, request.max_accel)
         final = True
         # a direct request into a defense area it must keep out of (the ball just inside ours) is planned:
@@ -328,7 +341,11 @@ class RobotController:
     def _by_point(self, request: MotionRequest) -> bool:
         """The point controller drives this request (``motion="point"``, or ``ball_motion="point"`` and the
         request plays the ball)."""
-        return self.motion == "point" or (self.ball_motion == "point" and _plays_ball(request))
+        return (
+            self.motion == "point"
+            or (self.ball_motion == "point" and _plays_ball(request))
+            or (self.defense_motion == "point" and request.defends)
+        )
 
     def _point(self, me: RobotState, request: MotionRequest) -> ControlOutput:
         """``motion="point"``: the proportional point controller straight at the request's target."""

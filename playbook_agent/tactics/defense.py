@@ -587,6 +587,7 @@ class _DefenseTactic(Tactic):
     config: ClassVar[DefenseConfig] = DEFAULT_CONFIG
     field_robot: ClassVar[bool] = True  # stay out of our defense area
     avoid_ball: ClassVar[bool] = True
+    defends: ClassVar[bool] = True  # its requests hold a defensive spot (``MotionRequest.defends``)
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -644,11 +645,13 @@ class _DefenseTactic(Tactic):
             defense_areas="own" if self.field_robot else "none",
             label=label,
             mind_teammates=self.field_robot,
+            defends=self.defends,
         )
 
     def _hold(self, ctx: TacticContext, me: RobotState, label: str) -> MotionRequest:
         x, y = self._legal(ctx, (me.x, me.y)) if self.field_robot else (me.x, me.y)
         request = hold(x, y, me.theta, label, defense_areas="own" if self.field_robot else "none")
+        request = replace(request, defends=self.defends)
         return request if self.field_robot else replace(request, mind_teammates=False)
 
     def _set_status(self, me: RobotState, x: float, y: float) -> None:
@@ -967,6 +970,7 @@ class Screen(_OpponentTactic):
     """Stand between opponent role ``k`` and the ball → their-goal line (see the module docstring)."""
 
     name = "screen"
+    defends = False  # it screens for our attack
     params = (Param("role", "role", 1, doc="opponent role number (OROLE k)"),)
     doc = "stand between opponent role k and the ball-to-their-goal line"
 
