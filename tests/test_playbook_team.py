@@ -638,9 +638,8 @@ def test_defense_motion_drives_the_defense_tactics_requests_straight_or_by_the_p
         assert not straight(controller(defense_motion=motion)(w, 1, other))
     with pytest.raises(ValueError, match="defense_motion"):
         controller(defense_motion="fast")
-    assert all(
-        getattr(defense, name).defends for name in ("Goalie", "Block", "Mark", "DefendPoint", "DefendLine", "DefendLane")
-    )
+    names = ("Goalie", "Block", "Mark", "DefendPoint", "DefendLine", "DefendLane")
+    assert all(getattr(defense, name).defends for name in names)
     assert not defense.Screen.defends
 
 
