@@ -721,6 +721,24 @@ class BallPointPlaybookTeam(PlaybookTeam):
         super().__init__(context, **kwargs)
 
 
+class DefensePointPlaybookTeam(PlaybookTeam):
+    """The playbook with ``defense_motion="point"`` (registered as ``playbook-defpoint``): the defense tactics'
+    robots are driven by the point controller, every other request by the paper's stack."""
+
+    def __init__(self, context: TeamContext, **kwargs: Any) -> None:
+        kwargs.setdefault("defense_motion", "point")
+        super().__init__(context, **kwargs)
+
+
+class DefenseDirectPlaybookTeam(PlaybookTeam):
+    """The playbook with ``defense_motion="direct"`` (registered as ``playbook-defdirect``): the defense
+    tactics' robots go straight to their spots under Go2Point, every other request as the paper's stack."""
+
+    def __init__(self, context: TeamContext, **kwargs: Any) -> None:
+        kwargs.setdefault("defense_motion", "direct")
+        super().__init__(context, **kwargs)
+
+
 class ModelPlaybookTeam(PlaybookTeam):
     """The playbook with the opponent model on (registered as ``playbook-model``), the plays written for the
     model's findings chosen first (``model_plays_first``): the same team as ``playbook`` otherwise, for the
