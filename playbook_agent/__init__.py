@@ -21,12 +21,13 @@ _TEAMS = {
     "playbook-ballpoint": "BallPointPlaybookTeam",
     "playbook-defpoint": "DefensePointPlaybookTeam",
     "playbook-defdirect": "DefenseDirectPlaybookTeam",
+    "playbook-defpaper": "DefensePaperPlaybookTeam",
 }
 
 
 def register_playbook_teams() -> None:
     """Register the team names ``playbook``, ``playbook-model``, ``playbook-point``, ``playbook-ballpoint``,
-    ``playbook-defpoint`` and ``playbook-defdirect``
+    ``playbook-defpoint``, ``playbook-defdirect`` and ``playbook-defpaper``
     (where not registered yet) and, for each, the prefix ``NAME:PATH`` — that team playing the playbook file
     ``PATH`` instead of the shipped one (:func:`playbook_agent.team.playbook_team_factory`). Lazy: nothing heavy
     is imported until a team is built. Called by ``experiments`` on import and by the learners' worker

@@ -194,10 +194,19 @@ class PlaybookTeam:
             76 : 44 against 49 / 41 / 10, 84 : 30, **−0.22 (−0.48 to +0.04)**, and against the ball-chaser
             (80 games) −0.12 (−0.71 to +0.46). Not the default: the gain does not carry to the larger field.
         defense_motion: How the defense tactics' robots (goalie, block, mark, defend point, line and lane:
-            ``MotionRequest.defends``) are driven: ``"paper"`` (default) as every other robot, ``"direct"``
-            straight at their spots under Go2Point (no ERRT, no velocity check), ``"point"`` by the point
-            controller of the ``motion="point"`` ablation, straight at them (docs/benchmarks.md, twenty-ninth
-            session).
+            ``MotionRequest.defends``) are driven: ``"point"`` (the default since the thirtieth session) by
+            the point controller of the ``motion="point"`` ablation, straight at their spots; ``"paper"`` as
+            every other robot, by Nav2Point (ERRT, the velocity check) and Go2Point — the 2002 stack,
+            registered as ``playbook-defpaper``; ``"direct"`` straight at their spots under Go2Point (no ERRT,
+            no velocity check). A deviation from the paper, measured: the defence spots move with the ball
+            every frame, and the point controller's immediate turn and proportional arrival hold them where
+            Go2Point's time-optimal stop at each frame's spot lags; long shots from about 2 m beat a goalie or
+            blocker a centimetre short of its line. Against ``scripted`` (2 min games, paired by seed): seeds
+            910–1059 (twenty-ninth session) 50 / 48 / 52, goals 106 : 110 against 38 / 49 / 63, 115 : 152,
+            +0.22 goals per game (95 % −0.08 to +0.52); fresh seeds 1060–1209 (thirtieth) 50 / 52 / 48,
+            110 : 100 against 44 / 38 / 68, 116 : 147, **+0.27 (−0.03 to +0.57)**; ahead in each of the six
+            blocks of 50 (docs/benchmarks.md, thirtieth session, which also has division
+            B and the ball-chaser).
         turn: How Go2Point times a turn: ``"with_translation"`` (default; SPEC §8, the 2002 rule: the turn
             ends with the move, at the least angular acceleration that does so) or ``"fastest"`` (the
             time-optimal turn: a robot faces where its tactic asks at once). Measured (docs/benchmarks.md,
@@ -239,7 +248,7 @@ class PlaybookTeam:
         give_way_to_teammates: bool = False,
         area_margin: float | None = None,
         ball_motion: str = "paper",
-        defense_motion: str = "paper",
+        defense_motion: str = "point",
         turn: str = "with_translation",
         approach_gain: float | None = None,
         drive_limited: bool = False,
@@ -723,10 +732,21 @@ class BallPointPlaybookTeam(PlaybookTeam):
 
 class DefensePointPlaybookTeam(PlaybookTeam):
     """The playbook with ``defense_motion="point"`` (registered as ``playbook-defpoint``): the defense tactics'
-    robots are driven by the point controller, every other request by the paper's stack."""
+    robots are driven by the point controller, every other request by the paper's stack. The same team as
+    ``playbook`` since the thirtieth session made it the default; kept so earlier records' names still run."""
 
     def __init__(self, context: TeamContext, **kwargs: Any) -> None:
         kwargs.setdefault("defense_motion", "point")
+        super().__init__(context, **kwargs)
+
+
+class DefensePaperPlaybookTeam(PlaybookTeam):
+    """The playbook with ``defense_motion="paper"`` (registered as ``playbook-defpaper``): every robot, the
+    defenders too, driven by the 2002 stack (Nav2Point with ERRT and the velocity check, then Go2Point) — the
+    default before the thirtieth session."""
+
+    def __init__(self, context: TeamContext, **kwargs: Any) -> None:
+        kwargs.setdefault("defense_motion", "paper")
         super().__init__(context, **kwargs)
 
 

@@ -516,7 +516,9 @@ def test_with_ball_motion_point_only_the_robot_playing_the_ball_drives_with_the_
     assert {c.ball_motion for c in make_team("playbook", context).controllers} == {"paper"}
     assert {c.defense_motion for c in make_team("playbook-defpoint", context).controllers} == {"point"}
     assert {c.defense_motion for c in make_team("playbook-defdirect", context).controllers} == {"direct"}
-    assert {c.defense_motion for c in make_team("playbook", context).controllers} == {"paper"}
+    assert {c.defense_motion for c in make_team("playbook-defpaper", context).controllers} == {"paper"}
+    # the default since the thirtieth session: the defenders under the point controller
+    assert {c.defense_motion for c in make_team("playbook", context).controllers} == {"point"}
 
 
 def test_turn_option_reaches_every_controllers_go2point() -> None:

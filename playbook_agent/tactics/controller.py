@@ -234,8 +234,8 @@ class RobotController:
         me = world.our_robot(robot_id)
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
-        if self._by_point(request):
-            self._last = (request, request.target, True, None, world.time, None)
+        if self._by_point(request, me):
+            self._last = (request, request.target, True, "point", world.time, None)
             return self._point(me, request)
         if self.defense_motion == "direct" and request.defends and not request.direct:
             request = replace(request, direct=True)
@@ -286,6 +286,16 @@ class RobotController:
         x, y = request.target.x, request.target.y
         return any(x0 < x < x1 and y0 < y < y1 for x0, y0, x1, y1 in boxes)
 
+    def _crosses_forbidden_area(self, me: RobotState, request: MotionRequest) -> bool:
+        """The segment from the robot to the request's target passes through a defense area (grown by the
+        robot radius) that the request keeps out of, or ends inside one."""
+        if request.defense_areas == "none":
+            return False
+        if self._in_forbidden_area(request):
+            return True
+        x0, y0, x1, y1 = me.x, me.y, request.target.x, request.target.y
+        return any(_segment_crosses_box(x0, y0, x1, y1, box) for box in self._area_boxes[request.defense_areas])
+
     def _close(
         self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float, mates: bool
     ) -> bool:
@@ -323,7 +333,7 @@ class RobotController:
         if me is None:
             raise ValueError(f"robot {robot_id} is not in the world model")
         request, waypoint, final, check, planned_at, planner = self._last
-        if self._by_point(request):
+        if check == "point":
             return self._point(me, request)
         nav, go = self._capped(request.max_speed, request.max_accel)
         state = (me.x, me.y, me.theta, me.vx, me.vy, me.omega)
@@ -338,14 +348,14 @@ class RobotController:
             motion, _ = nav.check_velocity(world, robot_id, motion, safety, teammates=mates)
         return self._output(motion, request, final)
 
-    def _by_point(self, request: MotionRequest) -> bool:
-        """The point controller drives this request (``motion="point"``, or ``ball_motion="point"`` and the
-        request plays the ball)."""
-        return (
-            self.motion == "point"
-            or (self.ball_motion == "point" and _plays_ball(request))
-            or (self.defense_motion == "point" and request.defends)
-        )
+    def _by_point(self, request: MotionRequest, me: RobotState) -> bool:
+        """The point controller drives this request: ``motion="point"``; ``ball_motion="point"`` and the
+        request plays the ball; or ``defense_motion="point"``, a defense request, and the straight line from
+        the robot to its target stays out of the defense areas the request keeps out of (else the paper's
+        stack plans round the area, or to its edge when the target is inside)."""
+        if self.motion == "point" or (self.ball_motion == "point" and _plays_ball(request)):
+            return True
+        return self.defense_motion == "point" and request.defends and not self._crosses_forbidden_area(me, request)
 
     def _point(self, me: RobotState, request: MotionRequest) -> ControlOutput:
         """``motion="point"``: the proportional point controller straight at the request's target."""
@@ -364,6 +374,24 @@ class RobotController:
         if not all(math.isfinite(v) for v in action.tolist()):
             raise FloatingPointError(f"non-finite action {action!r} for request {request!r}")
         return ControlOutput(action, (motion.vx, motion.vy, motion.omega), motion, final)
+
+
+def _segment_crosses_box(x0: float, y0: float, x1: float, y1: float, box: tuple[float, ...]) -> bool:
+    """The segment (x0, y0)–(x1, y1) meets the open axis-aligned box (bx0, by0, bx1, by1) (slab clipping)."""
+    bx0, by0, bx1, by1 = box[:4]
+    lo, hi = 0.0, 1.0
+    for start, delta, low, high in ((x0, x1 - x0, bx0, bx1), (y0, y1 - y0, by0, by1)):
+        if abs(delta) < 1e-12:
+            if not (low < start < high):
+                return False
+            continue
+        t0, t1 = (low - start) / delta, (high - start) / delta
+        if t0 > t1:
+            t0, t1 = t1, t0
+        lo, hi = max(lo, t0), min(hi, t1)
+        if lo >= hi:
+            return False
+    return True
 
 
 def angle_to(a: tuple[float, float], b: tuple[float, float]) -> float:
