@@ -648,6 +648,50 @@ def test_defense_motion_drives_the_defense_tactics_requests_straight_or_by_the_p
     assert not defense.Screen.defends
 
 
+def test_defense_point_keeps_out_of_the_areas_the_request_avoids():
+    """``defense_motion="point"`` drives a defence request straight only while the line to its target keeps
+    out of the defense areas it avoids: across our area (or into it) the paper's stack plans round (or to the
+    edge); beside the area, or with no area to avoid, the point controller; a held step repeats whichever
+    drove the last call."""
+    import dataclasses
+
+    from playbook_agent.motion import MotionTarget
+    from playbook_agent.skills.base import MotionRequest
+    from playbook_agent.tactics.controller import RobotController, _segment_crosses_box
+
+    def controller(**kw):
+        return RobotController(omnibot(), 1 / 60, FIELD, 4.0, **kw)
+
+    ball = BallState(1.0, 1.0, 0.0, 0.0, True, 0.0)
+
+    def world(x, y):
+        return WorldModel(1.0, (robot(1, x, y, math.pi / 2),), (), ball, Team.BLUE, FIELD)
+
+    across = world(-1.3, -0.75)  # beside our area (grown: x < -1.085, |y| < 0.59), the target on its far side
+    guard = MotionRequest(MotionTarget(-1.3, 0.75, 0.0), label="mark", defends=True, defense_areas="own")
+    point, paper = controller(motion="point"), controller()
+    mixed = controller(defense_motion="point")
+    got = mixed(across, 1, guard)
+    assert not np.allclose(got.action, point(across, 1, guard).action)
+    assert np.allclose(got.action, paper(across, 1, guard).action)  # planned round, as the 2002 stack
+    assert not got.waypoint_final  # toward a waypoint round the area, not straight at the target
+    assert np.allclose(mixed.repeat(across, 1).action, paper.repeat(across, 1).action)
+    free = dataclasses.replace(guard, defense_areas="none")
+    assert np.allclose(mixed(across, 1, free).action, point(across, 1, free).action)
+    inside = dataclasses.replace(guard, target=MotionTarget(-1.3, 0.0, 0.0))  # the spot is in our area
+    assert not np.allclose(mixed(across, 1, inside).action, point(across, 1, inside).action)
+    beside = world(-1.0, -0.5)
+    along = dataclasses.replace(guard, target=MotionTarget(-1.0, 0.5, 0.0))
+    assert np.allclose(mixed(beside, 1, along).action, point(beside, 1, along).action)
+    assert np.allclose(mixed.repeat(beside, 1).action, point.repeat(beside, 1).action)
+    box = (-1.5, -0.59, -1.085, 0.59)
+    assert _segment_crosses_box(-1.3, -0.75, -1.3, 0.75, box)
+    assert _segment_crosses_box(-1.0, 0.0, -1.2, 0.0, box)  # ends inside
+    assert not _segment_crosses_box(-1.0, -0.5, -1.0, 0.5, box)
+    assert not _segment_crosses_box(-1.3, -0.75, -0.9, -0.75, box)  # parallel, beside it
+    assert not _segment_crosses_box(-1.3, -0.75, -1.0, -0.6, box)  # stops short of the corner
+
+
 def test_robots_can_be_told_to_give_way_to_opponents_only():
     from playbook_agent import PlaybookTeam
     from playbook_agent.motion import MotionTarget
