@@ -23,7 +23,7 @@ class NonBallPoint(PlaybookTeam):
     def _make_controllers(self, seed):
         controllers = super()._make_controllers(seed)
         for c in controllers:
-            c._by_point = types.MethodType(lambda self, request: not ctl._plays_ball(request), c)
+            c._by_point = types.MethodType(lambda self, request, *_: not ctl._plays_ball(request), c)
         return controllers
 
 

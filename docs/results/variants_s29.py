@@ -36,7 +36,7 @@ def _point_for(prefixes: tuple[str, ...]):
         def _make_controllers(self, seed):
             controllers = super()._make_controllers(seed)
             for c in controllers:
-                c._by_point = types.MethodType(lambda self, request: request.label.startswith(prefixes), c)
+                c._by_point = types.MethodType(lambda self, request, *_: request.label.startswith(prefixes), c)
             return controllers
 
     return _Team
