@@ -11,9 +11,8 @@ import hashlib
 
 import numpy as np
 
-from sslenv.policies import TeamContext, make_team, team_observation
+from sslenv.policies import team_observation
 from sslenv.soccer.env import SSLSoccerEnv
-from sslenv.types import Team
 
 __all__ = ["action_fingerprint"]
 
@@ -36,6 +35,7 @@ def action_fingerprint(
         raise ValueError(f"seconds must be > 0, got {seconds!r}")
     import experiments  # noqa: F401  (registers the experiment teams)
     import playbook_agent  # noqa: F401  (registers the playbook teams)
+    from experiments.match import seeded_teams
 
     env = SSLSoccerEnv(
         field=field,
@@ -44,13 +44,7 @@ def action_fingerprint(
         observe={"blue": team_observation(blue), "yellow": team_observation(yellow)},
     )
     try:
-        teams = {
-            Team.BLUE: make_team(blue, TeamContext.from_env(env, Team.BLUE)),
-            Team.YELLOW: make_team(yellow, TeamContext.from_env(env, Team.YELLOW)),
-        }
-        teams[Team.BLUE].reset(seed + 1)
-        teams[Team.YELLOW].reset(seed + 2)
-        agents = {t: [a for a in env.possible_agents if a.startswith(t.value + "_")] for t in Team}
+        teams, agents = seeded_teams(env, blue, yellow, seed)
         obs, _ = env.reset(seed=seed)
         digest = hashlib.blake2b(digest_size=8)
         for _ in range(int(round(seconds / env.physics_config.dt))):

@@ -79,6 +79,19 @@ class MatchResult:
         return path
 
 
+def seeded_teams(env: SSLSoccerEnv, blue: str, yellow: str, seed: int) -> tuple[dict[Team, Any], dict[Team, list[str]]]:
+    """Both teams built for ``env`` and reset as a match seeds them (blue ``seed + 1``, yellow ``seed + 2``; the
+    env itself takes ``seed``), with each team's agent names."""
+    teams = {
+        Team.BLUE: make_team(blue, TeamContext.from_env(env, Team.BLUE)),
+        Team.YELLOW: make_team(yellow, TeamContext.from_env(env, Team.YELLOW)),
+    }
+    teams[Team.BLUE].reset(seed + 1)
+    teams[Team.YELLOW].reset(seed + 2)
+    agents = {t: [a for a in env.possible_agents if a.startswith(t.value + "_")] for t in Team}
+    return teams, agents
+
+
 def play_match(
     blue: str = "scripted",
     yellow: str = "ballchaser",
@@ -127,13 +140,7 @@ def play_match(
         render_width=video_width,
         **env_kwargs,
     )
-    teams = {
-        Team.BLUE: make_team(blue, TeamContext.from_env(env, Team.BLUE)),
-        Team.YELLOW: make_team(yellow, TeamContext.from_env(env, Team.YELLOW)),
-    }
-    teams[Team.BLUE].reset(seed + 1)
-    teams[Team.YELLOW].reset(seed + 2)
-    agents = {t: [a for a in env.possible_agents if a.startswith(t.value + "_")] for t in Team}
+    teams, agents = seeded_teams(env, blue, yellow, seed)
     recorder = None
     if video:
         from sslenv.render import VideoRecorder
