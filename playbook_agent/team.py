@@ -723,7 +723,8 @@ class PointPlaybookTeam(PlaybookTeam):
 
 class BallPointPlaybookTeam(PlaybookTeam):
     """The playbook with ``ball_motion="point"`` (registered as ``playbook-ballpoint``): the robot playing the
-    ball is driven by the point controller, every other request by the paper's stack."""
+    ball is driven by the point controller, every other request as in ``playbook`` (the defenders too by the point
+    controller since the thirtieth session, the rest by the paper's stack)."""
 
     def __init__(self, context: TeamContext, **kwargs: Any) -> None:
         kwargs.setdefault("ball_motion", "point")
@@ -732,7 +733,8 @@ class BallPointPlaybookTeam(PlaybookTeam):
 
 class DefensePointPlaybookTeam(PlaybookTeam):
     """The playbook with ``defense_motion="point"`` (registered as ``playbook-defpoint``): the defense tactics'
-    robots are driven by the point controller, every other request by the paper's stack. The same team as
+    robots are driven by the point controller (unless the line crosses a defense area they avoid), every other
+    request by the paper's stack. The same team as
     ``playbook`` since the thirtieth session made it the default; kept so earlier records' names still run."""
 
     def __init__(self, context: TeamContext, **kwargs: Any) -> None:
