@@ -201,12 +201,12 @@ class PlaybookTeam:
             no velocity check). A deviation from the paper, measured: the defence spots move with the ball
             every frame, and the point controller's immediate turn and proportional arrival hold them where
             Go2Point's time-optimal stop at each frame's spot lags; long shots from about 2 m beat a goalie or
-            blocker a centimetre short of its line. Against ``scripted`` (2 min games, paired by seed): seeds
-            910–1059 (twenty-ninth session) 50 / 48 / 52, goals 106 : 110 against 38 / 49 / 63, 115 : 152,
-            +0.22 goals per game (95 % −0.08 to +0.52); fresh seeds 1060–1209 (thirtieth) 50 / 52 / 48,
-            110 : 100 against 44 / 38 / 68, 116 : 147, **+0.27 (−0.03 to +0.57)**; ahead in each of the six
-            blocks of 50 (docs/benchmarks.md, thirtieth session, which also has division
-            B and the ball-chaser).
+            blocker a centimetre short of its line. A defence request whose straight line crosses a defense
+            area it avoids still goes through the planner. Against ``scripted`` (2 min games, paired by seed
+            with ``"paper"``), fresh seeds 1060–1209: 41 / 62 / 47, goals 111 : 114 against 44 / 38 / 68,
+            116 : 147, **+0.19 goals per game (95 % −0.11 to +0.49)**; before that area guard +0.27 (−0.03 to
+            +0.57) on those seeds and +0.22 (−0.08 to +0.52) on seeds 910–1059. Division B (seeds 810–869)
+            +0.00, the ball-chaser (80 games) −0.10 (−0.81 to +0.61) (docs/benchmarks.md, thirtieth session).
         turn: How Go2Point times a turn: ``"with_translation"`` (default; SPEC §8, the 2002 rule: the turn
             ends with the move, at the least angular acceleration that does so) or ``"fastest"`` (the
             time-optimal turn: a robot faces where its tactic asks at once). Measured (docs/benchmarks.md,

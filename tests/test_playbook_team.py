@@ -656,8 +656,9 @@ def test_defense_point_keeps_out_of_the_areas_the_request_avoids():
     import dataclasses
 
     from playbook_agent.motion import MotionTarget
+    from playbook_agent.navigation.obstacles import segment_meets_boxes
     from playbook_agent.skills.base import MotionRequest
-    from playbook_agent.tactics.controller import RobotController, _segment_crosses_box
+    from playbook_agent.tactics.controller import RobotController
 
     def controller(**kw):
         return RobotController(omnibot(), 1 / 60, FIELD, 4.0, **kw)
@@ -685,11 +686,11 @@ def test_defense_point_keeps_out_of_the_areas_the_request_avoids():
     assert np.allclose(mixed(beside, 1, along).action, point(beside, 1, along).action)
     assert np.allclose(mixed.repeat(beside, 1).action, point.repeat(beside, 1).action)
     box = (-1.5, -0.59, -1.085, 0.59)
-    assert _segment_crosses_box(-1.3, -0.75, -1.3, 0.75, box)
-    assert _segment_crosses_box(-1.0, 0.0, -1.2, 0.0, box)  # ends inside
-    assert not _segment_crosses_box(-1.0, -0.5, -1.0, 0.5, box)
-    assert not _segment_crosses_box(-1.3, -0.75, -0.9, -0.75, box)  # parallel, beside it
-    assert not _segment_crosses_box(-1.3, -0.75, -1.0, -0.6, box)  # stops short of the corner
+    assert segment_meets_boxes(-1.3, -0.75, -1.3, 0.75, [box])
+    assert segment_meets_boxes(-1.0, 0.0, -1.2, 0.0, [box])  # ends inside
+    assert not segment_meets_boxes(-1.0, -0.5, -1.0, 0.5, [box])
+    assert not segment_meets_boxes(-1.3, -0.75, -0.9, -0.75, [box])  # parallel, beside it
+    assert not segment_meets_boxes(-1.3, -0.75, -1.0, -0.6, [box])  # stops short of the corner
 
 
 def test_robots_can_be_told_to_give_way_to_opponents_only():

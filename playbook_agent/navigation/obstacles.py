@@ -49,6 +49,7 @@ __all__ = [
     "Rect",
     "obstacles_from_world",
     "static_segment_free",
+    "segment_meets_boxes",
     "meeting_point",
     "ball_clearance",
     "field_bounds",
@@ -819,6 +820,11 @@ def _segment_misses(
         if t_in < t_out:
             return False
     return True
+
+
+def segment_meets_boxes(ax: float, ay: float, bx: float, by: float, boxes: Sequence[Rect]) -> bool:
+    """The segment ``a → b`` passes through (or ends in) the open interior of one of ``boxes``."""
+    return not _segment_misses(ax, ay, bx, by, bx - ax, by - ay, (), boxes)
 
 
 def _add_moving(

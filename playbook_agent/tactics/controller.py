@@ -47,7 +47,7 @@ import numpy as np
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionCommand, MotionTarget
 from playbook_agent.motion.go2point import ROTATIONS
 from playbook_agent.navigation import Nav2Point, SafetyConfig, VelocitySafety
-from playbook_agent.navigation.obstacles import defense_area_boxes, static_segment_free
+from playbook_agent.navigation.obstacles import defense_area_boxes, segment_meets_boxes, static_segment_free
 from playbook_agent.skills.base import MotionRequest
 from playbook_agent.tactics.oroles import distance_to_segment
 from playbook_agent.world import RobotState, WorldModel
@@ -273,28 +273,29 @@ class RobotController:
             self._last = (request, cmd.waypoint, final, "full" if request.avoid_robots else None, world.time, follow)
         return self._output(motion, request, final)
 
-    def _in_forbidden_area(self, request: MotionRequest) -> bool:
-        """The request's target is inside a defense area (grown by the robot radius) the request keeps out of."""
-        which = request.defense_areas
-        if which == "none":
-            return False
+    def _forbidden_boxes(self, which: str) -> list[tuple[float, ...]]:
+        """The defense areas ``which`` (``MotionRequest.defense_areas``), grown by the robot radius, made once."""
         boxes = self._area_boxes.get(which)
         if boxes is None:
             boxes = self._area_boxes[which] = [
                 tuple(b) for b in defense_area_boxes(self.field, which, self.spec.radius)
             ]
+        return boxes
+
+    def _in_forbidden_area(self, request: MotionRequest) -> bool:
+        """The request's target is inside a defense area (grown by the robot radius) the request keeps out of."""
+        if request.defense_areas == "none":
+            return False
         x, y = request.target.x, request.target.y
-        return any(x0 < x < x1 and y0 < y < y1 for x0, y0, x1, y1 in boxes)
+        return any(x0 < x < x1 and y0 < y < y1 for x0, y0, x1, y1 in self._forbidden_boxes(request.defense_areas))
 
     def _crosses_forbidden_area(self, me: RobotState, request: MotionRequest) -> bool:
         """The segment from the robot to the request's target passes through a defense area (grown by the
         robot radius) that the request keeps out of, or ends inside one."""
         if request.defense_areas == "none":
             return False
-        if self._in_forbidden_area(request):
-            return True
-        x0, y0, x1, y1 = me.x, me.y, request.target.x, request.target.y
-        return any(_segment_crosses_box(x0, y0, x1, y1, box) for box in self._area_boxes[request.defense_areas])
+        t = request.target
+        return segment_meets_boxes(me.x, me.y, t.x, t.y, self._forbidden_boxes(request.defense_areas))
 
     def _close(
         self, world: WorldModel, robot_id: int, me: RobotState, request: MotionRequest, margin: float, mates: bool
@@ -374,24 +375,6 @@ class RobotController:
         if not all(math.isfinite(v) for v in action.tolist()):
             raise FloatingPointError(f"non-finite action {action!r} for request {request!r}")
         return ControlOutput(action, (motion.vx, motion.vy, motion.omega), motion, final)
-
-
-def _segment_crosses_box(x0: float, y0: float, x1: float, y1: float, box: tuple[float, ...]) -> bool:
-    """The segment (x0, y0)–(x1, y1) meets the open axis-aligned box (bx0, by0, bx1, by1) (slab clipping)."""
-    bx0, by0, bx1, by1 = box[:4]
-    lo, hi = 0.0, 1.0
-    for start, delta, low, high in ((x0, x1 - x0, bx0, bx1), (y0, y1 - y0, by0, by1)):
-        if abs(delta) < 1e-12:
-            if not (low < start < high):
-                return False
-            continue
-        t0, t1 = (low - start) / delta, (high - start) / delta
-        if t0 > t1:
-            t0, t1 = t1, t0
-        lo, hi = max(lo, t0), min(hi, t1)
-        if lo >= hi:
-            return False
-    return True
 
 
 def angle_to(a: tuple[float, float], b: tuple[float, float]) -> float:
