@@ -42,6 +42,10 @@ def build_parser() -> argparse.ArgumentParser:
         "--goal-frames", metavar="DIR",
         help="write a picture of the last 3 s before every goal into DIR (paths, plays and tactic labels)",
     )  # fmt: skip
+    m.add_argument(
+        "--anatomy", action="store_true",
+        help="classify every goal: the touches before it, shot or deflection, the goalie in the shot's path",
+    )  # fmt: skip
     m.add_argument("--json", help="write the result as JSON here")
     m.add_argument(
         "--fouls", action="store_true",
@@ -101,6 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--workers", type=int, default=1, help="worker processes (default 1)")
     t.add_argument("--json", nargs="?", const="-", help="print the summary as JSON (or write it to a file)")
     t.add_argument("--fouls", action="store_true", help="the league's optional fouls on (see match --fouls)")
+    t.add_argument("--anatomy", action="store_true", help="classify every goal (see match --anatomy) and count them")
     co = sub.add_parser(
         "compare", help="two tournament (or opponent-model benchmark) JSONs game by game over their shared seeds"
     )
@@ -189,6 +194,7 @@ def _cmd_match(args: argparse.Namespace) -> int:
         video_fps=args.video_fps,
         progress=not args.no_progress,
         goal_frames=args.goal_frames,
+        goal_anatomy=args.anatomy,
         **({"referee": _league_fouls()} if args.fouls else {}),
     )
     print(
@@ -218,6 +224,10 @@ def _cmd_match(args: argparse.Namespace) -> int:
         print(f"video: {result.video}")
     for path in result.goal_frames:
         print(f"goal replay: {path}")
+    if args.anatomy:
+        print("goals:")
+        for g in result.goals:
+            print("  " + _goal_line(g))
     if args.json:
         print(f"result: {result.save(args.json)}")
     return 0
@@ -275,6 +285,7 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
         args.seed,
         args.workers,
         fouls=args.fouls,
+        anatomy=args.anatomy,
     )
     summary["provenance"] = provenance()
     if args.json == "-":
@@ -292,9 +303,34 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
         print(f"  {row['play'][:32]:32s} runs {int(row.get('runs', 0)):5d}  success rate {rate}")
     if args.fouls:
         print("fouls: " + (", ".join(f"{e} {n}" for e, n in summary["fouls"].items()) or "none"))
+    if args.anatomy:
+        for side, title in (("against", "goals against blue"), ("for", "goals by blue")):
+            a = summary["goal_anatomy"][side]
+            cats = ", ".join(f"{c} {n}" for c, n in a["by_category"].items() if n)
+            covered = a["goalie_in_path"]
+            print(f"{title}: {a['goals']} ({cats or 'none'}); the goalie stood in the shot's path for {covered}")
+            if side == "against" and a["by_own_last_touch_label"]:
+                labels = ", ".join(f"{k} {v}" for k, v in list(a["by_own_last_touch_label"].items())[:8])
+                print(f"  blue's last touch before them, by request: {labels}")
     if args.json:
         print(f"summary: {save(summary, args.json)}")
     return 0
+
+
+def _goal_line(g: dict) -> str:
+    """One line of a goal record (``--anatomy``)."""
+    text = f"{g['time']:7.2f} s  {g['scorer']:6s} {g['category']:24s}"
+    last = g.get("last_touch")
+    if last is not None:
+        label = f" ({last['label']})" if last.get("label") else ""
+        text += f" last touch {last['team']} {last['robot_id']}{label} at {g['last_touch_distance']:.2f} m"
+    kick = g.get("scorer_kick")
+    if kick is not None:
+        covered = ", the goalie in its path" if kick.get("goalie_in_path") else ""
+        text += f"; shot from {kick['distance']:.2f} m at {kick['speed']:.1f} m/s{covered}"
+    if g.get("conceder_play"):
+        text += f"; conceding play {g['conceder_play']}"
+    return text
 
 
 def _league_fouls():

@@ -38,6 +38,7 @@ class MatchResult:
         video: Path of the video written, if any.
         play_statistics: Per team colour, the per-play statistics of a team that keeps them (the playbook).
         goal_frames: The goal replay pictures written (``goal_frames=DIR``), in order.
+        goals: With ``goal_anatomy``, one record per goal, in order (:mod:`experiments.goal_anatomy`).
     """
 
     blue: str
@@ -55,6 +56,7 @@ class MatchResult:
     video: str | None = None
     play_statistics: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
     goal_frames: list[str] = field(default_factory=list)
+    goals: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def winner(self) -> str:
@@ -105,6 +107,7 @@ def play_match(
     video_width: int = 480,
     progress: bool = True,
     goal_frames: str | Path | None = None,
+    goal_anatomy: bool = False,
     **env_kwargs: Any,
 ) -> MatchResult:
     """Play a full match (two halves of ``minutes / 2`` each) and return its result.
@@ -123,6 +126,9 @@ def play_match(
         progress: Show a progress bar.
         goal_frames: Write a replay picture of the last 3 s before every goal into this directory
             (:mod:`experiments.goal_replay`); the files are listed in the result's ``goal_frames``.
+        goal_anatomy: Classify every goal from the true state — the touches before it, shot or deflection,
+            the goalie in the shot's path (:mod:`experiments.goal_anatomy`); the records are the result's
+            ``goals``.
         **env_kwargs: More :class:`SSLSoccerEnv` keywords.
 
     Raises:
@@ -153,6 +159,13 @@ def play_match(
         from experiments.goal_replay import GoalReplay
 
         replay = GoalReplay(goal_frames, env.field, env.match.n_blue)
+
+    anatomy = None
+    if goal_anatomy:
+        from experiments.goal_anatomy import GoalAnatomy
+
+        reach = float(np.min(env.match.world.touch_distance)) - 0.01
+        anatomy = GoalAnatomy(env.field, env.match.n_blue, reach=reach)
 
     obs, _ = env.reset(seed=seed)
     if recorder is not None:
@@ -186,6 +199,13 @@ def play_match(
                 if event.startswith("goal_"):
                     replay.goal(event[len("goal_") :], signs)
             replay.record(env.match.time, env.match.world, teams, signs)
+        if anatomy is not None:
+            anatomy.record(env.match.time, env.match.world, teams)
+            for event in new_events:
+                if event in ("goal_blue", "goal_yellow"):
+                    scorer = event[len("goal_") :]
+                    conceder = Team.YELLOW if scorer == "blue" else Team.BLUE
+                    anatomy.goal(scorer, env.match.referee.team_sign(conceder))
         if recorder is not None and steps % video_every == 0:
             recorder.add(env.render())
         if bar is not None:
@@ -221,4 +241,5 @@ def play_match(
             t.value: p.play_statistics() for t, p in teams.items() if callable(getattr(p, "play_statistics", None))
         },
         goal_frames=[str(p) for p in replay.written] if replay is not None else [],
+        goals=anatomy.goals if anatomy is not None else [],
     )

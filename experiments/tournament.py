@@ -44,7 +44,10 @@ def _game(args: tuple[str, str, str, str, float, int] | tuple[str, str, str, str
 
     blue, yellow, field, realism, minutes, seed = args[:6]
     fouls = bool(args[6]) if len(args) > 6 else False
-    extra = {"referee": RefereeConfig.with_league_fouls()} if fouls else {}
+    anatomy = bool(args[7]) if len(args) > 7 else False
+    extra: dict[str, Any] = {"referee": RefereeConfig.with_league_fouls()} if fouls else {}
+    if anatomy:
+        extra["goal_anatomy"] = True
     r = play_match(blue, yellow, field=field, realism=realism, minutes=minutes, seed=seed, progress=False, **extra)
     out = {
         "seed": seed,
@@ -60,6 +63,8 @@ def _game(args: tuple[str, str, str, str, float, int] | tuple[str, str, str, str
             if event.startswith(FOUL_EVENTS):
                 counts[event] = counts.get(event, 0) + 1
         out["fouls"] = counts
+    if anatomy:
+        out["goals"] = [{k: v for k, v in g.items() if k != "chain"} for g in r.goals]
     return out
 
 
@@ -89,6 +94,7 @@ def run_tournament(
     seed: int = 0,
     workers: int = 1,
     fouls: bool = False,
+    anatomy: bool = False,
 ) -> dict[str, Any]:
     """Play ``games`` seeded games; returns the summary (see the module docstring).
 
@@ -103,12 +109,15 @@ def run_tournament(
         workers: Worker processes (1: in this process).
         fouls: Play with the league's optional fouls on (:meth:`RefereeConfig.with_league_fouls`); the
             summary then counts them (``fouls``, by event, over all games; per game in ``results``).
+        anatomy: Classify every goal (:mod:`experiments.goal_anatomy`): per game in ``results`` (``goals``),
+            and counted over all games in ``goal_anatomy`` (``against``: blue's goals against, ``for``: its
+            goals).
     """
     if games <= 0:
         raise ValueError(f"games must be > 0, got {games}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
-    jobs = [(blue, yellow, field, realism, minutes, seed + k, fouls) for k in range(games)]
+    jobs = [(blue, yellow, field, realism, minutes, seed + k, fouls, anatomy) for k in range(games)]
     if workers == 1:
         results = [_game(j) for j in jobs]
     else:
@@ -138,6 +147,17 @@ def run_tournament(
         "yellow_plays": _merge_plays(results, "yellow"),
         "results": [{k: v for k, v in r.items() if k != "play_statistics"} for r in results],
         **({"fouls": _total_fouls(results)} if fouls else {}),
+        **({"goal_anatomy": _anatomy(results)} if anatomy else {}),
+    }
+
+
+def _anatomy(results: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    from experiments.goal_anatomy import summarise
+
+    goals = [g for r in results for g in r.get("goals", ())]
+    return {
+        "against": summarise(g for g in goals if g["scorer"] == "yellow"),
+        "for": summarise(g for g in goals if g["scorer"] == "blue"),
     }
 
 

@@ -1,0 +1,199 @@
+"""Goal anatomy (experiments.goal_anatomy): the chain of touches before a goal and its category, from
+synthetic worlds with known touches, and play_match / run_tournament's anatomy option in real games."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from experiments.goal_anatomy import CATEGORIES, GoalAnatomy, summarise
+from sslenv.field import get_field
+from sslenv.types import Team
+
+FIELD = get_field("cmdragons2002")
+DT = 1.0 / 60.0
+
+
+class _Script:
+    """A world of 2 blue and 2 yellow robots whose ball, robots and contacts the test sets step by step."""
+
+    def __init__(self, sign: float = 1.0) -> None:
+        self.sign = sign  # +1: blue defends -x (league frame = blue's frame)
+        self.anatomy = GoalAnatomy(FIELD, n_blue=2, seconds=3.0)
+        self.t = 0.0
+        self.kicks = 0
+        self.robots = np.zeros((4, 6))
+        # blue goalie on its goal line, blue field robot, two yellow robots far away
+        self.place(0, -1.3, 0.0)
+        self.place(1, -0.2, 0.8)
+        self.place(2, 1.0, 0.8)
+        self.place(3, 1.0, -0.8)
+        self.ball = np.zeros(4)
+        self.blue = SimpleNamespace(requests={}, executor=SimpleNamespace(play=SimpleNamespace(name="Two Blockers")))
+
+    def place(self, i: int, x: float, y: float) -> None:
+        """Robot ``i`` at (x, y) in blue's frame."""
+        self.robots[i, 0:2] = (self.sign * x, self.sign * y)
+
+    def step(self, ball: tuple[float, float, float, float], touching=(), kicker: int = -1, label: str = "") -> None:
+        """One control step: the ball (blue's frame) after it, the robots in contact, a kick."""
+        self.t += DT
+        self.ball = np.array(ball) * self.sign
+        flags = np.zeros(4, dtype=bool)
+        flags[list(touching)] = True
+        if kicker >= 0:
+            self.kicks += 1
+        world = SimpleNamespace(
+            ball=self.ball, robots=self.robots, touching=flags, kicks=self.kicks, kicker=kicker if kicker >= 0 else 0
+        )
+        if label:
+            from playbook_agent.motion import MotionTarget
+            from playbook_agent.skills import MotionRequest
+
+            self.blue.requests = {i: MotionRequest(MotionTarget(0.0, 0.0, 0.0), label=label) for i in (0, 1)}
+        self.anatomy.record(self.t, world, {Team.BLUE: self.blue, Team.YELLOW: SimpleNamespace()})
+
+    def roll(self, vx: float, vy: float, until_x: float, start: tuple[float, float] | None = None) -> None:
+        """The ball rolls untouched at (vx, vy) from where it is (or ``start``) until it passes ``until_x``."""
+        x, y = start if start is not None else (self.sign * self.ball[0], self.sign * self.ball[1])
+        while x > until_x:
+            x, y = x + vx * DT, y + vy * DT
+            self.step((x, y, vx, vy))
+
+    def goal(self, scorer: str = "yellow") -> dict:
+        return self.anatomy.goal(scorer, self.sign if scorer == "yellow" else -self.sign)
+
+
+def _long_shot(s: _Script, aim_y: float) -> None:
+    """Yellow robot 0 (world row 2) at (0.4, 0) kicks at (−1.37, aim_y) at 4 m/s."""
+    s.place(2, 0.5, 0.0)
+    vx = -4.0
+    vy = 4.0 * aim_y / 1.77
+    s.step((0.4, 0.0, 0.0, 0.0), touching=(2,))
+    s.step((0.4 + vx * DT, vy * DT, vx, vy), touching=(2,), kicker=2)
+
+
+@pytest.mark.parametrize("sign", [1.0, -1.0])
+def test_a_long_shot_past_the_goalie_is_a_long_shot_it_did_not_cover(sign):
+    s = _Script(sign)
+    _long_shot(s, aim_y=0.2)
+    s.roll(-4.0, 4.0 * 0.2 / 1.77, until_x=-1.4)
+    g = s.goal()
+    assert g["category"] == "shot (long)"
+    assert g["goalie_in_path"] is False  # the goalie at y = 0 does not reach a ball crossing at y = 0.2
+    assert g["scorer_kick"]["distance"] == pytest.approx(0.4 + FIELD.half_length, abs=0.02)
+    assert g["scorer_kick"]["speed"] == pytest.approx(4.0, abs=0.1)
+    assert g["last_touch"]["team"] == "yellow" and g["last_touch"]["robot_id"] == 0 and g["last_touch"]["kick"]
+    assert g["conceder_play"] == "Two Blockers"
+
+
+def test_a_shot_at_the_goalie_deflected_by_a_field_robot_is_a_covered_deflection():
+    s = _Script()
+    _long_shot(s, aim_y=0.0)
+    s.place(1, -0.6, 0.05)  # our field robot in the ball's way
+    s.roll(-4.0, 0.0, until_x=-0.5)
+    s.step((-0.55, 0.01, -3.8, 1.2), touching=(1,), label="block")  # it glances off robot 1 toward the corner
+    s.roll(-3.8, 1.2, until_x=-1.4)
+    g = s.goal()
+    assert g["category"] == "deflection (field robot)"
+    assert g["goalie_in_path"] is True  # the undeflected shot ran at the goalie
+    assert g["last_touch"]["team"] == "blue" and g["last_touch"]["robot_id"] == 1
+    assert g["last_touch"]["label"] == "block"
+    assert [t["team"] for t in g["chain"]] == ["yellow", "blue"]
+
+
+def test_the_goalie_pushing_a_slow_ball_in_is_its_own_touch_and_a_yellow_dribble_is_a_push():
+    s = _Script()
+    s.step((-1.25, 0.1, 0.0, 0.0))
+    for _ in range(5):
+        s.step((-1.30, 0.1, -0.3, 0.0), touching=(0,), label="line up")
+    s.roll(-0.3, 0.0, until_x=-1.4)
+    g = s.goal()
+    assert g["category"] == "own touch (goalie)"
+    assert g["scorer_kick"] is None and g["goalie_in_path"] is None
+    # touched where the ball lay before the contact, (-1.25, 0.1)
+    assert g["last_touch_distance"] == pytest.approx(np.hypot(FIELD.half_length - 1.25, 0.1), abs=0.01)
+
+    s = _Script()
+    s.place(3, -1.1, 0.0)
+    for k in range(8):  # yellow robot 1 (row 3) carries the ball in, never kicking
+        s.step((-1.2 - 0.02 * k, 0.0, -1.0, 0.0), touching=(3,))
+    g = s.goal()
+    assert g["category"] == "push"
+    assert len(g["chain"]) == 1  # one dribble, not eight touches
+
+
+def test_a_ball_nobody_touched_and_bounces_off_a_wall():
+    s = _Script()
+    s.roll(-1.0, 0.0, until_x=-1.4, start=(-0.5, 0.0))
+    assert s.goal()["category"] == "no touch"
+    s = _Script()
+    s.roll(-1.0, 1.0, until_x=-1.0, start=(-0.9, 0.6))
+    s.roll(-1.0, -1.0, until_x=-1.4)  # off the wall: a velocity change with nobody near
+    g = s.goal()
+    assert g["category"] == "no touch"
+    assert [t["team"] for t in g["chain"]] == [""]
+
+
+def test_summarise_counts_every_category_and_the_labels_of_our_last_touches():
+    records = []
+    for aim in (0.2, 0.0):
+        s = _Script()
+        _long_shot(s, aim_y=aim)
+        s.roll(-4.0, 4.0 * aim / 1.77, until_x=-1.4)
+        records.append(s.goal())
+    s = _Script()
+    for _ in range(3):
+        s.step((-1.30, 0.1, -0.3, 0.0), touching=(0,), label="line up")
+    s.roll(-0.3, 0.0, until_x=-1.4)
+    records.append(s.goal())
+    out = summarise(records)
+    assert out["goals"] == 3
+    assert list(out["by_category"]) == list(CATEGORIES)
+    assert out["by_category"]["shot (long)"] == 2 and out["by_category"]["own touch (goalie)"] == 1
+    assert out["goalie_in_path"] == 1  # the shot at y = 0
+    assert out["by_own_last_touch_label"] == {"line up": 1}
+    assert out["by_conceder_play"] == {"Two Blockers": 3}
+
+
+def test_bad_arguments_are_refused():
+    with pytest.raises(ValueError, match="seconds"):
+        GoalAnatomy(FIELD, 2, seconds=0.0)
+    with pytest.raises(ValueError, match="n_blue"):
+        GoalAnatomy(FIELD, -1)
+    with pytest.raises(ValueError, match="reach"):
+        GoalAnatomy(FIELD, 2, reach=float("nan"))
+    s = _Script()
+    s.step((0.0, 0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="scorer"):
+        s.anatomy.goal("red", 1.0)
+    with pytest.raises(ValueError, match="conceder_sign"):
+        s.anatomy.goal("blue", 0.5)
+
+
+def test_play_match_classifies_every_goal_of_a_real_game():
+    from experiments.match import play_match
+
+    r = play_match("ballchaser", "idle", minutes=1.0, seed=3, progress=False, goal_anatomy=True)
+    assert r.score_blue >= 2 and r.score_yellow == 0
+    assert len(r.goals) == r.score_blue + r.score_yellow
+    for g in r.goals:
+        assert g["scorer"] == "blue" and g["category"] in CATEGORIES
+        # the chaser plays the ball into the goal of a team that never moves: it touched the ball (its last
+        # touch may be followed by a bounce off a standing robot, counted as the idle team's touch)
+        assert any(t["team"] == "blue" for t in g["chain"])
+        assert g["category"] != "no touch"
+    assert any(g["category"].startswith(("shot", "push")) for g in r.goals)
+
+
+def test_a_tournament_with_anatomy_counts_the_goals_it_played():
+    from experiments.tournament import run_tournament
+
+    out = run_tournament("ballchaser", "idle", games=1, minutes=1.0, seed=3, anatomy=True)
+    a = out["goal_anatomy"]
+    assert a["for"]["goals"] == out["goals_for"] and a["against"]["goals"] == out["goals_against"]
+    assert sum(a["for"]["by_category"].values()) == out["goals_for"]
+    assert out["goals_for"] >= 1
+    assert all("chain" not in g for g in out["results"][0]["goals"])  # the per-game records stay small
