@@ -228,6 +228,12 @@ def _cmd_match(args: argparse.Namespace) -> int:
         print("goals:")
         for g in result.goals:
             print("  " + _goal_line(g))
+        from experiments.goal_anatomy import summarise_shots
+
+        for colour in ("blue", "yellow"):
+            sh = summarise_shots(s for s in result.shots if s["team"] == colour)
+            outcomes = ", ".join(f"{o} {n}" for o, n in sh["by_outcome"].items() if n)
+            print(f"shots by {colour}: {sh['shots']} ({outcomes or 'none'})")
     if args.json:
         print(f"result: {result.save(args.json)}")
     return 0
@@ -312,6 +318,10 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
             if side == "against" and a["by_own_last_touch_label"]:
                 labels = ", ".join(f"{k} {v}" for k, v in list(a["by_own_last_touch_label"].items())[:8])
                 print(f"  blue's last touch before them, by request: {labels}")
+            sh = summary["goal_anatomy"][f"shots_{side}"]
+            outcomes = ", ".join(f"{o} {n}" for o, n in sh["by_outcome"].items() if n)
+            paths = ", ".join(f"{k} {v['goals']}/{v['shots']}" for k, v in sh["by_path"].items() if v["shots"])
+            print(f"  shots {sh['shots']}: {outcomes or 'none'}; goals/shots by who stood in the path: {paths}")
     if args.json:
         print(f"summary: {save(summary, args.json)}")
     return 0

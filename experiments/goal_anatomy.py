@@ -20,6 +20,16 @@ team exposes them (:class:`~playbook_agent.PlaybookTeam` does) — and derives:
 
 Positions are in the conceding team's frame (its goal at ``x = -half_length``). :func:`summarise` counts goals
 by category, by the conceding team's play and by the label of its robot that touched last.
+
+Goals alone do not say what a defender is worth — a blocker that deflects one shot in may have stopped ten —
+so the recorder also follows every **shot**: a kick whose straight path crosses the other team's goal line
+within the posts (plus 5 cm). Each shot records whether the defending goalie and whether a defending field
+robot stood in its path when it was taken, the first robot to touch it after the kick, and its ``outcome``:
+``"goal"`` (with ``via``: ``clean``, or the first toucher — ``goalie``, ``field robot``, ``team-mate``, ``post or
+wall`` — when the goal came within 1 s of that touch), ``"saved by goalie"``, ``"blocked by field robot"``,
+``"played on by team-mate"`` (no goal within 1 s of the touch), or ``"off target"`` (it stopped, or bounced off
+a post or a wall and no goal followed within 1 s, or 3 s passed). :func:`summarise_shots` counts them, with
+the goals per shot by who stood in the path.
 """
 
 from __future__ import annotations
@@ -33,7 +43,7 @@ from typing import Any
 from sslenv.field import FieldGeometry
 from sslenv.types import Team
 
-__all__ = ["GoalAnatomy", "Touch", "summarise", "CATEGORIES"]
+__all__ = ["GoalAnatomy", "Touch", "summarise", "summarise_shots", "CATEGORIES", "SHOT_OUTCOMES"]
 
 CATEGORIES = (
     "shot (long)",
@@ -47,6 +57,9 @@ CATEGORIES = (
 )
 """Every ``category`` a goal record can have, in the order :func:`summarise` lists them."""
 
+SHOT_OUTCOMES = ("goal", "saved by goalie", "blocked by field robot", "played on by team-mate", "off target")
+"""Every ``outcome`` a shot record can have."""
+
 LONG_SHOT_M = 1.0
 """A scorer's kick from this far from the goal centre or farther is a long shot (m)."""
 
@@ -54,6 +67,48 @@ _BOUNCE_DV = 0.5  # a change of the ball's velocity in one step this large (m/s)
 _MERGE_S = 0.15  # touches of one robot closer together than this are one touch (a push, a dribble)
 _DEFLECT_S = 1.0  # a conceding touch this soon after a scorer's kick can be a deflection (s)
 _DEFLECT_SPEED = 1.5  # ... if the ball came at it at least this fast (m/s)
+_SHOT_MOUTH_MARGIN = 0.05  # a kick is a shot when its path crosses the goal line this close to the posts (m)
+_SHOT_MIN_SPEED = 1.0  # ... and the ball leaves the kicker at least this fast (m/s)
+_SHOT_SETTLE_S = 1.0  # a shot's outcome is its first touch's once this long has passed without a goal (s)
+_SHOT_MAX_S = 3.0  # an untouched shot still out after this long is off target (s)
+_KICKER_CONTACT_S = 0.1  # the kicker's own contact this soon after its kick is not a touch of the shot (s)
+_SETTLED = {
+    "goalie": "saved by goalie",
+    "field robot": "blocked by field robot",
+    "team-mate": "played on by team-mate",
+    "post or wall": "off target",
+}
+
+
+@dataclass
+class _Shot:
+    time: float
+    team: str
+    shooter: int  # world row
+    x: float  # where it was taken, in the defending team's frame (m)
+    y: float
+    speed: float
+    distance: float
+    goalie_in_path: bool
+    field_in_path: bool
+    sign: float  # the defending team's frame sign
+    first: str | None = None  # "goalie", "field robot" or "team-mate": the first robot to touch it
+    first_time: float | None = None
+
+    def record(self, outcome: str, via: str | None = None) -> dict[str, Any]:
+        return {
+            "time": round(self.time, 3),
+            "team": self.team,
+            "distance": round(self.distance, 3),
+            "speed": round(self.speed, 3),
+            "x": round(self.x, 3),
+            "y": round(self.y, 3),
+            "goalie_in_path": self.goalie_in_path,
+            "field_in_path": self.field_in_path,
+            "first_touch": self.first,
+            "outcome": outcome,
+            "via": via,
+        }
 
 
 @dataclass(frozen=True)
@@ -122,11 +177,14 @@ class GoalAnatomy:
         self._history: collections.deque[_Step] = collections.deque()
         self._kicks = 0
         self.goals: list[dict[str, Any]] = []
+        self.shots: list[dict[str, Any]] = []
+        self._shot: _Shot | None = None
 
     # ---------------------------------------------------------------------------------------------- input
-    def record(self, time: float, world: Any, teams: dict[Team, Any]) -> None:
+    def record(self, time: float, world: Any, teams: dict[Team, Any], signs: dict[Team, float] | None = None) -> None:
         """Keep one step: the world's true ball and robots, its contacts and kicks, and — on a step with a
-        contact — what the teams say their robots are doing."""
+        contact — what the teams say their robots are doing. With ``signs`` (each team's frame sign, +1: it
+        defends −x) the shots are followed too."""
         kicks = int(getattr(world, "kicks", 0))
         kicker = int(getattr(world, "kicker", -1)) if kicks > self._kicks else -1
         self._kicks = kicks
@@ -147,9 +205,113 @@ class GoalAnatomy:
                 play = getattr(getattr(getattr(policy, "executor", None), "play", None), "name", None)
                 if play is not None:
                     plays[team.value] = str(play)
-        self._history.append(_Step(float(time), ball, robots, touching, kicker, labels, plays))
+        previous = self._history[-1].touching if self._history else ()
+        step = _Step(float(time), ball, robots, touching, kicker, labels, plays)
+        self._history.append(step)
         while self._history and self._history[0].time < time - self.seconds:
             self._history.popleft()
+        if signs is not None:
+            self._follow_shot(step, previous, signs)
+
+    # ---------------------------------------------------------------------------------------------- shots
+    def _follow_shot(self, step: _Step, previous: tuple[int, ...], signs: dict[Team, float]) -> None:
+        shot = self._shot
+        if shot is not None:
+            new = [i for i in step.touching if i not in previous]
+            if step.kicker >= 0 and step.kicker not in new:
+                new.append(step.kicker)
+            before = self._history[-2] if len(self._history) >= 2 else None
+            if not new and before is not None:
+                prev_ball = before.ball
+                if math.hypot(step.ball[2] - prev_ball[2], step.ball[3] - prev_ball[3]) > _BOUNCE_DV:
+                    bouncer = self._bouncer(step, prev_ball, step.time - before.time)
+                    if bouncer >= 0:
+                        new.append(bouncer)
+                    elif shot.first is None:  # off a post or a wall: a goal may still follow
+                        shot.first, shot.first_time = "post or wall", step.time
+            new = [i for i in new if not (i == shot.shooter and step.time - shot.time <= _KICKER_CONTACT_S)]
+            if shot.first in (None, "post or wall") and new:
+                toucher = new[0]
+                team, _ = self._team_of(toucher)
+                if team == shot.team:
+                    shot.first = "team-mate"
+                else:
+                    keeper = _conceder_goalie(step, team, shot.sign, self.field, self.n_blue)
+                    shot.first = "goalie" if keeper == toucher else "field robot"
+                shot.first_time = step.time
+            if shot.first is not None:
+                if step.time - shot.first_time > _SHOT_SETTLE_S:  # type: ignore[operator]
+                    self._end_shot(shot.record(_SETTLED[shot.first]))
+            else:
+                vx = shot.sign * step.ball[2]
+                speed = math.hypot(step.ball[2], step.ball[3])
+                if vx > -0.2 or speed < 0.3 or step.time - shot.time > _SHOT_MAX_S:
+                    self._end_shot(shot.record("off target"))
+        if step.kicker >= 0:
+            if self._shot is not None:  # a kick by anyone settles the shot before it (it was its first touch)
+                self._end_shot(self._shot.record(_SETTLED.get(self._shot.first or "", "off target")))
+            self._shot = self._new_shot(step, signs)
+
+    def _end_shot(self, record: dict[str, Any]) -> None:
+        self.shots.append(record)
+        self._shot = None
+
+    def _new_shot(self, step: _Step, signs: dict[Team, float]) -> _Shot | None:
+        """The kick of ``step`` as a shot, or None when its path misses the other team's goal mouth."""
+        team, _ = self._team_of(step.kicker)
+        defender = Team.YELLOW if team == "blue" else Team.BLUE
+        sign = float(signs[defender])
+        _, _, vx, vy = (sign * v for v in step.ball)
+        # where it was kicked from: the ball before the kick (the kick step's ball has already moved)
+        origin = self._history[-2].ball if len(self._history) >= 2 else step.ball
+        x, y = sign * origin[0], sign * origin[1]
+        speed = math.hypot(vx, vy)
+        f = self.field
+        gx = -f.half_length
+        if vx >= -1e-6 or speed < _SHOT_MIN_SPEED:
+            return None
+        cross = y + vy * (gx - x) / vx
+        if abs(cross) > f.goal_width / 2 + _SHOT_MOUTH_MARGIN:
+            return None
+        keeper = _conceder_goalie(step, defender.value, sign, f, self.n_blue)
+        rows = range(0, self.n_blue) if defender is Team.BLUE else range(self.n_blue, len(step.robots))
+        goalie_in, field_in = False, False
+        for i in rows:
+            px, py = sign * step.robots[i][0], sign * step.robots[i][1]
+            if px > x:
+                continue  # behind the ball
+            # distance of the robot's centre from the path's line (the path runs from the ball to the goal line)
+            off = abs((px - x) * vy - (py - y) * vx) / speed
+            if off < self.reach and px >= gx - 0.1:
+                if i == keeper:
+                    goalie_in = True
+                else:
+                    field_in = True
+        return _Shot(
+            step.time,
+            team,
+            step.kicker,
+            x,
+            y,
+            speed,
+            math.hypot(x - gx, y),
+            goalie_in,
+            field_in,
+            sign,
+        )
+
+    def _bouncer(self, step: _Step, prev_ball: tuple[float, float, float, float], dt: float) -> int:
+        """The robot a ball whose velocity jumped with no contact flag bounced off (a fast ball can hit and
+        leave a robot between two control steps ``dt`` apart): the robot nearest the way the ball was going
+        over the step, if that came within a robot's reach of it; else -1 (a wall, a goal, a post)."""
+        ax, ay = prev_ball[0], prev_ball[1]
+        cx, cy = ax + prev_ball[2] * dt, ay + prev_ball[3] * dt
+        best, best_d = -1, self.reach + 0.01
+        for i, (px, py) in enumerate(step.robots):
+            d = _segment_distance(px, py, ax, ay, cx, cy)
+            if d < best_d:
+                best, best_d = i, d
+        return best
 
     def _velocity_jump(self, ball: tuple[float, float, float, float]) -> bool:
         if not self._history:
@@ -165,6 +327,12 @@ class GoalAnatomy:
         if conceder_sign not in (1.0, -1.0):
             raise ValueError(f"conceder_sign must be +1.0 or -1.0, got {conceder_sign!r}")
         conceder = "yellow" if scorer == "blue" else "blue"
+        shot = self._shot
+        if shot is not None:
+            if shot.team == scorer:
+                self._end_shot(shot.record("goal", shot.first or "clean"))
+            else:  # an own goal after the other team's shot: the shot itself ended at its first touch
+                self._end_shot(shot.record("played on by team-mate" if shot.first == "team-mate" else "off target"))
         touches = self._touches(conceder_sign)
         record = _classify(touches, self._history, scorer, conceder, conceder_sign, self.field, self.n_blue, self.reach)
         self.goals.append(record)
@@ -179,6 +347,7 @@ class GoalAnatomy:
         out: list[Touch] = []
         previous: tuple[int, ...] = ()
         prev_ball = None
+        prev_time = 0.0
         for step in self._history:
             x, y, vx, vy = step.ball
             speed = math.hypot(vx, vy)
@@ -187,7 +356,7 @@ class GoalAnatomy:
                 new.append((step.kicker, True))
             new.extend((i, False) for i in step.touching if i not in previous and i != step.kicker)
             if not new and prev_ball is not None and math.hypot(vx - prev_ball[2], vy - prev_ball[3]) > _BOUNCE_DV:
-                new.append((-1, False))
+                new.append((self._bouncer(step, prev_ball, step.time - prev_time), False))
             bx, by = (prev_ball[0], prev_ball[1]) if prev_ball is not None else (x, y)
             for index, kick in new:
                 if index < 0:
@@ -213,7 +382,16 @@ class GoalAnatomy:
                     out.append(touch)
             previous = step.touching
             prev_ball = step.ball
+            prev_time = step.time
         return out
+
+
+def _segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Distance from point p to the segment a–b."""
+    dx, dy = bx - ax, by - ay
+    n2 = dx * dx + dy * dy
+    u = 0.0 if n2 < 1e-18 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / n2))
+    return math.hypot(px - (ax + u * dx), py - (ay + u * dy))
 
 
 def _classify(
@@ -353,3 +531,23 @@ def summarise(goals: Iterable[dict[str, Any]]) -> dict[str, Any]:
         "by_conceder_play": dict(order),
         "by_own_last_touch_label": dict(sorted(by_label.items(), key=lambda kv: -kv[1])),
     }
+
+
+def summarise_shots(shots: Iterable[dict[str, Any]]) -> dict[str, Any]:
+    """Counts of shot records: by outcome (every one of :data:`SHOT_OUTCOMES`), goals by ``via``, and shots and
+    goals by who stood in the path when the shot was taken (``goalie``, ``field robot``, ``both``, ``neither``)."""
+    rows = list(shots)
+    by_outcome = {o: 0 for o in SHOT_OUTCOMES}
+    via: dict[str, int] = {}
+    by_path: dict[str, dict[str, int]] = {
+        k: {"shots": 0, "goals": 0} for k in ("goalie", "field robot", "both", "neither")
+    }
+    for r in rows:
+        by_outcome[r["outcome"]] = by_outcome.get(r["outcome"], 0) + 1
+        g, f = r["goalie_in_path"], r["field_in_path"]
+        key = "both" if g and f else "goalie" if g else "field robot" if f else "neither"
+        by_path[key]["shots"] += 1
+        if r["outcome"] == "goal":
+            by_path[key]["goals"] += 1
+            via[r["via"] or "clean"] = via.get(r["via"] or "clean", 0) + 1
+    return {"shots": len(rows), "by_outcome": by_outcome, "goals_via": via, "by_path": by_path}

@@ -39,6 +39,7 @@ class MatchResult:
         play_statistics: Per team colour, the per-play statistics of a team that keeps them (the playbook).
         goal_frames: The goal replay pictures written (``goal_frames=DIR``), in order.
         goals: With ``goal_anatomy``, one record per goal, in order (:mod:`experiments.goal_anatomy`).
+        shots: With ``goal_anatomy``, one record per shot (a kick at a goal mouth) of either team, in order.
     """
 
     blue: str
@@ -57,6 +58,7 @@ class MatchResult:
     play_statistics: dict[str, list[dict[str, Any]]] = field(default_factory=dict)
     goal_frames: list[str] = field(default_factory=list)
     goals: list[dict[str, Any]] = field(default_factory=list)
+    shots: list[dict[str, Any]] = field(default_factory=list)
 
     @property
     def winner(self) -> str:
@@ -127,8 +129,8 @@ def play_match(
         goal_frames: Write a replay picture of the last 3 s before every goal into this directory
             (:mod:`experiments.goal_replay`); the files are listed in the result's ``goal_frames``.
         goal_anatomy: Classify every goal from the true state — the touches before it, shot or deflection,
-            the goalie in the shot's path (:mod:`experiments.goal_anatomy`); the records are the result's
-            ``goals``.
+            the goalie in the shot's path — and follow every shot to its outcome (:mod:`experiments.goal_anatomy`);
+            the records are the result's ``goals`` and ``shots``.
         **env_kwargs: More :class:`SSLSoccerEnv` keywords.
 
     Raises:
@@ -200,7 +202,8 @@ def play_match(
                     replay.goal(event[len("goal_") :], signs)
             replay.record(env.match.time, env.match.world, teams, signs)
         if anatomy is not None:
-            anatomy.record(env.match.time, env.match.world, teams)
+            referee = env.match.referee
+            anatomy.record(env.match.time, env.match.world, teams, {t: referee.team_sign(t) for t in Team})
             for event in new_events:
                 if event in ("goal_blue", "goal_yellow"):
                     scorer = event[len("goal_") :]
@@ -242,4 +245,5 @@ def play_match(
         },
         goal_frames=[str(p) for p in replay.written] if replay is not None else [],
         goals=anatomy.goals if anatomy is not None else [],
+        shots=anatomy.shots if anatomy is not None else [],
     )

@@ -65,6 +65,7 @@ def _game(args: tuple[str, str, str, str, float, int] | tuple[str, str, str, str
         out["fouls"] = counts
     if anatomy:
         out["goals"] = [{k: v for k, v in g.items() if k != "chain"} for g in r.goals]
+        out["shots"] = r.shots
     return out
 
 
@@ -111,7 +112,8 @@ def run_tournament(
             summary then counts them (``fouls``, by event, over all games; per game in ``results``).
         anatomy: Classify every goal (:mod:`experiments.goal_anatomy`): per game in ``results`` (``goals``),
             and counted over all games in ``goal_anatomy`` (``against``: blue's goals against, ``for``: its
-            goals).
+            goals; ``shots_against`` and ``shots_for``: the shots of each side, by outcome and by who stood in
+            their path).
     """
     if games <= 0:
         raise ValueError(f"games must be > 0, got {games}")
@@ -152,12 +154,15 @@ def run_tournament(
 
 
 def _anatomy(results: Sequence[dict[str, Any]]) -> dict[str, Any]:
-    from experiments.goal_anatomy import summarise
+    from experiments.goal_anatomy import summarise, summarise_shots
 
     goals = [g for r in results for g in r.get("goals", ())]
+    shots = [s for r in results for s in r.get("shots", ())]
     return {
         "against": summarise(g for g in goals if g["scorer"] == "yellow"),
         "for": summarise(g for g in goals if g["scorer"] == "blue"),
+        "shots_against": summarise_shots(s for s in shots if s["team"] == "yellow"),
+        "shots_for": summarise_shots(s for s in shots if s["team"] == "blue"),
     }
 
 

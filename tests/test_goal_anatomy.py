@@ -8,7 +8,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from experiments.goal_anatomy import CATEGORIES, GoalAnatomy, summarise
+from experiments.goal_anatomy import CATEGORIES, SHOT_OUTCOMES, GoalAnatomy, summarise, summarise_shots
 from sslenv.field import get_field
 from sslenv.types import Team
 
@@ -53,14 +53,22 @@ class _Script:
             from playbook_agent.skills import MotionRequest
 
             self.blue.requests = {i: MotionRequest(MotionTarget(0.0, 0.0, 0.0), label=label) for i in (0, 1)}
-        self.anatomy.record(self.t, world, {Team.BLUE: self.blue, Team.YELLOW: SimpleNamespace()})
+        signs = {Team.BLUE: self.sign, Team.YELLOW: -self.sign}
+        self.anatomy.record(self.t, world, {Team.BLUE: self.blue, Team.YELLOW: SimpleNamespace()}, signs)
 
     def roll(self, vx: float, vy: float, until_x: float, start: tuple[float, float] | None = None) -> None:
         """The ball rolls untouched at (vx, vy) from where it is (or ``start``) until it passes ``until_x``."""
         x, y = start if start is not None else (self.sign * self.ball[0], self.sign * self.ball[1])
+        assert vx < 0, "roll() moves the ball toward blue's goal"
         while x > until_x:
             x, y = x + vx * DT, y + vy * DT
             self.step((x, y, vx, vy))
+
+    def wait(self, seconds: float) -> None:
+        """The ball lies still for ``seconds``."""
+        x, y = self.sign * self.ball[0], self.sign * self.ball[1]
+        for _ in range(int(round(seconds / DT))):
+            self.step((x, y, 0.0, 0.0))
 
     def goal(self, scorer: str = "yellow") -> dict:
         return self.anatomy.goal(scorer, self.sign if scorer == "yellow" else -self.sign)
@@ -195,5 +203,80 @@ def test_a_tournament_with_anatomy_counts_the_goals_it_played():
     a = out["goal_anatomy"]
     assert a["for"]["goals"] == out["goals_for"] and a["against"]["goals"] == out["goals_against"]
     assert sum(a["for"]["by_category"].values()) == out["goals_for"]
+    shots = a["shots_for"]
+    assert shots["shots"] >= 1 and shots["by_outcome"]["goal"] <= out["goals_for"]
     assert out["goals_for"] >= 1
     assert all("chain" not in g for g in out["results"][0]["goals"])  # the per-game records stay small
+
+
+def test_a_shot_the_goalie_stops_is_a_save_and_one_a_blocker_deflects_in_a_goal_via_the_field_robot():
+    s = _Script()
+    _long_shot(s, aim_y=0.0)
+    s.roll(-4.0, 0.0, until_x=-1.18)
+    s.step((-1.19, 0.0, 1.0, 0.3), touching=(0,))  # off the goalie, back into the field
+    for _ in range(20):
+        s.step((-1.19 + 0.016 * _, 0.005 * _, 1.0, 0.3))
+    s.wait(1.2)
+    shots = s.anatomy.shots
+    assert len(shots) == 1
+    assert shots[0]["team"] == "yellow" and shots[0]["outcome"] == "saved by goalie"
+    assert shots[0]["goalie_in_path"] is True and shots[0]["field_in_path"] is False
+    assert shots[0]["distance"] == pytest.approx(0.4 + FIELD.half_length, abs=0.02)
+
+    s = _Script()
+    s.place(1, -0.6, 0.05)  # a blocker in the path before the kick
+    _long_shot(s, aim_y=0.0)
+    s.roll(-4.0, 0.0, until_x=-0.5)
+    s.step((-0.55, 0.01, -3.8, 1.2), touching=(1,))
+    s.roll(-3.8, 1.2, until_x=-1.4)
+    s.goal()
+    (shot,) = s.anatomy.shots
+    assert shot["outcome"] == "goal" and shot["via"] == "field robot"
+    assert shot["goalie_in_path"] is True and shot["field_in_path"] is True
+
+
+def test_a_fast_ball_bouncing_off_a_robot_between_two_steps_is_that_robot_s_touch():
+    s = _Script()
+    s.place(1, -0.8, 0.0)
+    _long_shot(s, aim_y=0.0)
+    s.roll(-4.0, 0.0, until_x=-0.62)
+    # the ball reached the robot and left it within one step: no contact flag, its velocity turned
+    s.step((-0.66, 0.0, 3.0, 0.5))
+    s.wait(1.2)
+    (shot,) = s.anatomy.shots
+    assert shot["first_touch"] == "field robot" and shot["outcome"] == "blocked by field robot"
+
+
+def test_a_shot_off_the_post_and_in_is_a_goal_via_the_post_and_a_kick_away_is_no_shot():
+    s = _Script()
+    _long_shot(s, aim_y=FIELD.goal_width / 2 + 0.02)  # at the post
+    s.roll(-4.0, 4.0 * (FIELD.goal_width / 2 + 0.02) / 1.8, until_x=-1.38)
+    s.step((-1.37, 0.31, -1.0, -2.0))  # off the post, nobody near: toward the goal
+    s.roll(-1.0, -2.0, until_x=-1.42)
+    s.goal()
+    (shot,) = s.anatomy.shots
+    assert shot["outcome"] == "goal" and shot["via"] == "post or wall"
+
+    s = _Script()
+    s.place(2, -0.3, 0.0)
+    s.step((-0.2, 0.0, 0.0, 0.0), touching=(2,))
+    s.step((-0.2, 0.0, 4.0, 0.0), touching=(2,), kicker=2)  # yellow kicks toward its own half
+    for k in range(30):
+        s.step((-0.2 + 4.0 * DT * k, 0.0, 4.0, 0.0))
+    s.wait(1.2)
+    assert s.anatomy.shots == []
+
+
+def test_summarise_shots_counts_outcomes_and_goals_by_who_stood_in_the_path():
+    rows = [
+        {"outcome": "goal", "via": None, "goalie_in_path": False, "field_in_path": False},
+        {"outcome": "goal", "via": "field robot", "goalie_in_path": True, "field_in_path": True},
+        {"outcome": "blocked by field robot", "via": None, "goalie_in_path": True, "field_in_path": True},
+        {"outcome": "saved by goalie", "via": None, "goalie_in_path": True, "field_in_path": False},
+    ]
+    out = summarise_shots(rows)
+    assert out["shots"] == 4 and list(out["by_outcome"]) == list(SHOT_OUTCOMES)
+    assert out["by_outcome"]["goal"] == 2 and out["goals_via"] == {"clean": 1, "field robot": 1}
+    assert out["by_path"]["both"] == {"shots": 2, "goals": 1}
+    assert out["by_path"]["goalie"] == {"shots": 1, "goals": 0}
+    assert out["by_path"]["neither"] == {"shots": 1, "goals": 1}
