@@ -172,6 +172,9 @@ class RobotController:
         self.close_range = None if close_range is None else float(close_range)
         self.motion = motion
         self.spec = spec
+        # the wheel matrix's rows as floats, for the point controller's command (``spec.wheel_speeds`` builds
+        # the matrix and two arrays per call)
+        self._wheel_rows = tuple(tuple(float(v) for v in row) for row in spec.wheel_matrix())
         self.dt = dt
         self.field = field
         self.kick_max_speed = float(kick_max_speed)
@@ -365,7 +368,7 @@ class RobotController:
         ego = ObjectView(me.x, me.y, me.theta, me.vx, me.vy, me.omega, True, 0.0)
         fx, fy, fw = go_to(ego, spec, (t.x, t.y), t.theta, speed_limit=request.max_speed)
         vx, vy, omega = float(fx) * spec.max_speed, float(fy) * spec.max_speed, float(fw) * spec.peak_angular_speed
-        wheels = tuple(float(w) for w in spec.wheel_speeds(vx, vy, omega))
+        wheels = tuple(r0 * vx + r1 * vy + r2 * omega for r0, r1, r2 in self._wheel_rows)
         eta = math.hypot(t.x - me.x, t.y - me.y) / max(0.8 * spec.max_speed, 1e-6)
         return self._output(MotionCommand(vx, vy, omega, wheels, eta, t), request, True)
 
