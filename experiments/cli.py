@@ -457,6 +457,18 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     lo, hi = r["difference_95"]
     print(f"goal difference per game, after - before: {r['difference_mean']:+.2f} (95%: {lo:+.2f} to {hi:+.2f}) "
           f"over {r['seeds']} shared seeds")  # fmt: skip
+    anatomy = r.get("goal_anatomy")
+    if anatomy is not None:
+        before, after = anatomy["before"], anatomy["after"]
+        for side in ("against", "for"):
+            print(f"goals {side} blue by category (before -> after):")
+            for cat, n in before[side]["by_category"].items():
+                m = after[side]["by_category"].get(cat, 0)
+                if n or m:
+                    print(f"  {cat:26s} {n:4d} -> {m:4d}")
+        print("the opponent's shots by outcome (before -> after):")
+        for outcome, n in before["shots_against"]["by_outcome"].items():
+            print(f"  {outcome:26s} {n:4d} -> {after['shots_against']['by_outcome'].get(outcome, 0):4d}")
     return 0
 
 

@@ -202,7 +202,8 @@ def paired_comparison(before: dict[str, Any], after: dict[str, Any]) -> dict[str
     change: the same seeded games, before and after).
 
     Returns both records over the shared seeds (won / drawn / lost, goals) and the per-game change of blue's
-    goal difference (after − before) with its mean and a 95 % interval (normal approximation).
+    goal difference (after − before) with its mean and a 95 % interval (normal approximation); when both ran
+    with the goal anatomy (``anatomy=True``), its counts over the shared seeds too (``goal_anatomy``).
 
     Raises:
         ValueError: when the summaries share fewer than two seeds, or lack their per-game ``results``.
@@ -228,10 +229,14 @@ def paired_comparison(before: dict[str, Any], after: dict[str, Any]) -> dict[str
 
     diff = [(b[s]["score_blue"] - b[s]["score_yellow"]) - (a[s]["score_blue"] - a[s]["score_yellow"]) for s in seeds]
     mean, lo, hi = mean_interval(diff)
-    return {
+    out = {
         "seeds": len(seeds),
         "before": record(a),
         "after": record(b),
         "difference_mean": mean,
         "difference_95": [lo, hi],
     }
+    if all("goals" in a[s] and "goals" in b[s] for s in seeds):
+        # both ran with the goal anatomy: its counts over the shared seeds, before and after
+        out["goal_anatomy"] = {"before": _anatomy([a[s] for s in seeds]), "after": _anatomy([b[s] for s in seeds])}
+    return out

@@ -280,3 +280,45 @@ def test_summarise_shots_counts_outcomes_and_goals_by_who_stood_in_the_path():
     assert out["by_path"]["both"] == {"shots": 2, "goals": 1}
     assert out["by_path"]["goalie"] == {"shots": 1, "goals": 0}
     assert out["by_path"]["neither"] == {"shots": 1, "goals": 1}
+
+
+def test_compare_counts_the_anatomy_of_two_runs_over_their_shared_seeds(tmp_path, capsys):
+    import json
+
+    from experiments.cli import main
+    from experiments.tournament import paired_comparison
+
+    def goal(scorer, category):
+        return {"scorer": scorer, "category": category, "conceder_play": "P", "last_touch": None}
+
+    def shot(team, outcome):
+        return {"team": team, "outcome": outcome, "via": None, "goalie_in_path": True, "field_in_path": False}
+
+    def game(seed, goals, shots):
+        blue = sum(g["scorer"] == "blue" for g in goals)
+        return {"seed": seed, "score_blue": blue, "score_yellow": len(goals) - blue, "goals": goals, "shots": shots}
+
+    before = {"results": [
+        game(0, [goal("yellow", "deflection (field robot)")], [shot("yellow", "goal")]),
+        game(1, [goal("yellow", "shot (long)"), goal("blue", "push")], [shot("yellow", "goal")]),
+        game(2, [goal("yellow", "push")], []),  # not in the other run
+    ]}  # fmt: skip
+    after = {"results": [
+        game(0, [], [shot("yellow", "saved by goalie")]),
+        game(1, [goal("yellow", "shot (long)")], [shot("yellow", "goal"), shot("yellow", "blocked by field robot")]),
+    ]}  # fmt: skip
+    r = paired_comparison(before, after)
+    a = r["goal_anatomy"]
+    assert a["before"]["against"]["by_category"]["deflection (field robot)"] == 1
+    assert a["after"]["against"]["by_category"]["deflection (field robot)"] == 0
+    assert a["before"]["against"]["goals"] == 2  # seed 2 is not shared
+    assert a["after"]["shots_against"]["by_outcome"]["saved by goalie"] == 1
+    assert a["before"]["for"]["by_category"]["push"] == 1
+    (tmp_path / "a.json").write_text(json.dumps(before))
+    (tmp_path / "b.json").write_text(json.dumps(after))
+    assert main(["compare", str(tmp_path / "a.json"), str(tmp_path / "b.json")]) == 0
+    out = capsys.readouterr().out
+    assert "deflection (field robot)      1 ->    0" in out
+    # a run without the anatomy compares as before, without its counts
+    plain = {"results": [{k: v for k, v in g.items() if k not in ("goals", "shots")} for g in after["results"]]}
+    assert "goal_anatomy" not in paired_comparison(before, plain)
