@@ -24,7 +24,8 @@ by category, by the conceding team's play and by the label of its robot that tou
 Goals alone do not say what a defender is worth — a blocker that deflects one shot in may have stopped ten —
 so the recorder also follows every **shot**: a kick whose straight path crosses the other team's goal line
 within the posts (plus 5 cm). Each shot records whether the defending goalie and whether a defending field
-robot stood in its path when it was taken, the first robot to touch it after the kick, and its ``outcome``:
+robot stood in its path when it was taken (and how far the goalie's centre was from the path,
+``goalie_offset``), the first robot to touch it after the kick, and its ``outcome``:
 ``"goal"`` (with ``via``: ``clean``, or the first toucher — ``goalie``, ``field robot``, ``team-mate``, ``post or
 wall`` — when the goal came within 1 s of that touch), ``"saved by goalie"``, ``"blocked by field robot"``,
 ``"played on by team-mate"`` (no goal within 1 s of the touch), or ``"off target"`` (it stopped, or bounced off
@@ -94,6 +95,7 @@ class _Shot:
     sign: float  # the defending team's frame sign
     first: str | None = None  # "goalie", "field robot" or "team-mate": the first robot to touch it
     first_time: float | None = None
+    goalie_offset: float | None = None  # the goalie's centre from the path's line (m; None: behind the ball)
 
     def record(self, outcome: str, via: str | None = None) -> dict[str, Any]:
         return {
@@ -105,6 +107,7 @@ class _Shot:
             "y": round(self.y, 3),
             "goalie_in_path": self.goalie_in_path,
             "field_in_path": self.field_in_path,
+            "goalie_offset": None if self.goalie_offset is None else round(self.goalie_offset, 3),
             "first_touch": self.first,
             "outcome": outcome,
             "via": via,
@@ -276,12 +279,15 @@ class GoalAnatomy:
         keeper = _conceder_goalie(step, defender.value, sign, f, self.n_blue)
         rows = range(0, self.n_blue) if defender is Team.BLUE else range(self.n_blue, len(step.robots))
         goalie_in, field_in = False, False
+        goalie_offset = None
         for i in rows:
             px, py = sign * step.robots[i][0], sign * step.robots[i][1]
             if px > x:
                 continue  # behind the ball
             # distance of the robot's centre from the path's line (the path runs from the ball to the goal line)
             off = abs((px - x) * vy - (py - y) * vx) / speed
+            if i == keeper:
+                goalie_offset = off
             if off < self.reach and px >= gx - 0.1:
                 if i == keeper:
                     goalie_in = True
@@ -298,6 +304,7 @@ class GoalAnatomy:
             goalie_in,
             field_in,
             sign,
+            goalie_offset=goalie_offset,
         )
 
     def _bouncer(self, step: _Step, prev_ball: tuple[float, float, float, float], dt: float) -> int:

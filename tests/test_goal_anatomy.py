@@ -221,6 +221,7 @@ def test_a_shot_the_goalie_stops_is_a_save_and_one_a_blocker_deflects_in_a_goal_
     assert len(shots) == 1
     assert shots[0]["team"] == "yellow" and shots[0]["outcome"] == "saved by goalie"
     assert shots[0]["goalie_in_path"] is True and shots[0]["field_in_path"] is False
+    assert shots[0]["goalie_offset"] == pytest.approx(0.0, abs=0.005)  # straight at the goalie's centre
     assert shots[0]["distance"] == pytest.approx(0.4 + FIELD.half_length, abs=0.02)
 
     s = _Script()
