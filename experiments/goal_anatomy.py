@@ -41,6 +41,7 @@ from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from typing import Any
 
+from experiments.goal_replay import _team_view  # what a team says it is doing, as the replays draw it
 from sslenv.field import FieldGeometry
 from sslenv.types import Team
 
@@ -200,12 +201,8 @@ class GoalAnatomy:
         plays: dict[str, str] = {}
         if touching or kicker >= 0 or self._velocity_jump(ball):
             for team, policy in teams.items():
-                offset = 0 if team is Team.BLUE else self.n_blue
-                requests = getattr(policy, "requests", None)
-                if isinstance(requests, dict):
-                    for rid, request in requests.items():
-                        labels[offset + int(rid)] = str(getattr(request, "label", "") or "")
-                play = getattr(getattr(getattr(policy, "executor", None), "play", None), "name", None)
+                team_labels, play = _team_view(policy, 1.0, 0 if team is Team.BLUE else self.n_blue)
+                labels.update((index, label) for index, (label, _) in team_labels.items())
                 if play is not None:
                     plays[team.value] = str(play)
         previous = self._history[-1].touching if self._history else ()
