@@ -215,3 +215,30 @@ def test_guard_attack_side_stands_on_the_lane_the_model_saw_their_ball_use():
     # without the model: the old spot, 0.45 of the half-width out on the ball's side
     x0, y0 = guard.target_point(_ctx(world), 0)
     assert abs(y0 - lane) > abs(y - lane) + 0.05
+
+
+def test_shoot_past_statics_carries_the_ball_out_of_a_static_robots_shadow_only_with_the_model():
+    from playbook_agent.evaluation import shot_aim
+
+    _, summary = _static_then_summary(spot=(1.0, 0.0))
+    ball = (0.5, 0.0)
+    world = _world(30.0, [(1.0, 0.0, 0.0, 0.0), (-0.3, 0.0, 0.0, 1.2)], ball=ball, ours=((0.38, 0.0),))
+    here = shot_aim(world, ball, FIELD, exclude_ours=(0,), post_margin=0.03).width
+    assert here < math.radians(4.0)  # the static robot closes the shot from the ball
+    t = make_tactic("shoot_past_statics", 0.5)
+    point = t.carry_point(_ctx(world, summary), world.ours[0])
+    assert point is not None
+    assert math.hypot(point[0] - ball[0], point[1] - ball[1]) <= 0.5 + 1e-9
+    there = shot_aim(world, point, FIELD, exclude_ours=(0,), post_margin=0.03).width
+    assert there >= here + math.radians(3.0)  # and the carry opens it
+    # the tactic carries first: a dribble toward that point, not a kick
+    request = t.tick(_ctx(world, summary), 0)
+    assert t.carry_to == point and not request.kick
+    # without the model, or with an open shot, it is shoot A
+    assert make_tactic("shoot_past_statics").carry_point(_ctx(world), world.ours[0]) is None
+    moved = _world(30.0, [(1.0, 0.6, 0.0, 0.0), (-0.3, 0.0, 0.0, 1.2)], ball=ball, ours=((0.38, 0.0),))
+    assert make_tactic("shoot_past_statics").carry_point(_ctx(moved, summary), moved.ours[0]) is None
+    # a robot that closes the shot but holds no static spot: nothing for the model to exploit
+    other = _world(30.0, [(0.95, 0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0)], ball=ball, ours=((0.38, 0.0),))
+    _, shuttle_only = _static_then_summary(spot=(0.9, -0.8))
+    assert make_tactic("shoot_past_statics").carry_point(_ctx(other, shuttle_only), other.ours[0]) is None

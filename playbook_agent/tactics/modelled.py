@@ -11,6 +11,10 @@ using them still does something sensible — and the difference the model makes 
   it would block a pass or a shot from. Fallback: their field robot nearest their goal now.
 * ``block_lane`` — stand on the busiest cell of the opponents' movement lanes in our half, facing the ball
   (the model's ``lane_our_half``). Fallback: between the ball and our goal, 1 m out.
+* ``shoot_past_statics reach`` — shoot; but when robots standing on the model's static spots close the shot
+  from the ball (it is narrower than 4° and opens by 3° or more without them), first carry the ball up to
+  ``reach`` m to the point where those robots — which hold their spots rather than follow the ball — leave the
+  widest shot, then shoot (at most 2.5 s of carrying). Fallback: ``shoot A``.
 * ``guard_attack_side`` — hold a defensive spot on the side (our team frame) their attacks come from, toward
   the ball: with the model on their lane, 0.75 m in front of our goal line at the mean y of their ball in our
   half (kept 0.3–0.8 of the half-width out on that side), where a wing attack carries the ball to; without
@@ -22,11 +26,14 @@ from __future__ import annotations
 import math
 from typing import Any
 
+from playbook_agent.evaluation import shot_aim
+from playbook_agent.skills import DribbleSkill, MotionRequest, SkillStatus
+from playbook_agent.tactics.ball import Shoot
 from playbook_agent.tactics.base import Param, TacticContext, register_tactic
 from playbook_agent.tactics.defense import _DefenseTactic, defend_point_spot
 from playbook_agent.world import RobotState
 
-__all__ = ["DisruptStatic", "BlockLane", "GuardAttackSide", "model_ready"]
+__all__ = ["DisruptStatic", "BlockLane", "GuardAttackSide", "ShootPastStatics", "model_ready"]
 
 Point = tuple[float, float]
 
@@ -129,3 +136,90 @@ class GuardAttackSide(_DefenseTactic):
             c = (-f.half_length + 0.75, y)
         b = ctx.world.ball
         return defend_point_spot(c, (b.x, b.y), 0.0, self.r, 0.14)
+
+
+_OPEN_ENOUGH = math.radians(4.0)  # a shot this open is taken at once
+_CARRY_GAIN = math.radians(3.0)  # a carry must open the shot by this much to be worth it
+_CARRY_SECONDS = 2.5  # then shoot from wherever the ball is
+_HELD = 0.15  # a robot this close to a static spot is holding it (m)
+_DIRECTIONS = tuple((math.cos(a), math.sin(a)) for a in (k * math.pi / 6 for k in range(12)))
+
+
+@register_tactic
+class ShootPastStatics(Shoot):
+    """``shoot A``, but a shot closed by robots that hold static spots is first carried to where they leave it
+    open (see the module docstring)."""
+
+    name = "shoot_past_statics"
+    params = (Param("reach", "number", 0.5, doc="farthest the ball is carried before the shot (m)"),)
+    doc = (
+        "shoot; when robots holding the opponent model's static spots close the shot, first carry the ball to "
+        "where they leave it open (opponent model; without it, shoot A)"
+    )
+    mode = "A"
+    role = None
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self.mode, self.role = "A", None
+        self._reset_carry()
+
+    def _reset_carry(self) -> None:
+        self.carry_to: tuple[float, float] | None = None
+        self.carry_since = 0.0
+        self.decided = False
+        self._dribble: DribbleSkill | None = None
+
+    def reset(self) -> None:
+        super().reset()
+        self._reset_carry()
+
+    def carry_point(self, ctx: TacticContext, me: RobotState) -> tuple[float, float] | None:
+        """Where to carry the ball before shooting, or None to shoot from where it is."""
+        summary = model_ready(ctx)
+        if summary is None or not summary.statics:
+            return None
+        spots = [(s.x, s.y) for s in summary.statics if s.fraction >= 0.3]
+        theirs = [(r.x, r.y) for r in ctx.world.theirs]
+        held = [p for p in theirs if any(math.hypot(p[0] - s[0], p[1] - s[1]) < _HELD for s in spots)]
+        if not held:
+            return None
+        f = ctx.field
+        b = ctx.world.ball
+        free = [p for p in theirs if p not in held]
+        now = shot_aim(theirs, (b.x, b.y), f, post_margin=0.03).width
+        if now >= _OPEN_ENOUGH or shot_aim(free, (b.x, b.y), f, post_margin=0.03).width < now + _CARRY_GAIN:
+            return None  # open already, or not the statics that close it
+        best, best_score = None, now + _CARRY_GAIN
+        hx, hy = f.half_length - 0.2, f.half_width - 0.2
+        ax, ay = f.half_length - f.defense_depth - 0.15, f.defense_width / 2 + 0.15
+        for r in (0.25, 0.4, self.reach):
+            for ux, uy in _DIRECTIONS:
+                x, y = b.x + ux * r, b.y + uy * r
+                if abs(x) > hx or abs(y) > hy or (x > ax and abs(y) < ay) or x < b.x - 0.15:
+                    continue
+                if any(math.hypot(x - p[0], y - p[1]) < 0.25 for p in theirs):
+                    continue
+                score = shot_aim(held, (x, y), f, post_margin=0.03).width - math.radians(1.0) * r
+                if score > best_score:
+                    best, best_score = (x, y), score
+        return best
+
+    def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
+        b = ctx.world.ball
+        if not self.decided and b.speed < 1.0 and math.hypot(b.x - me.x, b.y - me.y) < 0.3:
+            self.decided = True
+            self.carry_to = self.carry_point(ctx, me)
+            self.carry_since = ctx.time
+        if self.carry_to is not None:
+            cx, cy = self.carry_to
+            if math.hypot(b.x - cx, b.y - cy) < 0.12 or ctx.time - self.carry_since > _CARRY_SECONDS:
+                self.carry_to = None
+            else:
+                if self._dribble is None:
+                    self._dribble = DribbleSkill(ctx.spec(me.id))
+                request = self._dribble(ctx.world, me, self.carry_to, tolerance=0.1, defense_areas=ctx.ball_areas)
+                if self._dribble.status is not SkillStatus.FAILED:
+                    return request
+                self.carry_to = None
+        return super()._tick(ctx, me)
