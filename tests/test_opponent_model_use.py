@@ -153,13 +153,22 @@ def test_model_plays_first_prefers_the_plays_written_for_a_finding_of_the_model(
     assert set(team._applicable(_ctx(world), game)) == {"general", "not statics"}
 
 
+def _default_with_swarm():
+    """The default book plus plays/defense/swarm.play (left out of it)."""
+    from playbook_agent.plays import load_playbook, load_plays
+    from playbook_agent.plays.playbook import Playbook
+
+    return Playbook.of([*load_playbook("plays/default.plb"), *load_plays("plays/defense/swarm.play")])
+
+
 def test_the_default_books_model_plays_answer_what_the_model_found():
-    """playbook-model (model plays first) with the default book: a swarm gets the swarm plays, statics with a
-    single chaser the overload plays, an attack side the guard, circle defenders with a single chaser the
+    """playbook-model (model plays first) with the default book: statics with a single chaser the overload
+    plays, an attack side the guard, circle defenders with a single chaser the
     rebound attack — and the plain team none of them."""
     from types import SimpleNamespace
 
     import experiments  # noqa: F401  (registers the teams)
+    from playbook_agent import PlaybookTeam
     from sslenv import ssl_soccer_v0
     from sslenv.policies.base import TeamContext, make_team
 
@@ -179,8 +188,6 @@ def test_the_default_books_model_plays_answer_what_the_model_found():
     circles = summary(opp_circle_defense=True, opp_single_chaser=True)
     theirs = [(0.9, 0.35, 0.0, 0.0), (0.2, -0.6, 0.0, 0.0)]
     cases = [
-        (swarm, (-0.6, 0.0), {"Swarm Defense"}),  # a loose ball in our half: defense
-        (swarm, (0.3, 0.0), {"Swarm Outlet"}),  # midfield, their side: offense
         (statics, (0.8, 0.0), {"Overload Against Statics", "Loose Ball Overload"}),
         (statics, (-0.6, 0.0), {"Guard Their Attack Side"}),
         (circles, (0.3, 0.0), {"Circle Rebound Attack"}),  # circle defenders, one chaser: our ball up-field
@@ -190,6 +197,14 @@ def test_the_default_books_model_plays_answer_what_the_model_found():
         assert set(model_team._applicable(_ctx(world, s), GameState())) == expected, (ball, expected)
         general = set(plain._applicable(_ctx(world), GameState()))
         assert general and not general & expected
+    # the swarm plays are out of the default book (plays/defense/swarm.play): a swarm gets the general plays,
+    # and with that file included, the swarm plays
+    for ball, expected in (((-0.6, 0.0), {"Swarm Defense"}), ((0.3, 0.0), {"Swarm Outlet"})):
+        world = _world(30.0, theirs, ball=ball, ours=((-1.2, 0.0), (-0.9, 0.5)))
+        found = set(model_team._applicable(_ctx(world, swarm), GameState()))
+        assert found == set(plain._applicable(_ctx(world), GameState())) and not found & expected
+        with_swarm = PlaybookTeam(ctx, playbook=_default_with_swarm(), opponent_model=True, model_plays_first=True)
+        assert set(with_swarm._applicable(_ctx(world, swarm), GameState())) == expected, (ball, expected)
 
 
 def test_guard_attack_side_stands_on_the_lane_the_model_saw_their_ball_use():
