@@ -257,3 +257,8 @@ def test_shoot_past_statics_carries_the_ball_out_of_a_static_robots_shadow_only_
     other = _world(30.0, [(0.95, 0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0)], ball=ball, ours=((0.38, 0.0),))
     _, shuttle_only = _static_then_summary(spot=(0.9, -0.8))
     assert make_tactic("shoot_past_statics").carry_point(_ctx(other, shuttle_only), other.ours[0]) is None
+    # a carry that goes nowhere is a broken play, said at parse time
+    from playbook_agent.plays import PlayError
+
+    with pytest.raises(PlayError, match=r"3:8: .*'reach' expects 0 < reach <= 2000 mm, got -300 mm"):
+        parse_plays("PLAY X\nAPPLICABLE offense\nROLE 1 shoot past statics -300\n")

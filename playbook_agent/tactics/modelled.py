@@ -29,7 +29,7 @@ from typing import Any
 from playbook_agent.evaluation import shot_aim
 from playbook_agent.skills import DribbleSkill, MotionRequest, SkillStatus
 from playbook_agent.tactics.ball import Shoot
-from playbook_agent.tactics.base import Param, TacticContext, register_tactic
+from playbook_agent.tactics.base import Param, TacticContext, TacticError, register_tactic
 from playbook_agent.tactics.defense import _DefenseTactic, defend_point_spot
 from playbook_agent.world import RobotState
 
@@ -161,6 +161,11 @@ class ShootPastStatics(Shoot):
 
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
+        if not 0.0 < self.reach <= 2.0:
+            raise TacticError(
+                "tactic 'shoot_past_statics' parameter 'reach' expects 0 < reach <= 2000 mm, "
+                f"got {self.reach * 1000:g} mm"
+            )
         self.mode, self.role = "A", None
         self._reset_carry()
 
