@@ -156,7 +156,7 @@ class ShootPastStatics(Shoot):
         "shoot; when robots holding the opponent model's static spots close the shot, first carry the ball to "
         "where they leave it open (opponent model; without it, shoot A)"
     )
-    mode = "A"
+    mode = "A"  # Shoot's parameters, fixed: aim at the widest open angle
     role = None
 
     def __init__(self, *args, **kwargs) -> None:
@@ -166,7 +166,6 @@ class ShootPastStatics(Shoot):
                 "tactic 'shoot_past_statics' parameter 'reach' expects 0 < reach <= 2000 mm, "
                 f"got {self.reach * 1000:g} mm"
             )
-        self.mode, self.role = "A", None
         self._reset_carry()
 
     def _reset_carry(self) -> None:
