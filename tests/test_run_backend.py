@@ -11,10 +11,17 @@ import pytest
 from experiments.run_backend import run
 
 
-def _free_port() -> int:
-    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+def _free_ports(n: int) -> tuple[int, ...]:
+    """``n`` distinct free loopback UDP ports: the sockets are held open together while the ports are picked,
+    since a port freed by one probe may be handed out again to the next (two servers would then share it)."""
+    sockets = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(n)]
+    try:
+        for s in sockets:
+            s.bind(("127.0.0.1", 0))
+        return tuple(s.getsockname()[1] for s in sockets)
+    finally:
+        for s in sockets:
+            s.close()
 
 
 def test_run_on_the_embedded_sim() -> None:
@@ -42,7 +49,7 @@ def test_real_time_serve_and_run() -> None:
     pytest.importorskip("google.protobuf")
     from experiments.run_backend import serve
 
-    ports = tuple(_free_port() for _ in range(5))
+    ports = _free_ports(5)
     ready = threading.Event()
     out: dict = {}
     kwargs = {
