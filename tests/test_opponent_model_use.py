@@ -163,8 +163,8 @@ def _default_with_swarm():
 
 def test_the_default_books_model_plays_answer_what_the_model_found():
     """playbook-model (model plays first) with the default book: statics with a single chaser the overload
-    plays, an attack side the guard, circle defenders with a single chaser the
-    rebound attack — and the plain team none of them."""
+    plays, an attack side the guard, circle defenders with a single chaser the rebound attack — and the plain
+    team none of them; a swarm the general plays (the swarm plays are in a file of their own)."""
     from types import SimpleNamespace
 
     import experiments  # noqa: F401  (registers the teams)
@@ -199,11 +199,11 @@ def test_the_default_books_model_plays_answer_what_the_model_found():
         assert general and not general & expected
     # the swarm plays are out of the default book (plays/defense/swarm.play): a swarm gets the general plays,
     # and with that file included, the swarm plays
+    with_swarm = PlaybookTeam(ctx, playbook=_default_with_swarm(), opponent_model=True, model_plays_first=True)
     for ball, expected in (((-0.6, 0.0), {"Swarm Defense"}), ((0.3, 0.0), {"Swarm Outlet"})):
         world = _world(30.0, theirs, ball=ball, ours=((-1.2, 0.0), (-0.9, 0.5)))
         found = set(model_team._applicable(_ctx(world, swarm), GameState()))
         assert found == set(plain._applicable(_ctx(world), GameState())) and not found & expected
-        with_swarm = PlaybookTeam(ctx, playbook=_default_with_swarm(), opponent_model=True, model_plays_first=True)
         assert set(with_swarm._applicable(_ctx(world, swarm), GameState())) == expected, (ball, expected)
 
 
