@@ -273,6 +273,12 @@ def test_circle_defenders_radii_goalie_and_role_structure_are_recovered(circle_m
     r1, r2 = roles.circle_radii
     assert abs(r1 - 1.0) < 0.05 and abs(r2 - 1.6) < 0.05, roles.circle_radii
     assert {r.robot_id: r.role for r in roles.roles}[1] == "circle" and roles.roles[2].robot_id == 2
+    # how far round their goal the circles go: they follow the ball's bearing, clamped to ±0.65 rad (the
+    # ball of this game reached the clamp on the +y side only); the other roles have no bearings
+    for circle in roles.roles[1:3]:
+        lo, hi = circle.bearings
+        assert abs(hi - 0.65) < 0.08 and -0.7 < lo < -0.2, circle
+    assert all(r.bearings is None for r in roles.roles if r.role != "circle")
     ball = est.robots_to_ball(circle_model)
     assert ball.sent == 1 and ball.sent_ids == (3,)
     summary = est.summarize(circle_model)

@@ -262,3 +262,64 @@ def test_shoot_past_statics_carries_the_ball_out_of_a_static_robots_shadow_only_
 
     with pytest.raises(PlayError, match=r"3:8: .*'reach' expects 0 < reach <= 2000 mm, got -300 mm"):
         parse_plays("PLAY X\nAPPLICABLE offense\nROLE 1 shoot past statics -300\n")
+
+
+def _circle_summary(seconds: float = 40.0, radius: float = 1.0, clamp: float = 0.5):
+    """A model of an opponent whose robot 1 keeps to a circle of ``radius`` about their goal centre at the
+    ball's bearing (clamped to ±``clamp`` rad), with a goalie (robot 0) between the ball and the goal centre
+    and a chaser (robot 2) on the ball; the ball sweeps across their half."""
+    model = OpponentModel(FIELD, name="test")
+    gx = FIELD.half_length
+    dt = 1 / 60
+    for k in range(int(seconds / dt)):
+        t = k * dt
+        ball = (0.2 + 0.3 * math.sin(0.7 * t), 0.9 * math.sin(0.5 * t))
+        phi = math.atan2(ball[1], gx - ball[0])
+        c = min(max(phi, -clamp), clamp)
+        goalie_y = ball[1] * 0.12 / (gx - ball[0])
+        theirs = [(gx - 0.12, goalie_y, 0.0, 0.0), (gx - radius * math.cos(c), radius * math.sin(c), 0.0, 0.0)]
+        theirs.append((ball[0] + 0.15, ball[1], 0.0, 0.0))
+        model.update(_world(t, theirs, ball=ball))
+    return summarize(model)
+
+
+def test_shoot_past_statics_carries_past_circle_defenders_where_their_bearings_end():
+    from playbook_agent.evaluation import shot_aim
+
+    summary = _circle_summary()
+    (circle,) = [r for r in summary.roles.roles if r.role == "circle"]
+    assert circle.radius == pytest.approx(1.0, abs=0.05)
+    lo, hi = circle.bearings
+    assert lo == pytest.approx(-0.5, abs=0.1) and hi == pytest.approx(0.5, abs=0.1)
+    gx = FIELD.half_length
+    # the ball 1.4 m out at bearing 0.4: the circle defender stands on the line to the goal and closes it
+    phi = 0.4
+    ball = (gx - 1.4 * math.cos(phi), 1.4 * math.sin(phi))
+    defender = (gx - math.cos(phi), math.sin(phi))
+    goalie = (gx - 0.12, ball[1] * 0.12 / (gx - ball[0]))
+    chaser = (ball[0] - 0.4, ball[1] - 0.3)
+    world = _world(
+        40.0,
+        [(*goalie, 0.0, 0.0), (*defender, 0.0, 0.0), (*chaser, 0.0, 0.0)],
+        ball=ball,
+        ours=((ball[0] - 0.12, ball[1]),),
+    )
+    here = shot_aim(world, ball, FIELD, exclude_ours=(0,), post_margin=0.03).width
+    assert here < math.radians(4.0)
+    t = make_tactic("shoot_past_statics", 0.5)
+    point = t.carry_point(_ctx(world, summary), world.ours[0])
+    assert point is not None and math.hypot(point[0] - ball[0], point[1] - ball[1]) <= 0.5 + 1e-9
+    # out past the end of the defender's bearings (it cannot follow there), not through it toward the goal
+    assert math.atan2(point[1], gx - point[0]) > hi
+    follow = (gx - math.cos(hi), math.sin(hi))  # where the defender will stand then
+    there = shot_aim([goalie, follow], point, FIELD, post_margin=0.03).width
+    assert there >= here + math.radians(2.0)
+    # a defender that follows the ball all the way round (no bearing limit seen): nowhere to carry to
+    from dataclasses import replace
+
+    roles = tuple(replace(r, bearings=(-3.0, 3.0)) if r.role == "circle" else r for r in summary.roles.roles)
+    unlimited = replace(summary, roles=replace(summary.roles, roles=roles))
+    wide = t.carry_point(_ctx(world, unlimited), world.ours[0])
+    assert wide is None or math.hypot(gx - wide[0], wide[1]) > 1.0 + 0.2
+    # without the model: shoot A
+    assert make_tactic("shoot_past_statics").carry_point(_ctx(world), world.ours[0]) is None

@@ -581,6 +581,9 @@ class RoleEstimate:
         evidence: The share of the robot's time behind the role (goalie time, time on the spot, time within
             the radius band, time within 0.5 m of the ball; 1 − the largest of the last two for a support).
         seconds: The robot's observed seconds (s).
+        bearings: For ``"circle"``, the range of its bearing from their goal centre (rad; 0 points from their
+            goal straight down the field, > 0 toward +y): the 2nd and 98th weighted percentiles of its
+            occupancy cells within 0.15 m of the circle — how far round the goal it goes. None otherwise.
     """
 
     robot_id: int
@@ -589,6 +592,7 @@ class RoleEstimate:
     centre: tuple[float, float] | None
     evidence: float
     seconds: float
+    bearings: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -625,6 +629,26 @@ def _steady_distance(edges: np.ndarray, h: np.ndarray, band: float) -> tuple[flo
     mode = float((w * centres[lo:hi]).sum() / w.sum())
     inside = (centres >= mode - band) & (centres <= mode + band)
     return mode, float(h[inside].sum()) / total
+
+
+def _circle_bearings(
+    model: OpponentModel, robot_id: int, radius: float, band: float = 0.15
+) -> tuple[float, float] | None:
+    """The 2nd–98th weighted percentile range of the bearings (from their goal centre) of a robot's occupancy
+    cells within ``band`` of the circle of ``radius`` (rad), or None when it has no such cells."""
+    cx, cy = model.grid.centres()
+    gx = model.field.half_length
+    w = model.occupancy_grid(robot_id)
+    on = (np.abs(np.hypot(gx - cx, cy) - radius) <= band) & (w > 0)
+    if not on.any():
+        return None
+    phi = np.arctan2(cy[on], gx - cx[on])
+    wt = w[on]
+    order = np.argsort(phi)
+    phi, cum = phi[order], np.cumsum(wt[order]) / wt.sum()
+    lo = float(phi[min(int(np.searchsorted(cum, 0.02)), len(phi) - 1)])
+    hi = float(phi[min(int(np.searchsorted(cum, 0.98)), len(phi) - 1)])
+    return lo, hi
 
 
 def role_structure(
@@ -676,7 +700,8 @@ def role_structure(
         bw, bs, bss = model.bearing[s]
         bearing_std = math.sqrt(max(bss / bw - (bs / bw) ** 2, 0.0)) if bw > 0 else 0.0
         if share >= circle_share and bearing_std >= min_bearing_std:
-            roles.append(RoleEstimate(rid, "circle", radius, None, share, seconds))
+            bearings = _circle_bearings(model, rid, radius)
+            roles.append(RoleEstimate(rid, "circle", radius, None, share, seconds, bearings))
             continue
         if rid in ball.sent_ids:
             roles.append(RoleEstimate(rid, "attacker", None, None, follow[rid], seconds))

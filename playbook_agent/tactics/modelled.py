@@ -145,6 +145,58 @@ _HELD = 0.15  # a robot this close to a static spot is holding it (m)
 _DIRECTIONS = tuple((math.cos(a), math.sin(a)) for a in (k * math.pi / 6 for k in range(12)))
 
 
+def _circles_on_post(ctx: TacticContext, summary: Any) -> list[tuple[int, float, tuple[float, float] | None]]:
+    """(id, radius, bearings) of the model's circle defenders that are on their circle now (within 0.15 m)."""
+    by_id = {r.id: r for r in ctx.world.theirs}
+    gx = ctx.field.half_length
+    out = []
+    for role in summary.roles.roles:
+        r = by_id.get(role.robot_id)
+        if role.role != "circle" or role.radius is None or r is None:
+            continue
+        if abs(math.hypot(gx - r.x, r.y) - role.radius) <= _HELD:
+            out.append((role.robot_id, role.radius, role.bearings))
+    return out
+
+
+def _on_circle(f: Any, radius: float, bearings: tuple[float, float] | None, p: Point) -> Point:
+    """Where a circle defender of ``radius`` stands for a ball at ``p``: at the ball's bearing from their goal
+    centre, kept within ``bearings``."""
+    gx = f.half_length
+    phi = math.atan2(p[1], gx - p[0])
+    if bearings is not None:
+        phi = min(max(phi, bearings[0]), bearings[1])
+    return gx - radius * math.cos(phi), radius * math.sin(phi)
+
+
+def _path_clear(f: Any, circles: list[Any], a: Point, p: Point) -> bool:
+    """Whether a ball carried from ``a`` to ``p`` keeps 0.22 m from every circle defender following it."""
+    for s in (0.25, 0.5, 0.75):
+        q = (a[0] + (p[0] - a[0]) * s, a[1] + (p[1] - a[1]) * s)
+        for _, radius, bearings in circles:
+            c = _on_circle(f, radius, bearings, q)
+            if math.hypot(q[0] - c[0], q[1] - c[1]) < 0.22:
+                return False
+    return True
+
+
+def _goalie_on_post(ctx: TacticContext, summary: Any):
+    """Their goalie's place for a ball at p, from the model's fit of its y on the ball's y (at its x now; the
+    fit's y kept inside the posts), or None without a seen goalie or a fit."""
+    g = summary.goalie
+    if g is None or g.robot_id is None or not (math.isfinite(g.gain) and math.isfinite(g.offset)):
+        return None
+    me = next((r for r in ctx.world.theirs if r.id == g.robot_id), None)
+    if me is None:
+        return None
+    reach = ctx.field.goal_width / 2
+
+    def place(p: Point) -> Point:
+        return me.x, min(max(g.gain * p[1] + g.offset, -reach), reach)
+
+    return place
+
+
 @register_tactic
 class ShootPastStatics(Shoot):
     """``shoot A``, but a shot closed by robots that hold static spots is first carried to where they leave it
@@ -181,10 +233,15 @@ class ShootPastStatics(Shoot):
     def carry_point(self, ctx: TacticContext, me: RobotState) -> tuple[float, float] | None:
         """Where to carry the ball before shooting, or None to shoot from where it is."""
         summary = model_ready(ctx)
-        if summary is None or not summary.statics:
+        if summary is None:
+            return None
+        theirs = [(r.x, r.y) for r in ctx.world.theirs]
+        circles = _circles_on_post(ctx, summary)
+        if circles:
+            return self._past_circles(ctx, summary, theirs, circles)
+        if not summary.statics:
             return None
         spots = [(s.x, s.y) for s in summary.statics if s.fraction >= 0.3]
-        theirs = [(r.x, r.y) for r in ctx.world.theirs]
         held = [p for p in theirs if any(math.hypot(p[0] - s[0], p[1] - s[1]) < _HELD for s in spots)]
         if not held:
             return None
@@ -195,6 +252,17 @@ class ShootPastStatics(Shoot):
         if now >= _OPEN_ENOUGH or shot_aim(free, (b.x, b.y), f, post_margin=0.03).width < now + _CARRY_GAIN:
             return None  # open already, or not the statics that close it
         best, best_score = None, now + _CARRY_GAIN
+        for r, (x, y) in self._candidates(ctx, theirs):
+            score = shot_aim(held, (x, y), f, post_margin=0.03).width - math.radians(1.0) * r
+            if score > best_score:
+                best, best_score = (x, y), score
+        return best
+
+    def _candidates(self, ctx: TacticContext, theirs: list[Point]):
+        """(distance, point) of the carry candidates: 12 directions × 0.25 m, 0.4 m and ``reach`` from the ball,
+        in the field, out of their defense area, at most 0.15 m back, 0.25 m clear of their robots."""
+        f = ctx.field
+        b = ctx.world.ball
         hx, hy = f.half_length - 0.2, f.half_width - 0.2
         ax, ay = f.half_length - f.defense_depth - 0.15, f.defense_width / 2 + 0.15
         for r in (0.25, 0.4, self.reach):
@@ -204,9 +272,47 @@ class ShootPastStatics(Shoot):
                     continue
                 if any(math.hypot(x - p[0], y - p[1]) < 0.25 for p in theirs):
                     continue
-                score = shot_aim(held, (x, y), f, post_margin=0.03).width - math.radians(1.0) * r
-                if score > best_score:
-                    best, best_score = (x, y), score
+                yield r, (x, y)
+
+    def _past_circles(self, ctx: TacticContext, summary: Any, theirs: list[Point], circles: list[Any]) -> Point | None:
+        """The carry point against circle defenders: where the robots on their posts — each circle defender on
+        its circle at the ball's bearing from their goal centre (within the bearings the model saw it take),
+        their goalie where the model's fit of its y on the ball's puts it, the robots on static spots where
+        they stand — would leave the widest shot; None when no candidate opens the shot by 3° or more. The
+        carry must not run into a circle defender on the way (one that follows the ball stands on the path to
+        a point nearer their goal at the same bearing: only past the end of its bearings is there a way in)."""
+        f = ctx.field
+        b = ctx.world.ball
+        now = shot_aim(theirs, (b.x, b.y), f, post_margin=0.03).width
+        if now >= _OPEN_ENOUGH:
+            return None
+        on_post = {rid for rid, _, _ in circles}
+        fixed = []
+        if summary.statics:
+            spots = [(s.x, s.y) for s in summary.statics if s.fraction >= 0.3]
+            fixed = [
+                (r.x, r.y)
+                for r in ctx.world.theirs
+                if r.id not in on_post and any(math.hypot(r.x - s[0], r.y - s[1]) < _HELD for s in spots)
+            ]
+        goalie = _goalie_on_post(ctx, summary)
+
+        def posts(p: Point) -> list[Point]:
+            out = [_on_circle(f, radius, bearings, p) for _, radius, bearings in circles] + fixed
+            if goalie is not None:
+                out.append(goalie(p))
+            return out
+
+        best, best_score = None, now + _CARRY_GAIN
+        for r, (x, y) in self._candidates(ctx, theirs):
+            ahead = [_on_circle(f, radius, bearings, (x, y)) for _, radius, bearings in circles]
+            if any(math.hypot(x - q[0], y - q[1]) < 0.25 for q in ahead):
+                continue
+            if not _path_clear(f, circles, (b.x, b.y), (x, y)):
+                continue
+            score = shot_aim(posts((x, y)), (x, y), f, post_margin=0.03).width - math.radians(1.0) * r
+            if score > best_score:
+                best, best_score = (x, y), score
         return best
 
     def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
