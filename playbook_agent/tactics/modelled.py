@@ -14,7 +14,10 @@ using them still does something sensible — and the difference the model makes 
 * ``shoot_past_statics reach`` — shoot; but when robots standing on the model's static spots close the shot
   from the ball (it is narrower than 4° and opens by 3° or more without them), first carry the ball up to
   ``reach`` m to the point where those robots — which hold their spots rather than follow the ball — leave the
-  widest shot, then shoot (at most 2.5 s of carrying). Fallback: ``shoot A``.
+  widest shot, then shoot (at most 2.5 s of carrying). Against circle defenders on their circles the
+  candidates are scored with each defender moved to the candidate's bearing on its circle (within the bearings
+  the model saw it take) and their goalie where the model's fit puts it, and a carry must not run into a
+  defender that follows it: the open shots are past the end of a defender's bearings. Fallback: ``shoot A``.
 * ``guard_attack_side`` — hold a defensive spot on the side (our team frame) their attacks come from, toward
   the ball: with the model on their lane, 0.75 m in front of our goal line at the mean y of their ball in our
   half (kept 0.3–0.8 of the half-width out on that side), where a wing attack carries the ball to; without
