@@ -173,8 +173,9 @@ def _on_circle(f: Any, radius: float, bearings: tuple[float, float] | None, p: P
 
 
 def _path_clear(f: Any, circles: list[Any], a: Point, p: Point) -> bool:
-    """Whether a ball carried from ``a`` to ``p`` keeps 0.22 m from every circle defender following it."""
-    for s in (0.25, 0.5, 0.75):
+    """Whether a ball carried from ``a`` to ``p`` keeps 0.22 m from every circle defender following it, on the
+    way and there."""
+    for s in (0.25, 0.5, 0.75, 1.0):
         q = (a[0] + (p[0] - a[0]) * s, a[1] + (p[1] - a[1]) * s)
         for _, radius, bearings in circles:
             c = _on_circle(f, radius, bearings, q)
@@ -308,9 +309,6 @@ class ShootPastStatics(Shoot):
 
         best, best_score = None, now + _CARRY_GAIN
         for r, (x, y) in self._candidates(ctx, theirs):
-            ahead = [_on_circle(f, radius, bearings, (x, y)) for _, radius, bearings in circles]
-            if any(math.hypot(x - q[0], y - q[1]) < 0.25 for q in ahead):
-                continue
             if not _path_clear(f, circles, (b.x, b.y), (x, y)):
                 continue
             score = shot_aim(posts((x, y)), (x, y), f, post_margin=0.03).width - math.radians(1.0) * r
