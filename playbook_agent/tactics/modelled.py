@@ -148,6 +148,17 @@ _HELD = 0.15  # a robot this close to a static spot is holding it (m)
 _DIRECTIONS = tuple((math.cos(a), math.sin(a)) for a in (k * math.pi / 6 for k in range(12)))
 
 
+def _held_statics(ctx: TacticContext, summary: Any, skip: set[int] | frozenset[int] = frozenset()) -> list[Point]:
+    """Where their robots that stand within 0.15 m of one of the model's static spots (held for 30 % of the
+    time or more) are now, leaving out the ids in ``skip``."""
+    spots = [(s.x, s.y) for s in summary.statics if s.fraction >= 0.3]
+    return [
+        (r.x, r.y)
+        for r in ctx.world.theirs
+        if r.id not in skip and any(math.hypot(r.x - sx, r.y - sy) < _HELD for sx, sy in spots)
+    ]
+
+
 def _circles_on_post(ctx: TacticContext, summary: Any) -> list[tuple[int, float, tuple[float, float] | None]]:
     """(id, radius, bearings) of the model's circle defenders that are on their circle now (within 0.15 m)."""
     by_id = {r.id: r for r in ctx.world.theirs}
@@ -243,10 +254,7 @@ class ShootPastStatics(Shoot):
         circles = _circles_on_post(ctx, summary)
         if circles:
             return self._past_circles(ctx, summary, theirs, circles)
-        if not summary.statics:
-            return None
-        spots = [(s.x, s.y) for s in summary.statics if s.fraction >= 0.3]
-        held = [p for p in theirs if any(math.hypot(p[0] - s[0], p[1] - s[1]) < _HELD for s in spots)]
+        held = _held_statics(ctx, summary)
         if not held:
             return None
         f = ctx.field
@@ -290,15 +298,7 @@ class ShootPastStatics(Shoot):
         now = shot_aim(theirs, (b.x, b.y), f, post_margin=0.03).width
         if now >= _OPEN_ENOUGH:
             return None
-        on_post = {rid for rid, _, _ in circles}
-        fixed = []
-        if summary.statics:
-            spots = [(s.x, s.y) for s in summary.statics if s.fraction >= 0.3]
-            fixed = [
-                (r.x, r.y)
-                for r in ctx.world.theirs
-                if r.id not in on_post and any(math.hypot(r.x - s[0], r.y - s[1]) < _HELD for s in spots)
-            ]
+        fixed = _held_statics(ctx, summary, skip={rid for rid, _, _ in circles})
         goalie = _goalie_on_post(ctx, summary)
 
         def posts(p: Point) -> list[Point]:
