@@ -1,0 +1,35 @@
+"""s34 pilots against the swarm (docs/results/pilots_opponent_model_s34_swarm_seeds1540-1639.json): one arm of
+the opponent-model benchmark for a variant book, run from a worktree of e71fce6 as
+
+    python variants_s34.py playbook-model:BOOK/default.plb swarm 50 SEED OUT.json    (SEED 1540 and 1590)
+
+where BOOK is a copy of plays/ with one edit:
+
+* book_nb: offense/attack.play, Build Up From The Back: APPLICABLE offense our-side
+  -> APPLICABLE offense our-side !opp_swarms_ball
+* book_sc: defense/modelled.play gains the play
+      PLAY Swarm Clear
+      APPLICABLE offense our-side opp_swarms_ball
+      DONE success their-side
+      DONE failure !offense
+      TIMEOUT 8
+      ROLE 1 clear
+      ROLE 2 block 300 700 1
+      ROLE 3 position for loose ball { C { A 600 0 } 500 }
+      ROLE 4 block 300 700 -1
+"""
+
+import json
+import os
+import sys
+
+sys.path.insert(0, os.getcwd())
+
+from experiments.bench_opponent_model import play_series  # noqa: E402
+
+if __name__ == "__main__":
+    arm, opp, games, seed, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
+    record = play_series(arm, opp, games, 2.0, seed)
+    print(record["scores"])
+    with open(out, "w") as fh:
+        json.dump(record, fh)
