@@ -3,7 +3,8 @@ the opponent-model benchmark for a variant book, run from a worktree of e71fce6 
 
     python variants_s34.py playbook-model:BOOK/default.plb swarm 50 SEED OUT.json    (SEED 1540 and 1590)
 
-where BOOK is a copy of plays/ with one edit:
+where BOOK is a copy of plays/ with one edit (the model's team plays the plays written for a finding
+first, so the new plays take over wherever they apply):
 
 * book_nb: offense/attack.play, Build Up From The Back: APPLICABLE offense our-side
   -> APPLICABLE offense our-side !opp_swarms_ball
@@ -17,6 +18,18 @@ where BOOK is a copy of plays/ with one edit:
       ROLE 2 block 300 700 1
       ROLE 3 position for loose ball { C { A 600 0 } 500 }
       ROLE 4 block 300 700 -1
+* book_sh: defense/modelled.play gains the play
+      PLAY Swarm Hold
+      APPLICABLE offense opp_swarms_ball {ball_x_lt -600}
+      DONE success {ball_x_gt -300}
+      DONE failure !offense
+      TIMEOUT 10
+      OROLE 1 best_shot
+      OROLE 2 closest_to_shot
+      ROLE 1 active def
+      ROLE 2 block 300 700 1
+      ROLE 3 mark 1 shot
+      ROLE 4 mark 2 our-goal
 """
 
 import json
