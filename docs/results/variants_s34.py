@@ -3,6 +3,8 @@ the opponent-model benchmark for a variant book, run from a worktree of e71fce6 
 
     python variants_s34.py playbook-model:BOOK/default.plb swarm 50 SEED OUT.json    (SEED 1540 and 1590)
 
+(the runner is variants_s33.py's, which this file calls)
+
 where BOOK is a copy of plays/ with one edit (the model's team plays the plays written for a finding
 first, so the new plays take over wherever they apply):
 
@@ -32,17 +34,8 @@ first, so the new plays take over wherever they apply):
       ROLE 4 mark 2 our-goal
 """
 
-import json
 import os
-import sys
-
-sys.path.insert(0, os.getcwd())
-
-from experiments.bench_opponent_model import play_series  # noqa: E402
+import runpy
 
 if __name__ == "__main__":
-    arm, opp, games, seed, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]
-    record = play_series(arm, opp, games, 2.0, seed)
-    print(record["scores"])
-    with open(out, "w") as fh:
-        json.dump(record, fh)
+    runpy.run_path(os.path.join(os.path.dirname(os.path.abspath(__file__)), "variants_s33.py"), run_name="__main__")
