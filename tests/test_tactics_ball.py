@@ -112,6 +112,27 @@ def test_clear_kicks_up_field():
     assert math.cos(req.target.theta) > 0.5  # facing the far end
 
 
+def test_clear_hurry_kicks_a_caged_ball_straight_on_where_aim_turns_to_the_open_far_end():
+    # the ball on the front of our robot deep in our half, facing 40° off up-field; a presser stands right in
+    # front: the aimed clear turns toward the open stretch first (no kick yet), the hurried one kicks now
+    me = robot(1, -1.1, -0.2, math.radians(40))
+    reach = 0.09 + 0.0215
+    ball = (me.x + math.cos(me.theta) * reach, me.y + math.sin(me.theta) * reach)
+    cage = [robot(1, ball[0] + 0.15, ball[1] + 0.1), robot(2, ball[0] + 0.05, ball[1] - 0.2)]
+    w = world([me], cage, ball=ball)
+    aimed = make_tactic("clear").tick(ctx_for(w), 1)
+    hurried = make_tactic("clear", "hurry").tick(ctx_for(w), 1)
+    assert aimed.kick == 0.0
+    assert hurried.kick > 0.0 and abs(hurried.target.theta - me.theta) < 0.05
+    # facing our own goal the hurried clear does not kick straight on: it lines up like the aimed one
+    back = robot(1, -1.1, -0.2, math.radians(150))
+    ball = (back.x + math.cos(back.theta) * reach, back.y + math.sin(back.theta) * reach)
+    w = world([back], cage, ball=ball)
+    assert make_tactic("clear", "hurry").tick(ctx_for(w), 1).kick == 0.0
+    with pytest.raises(TacticError, match="mode"):
+        make_tactic("clear", "fast")
+
+
 def test_pass_aborts_without_its_receiver_and_aims_at_the_receiver_otherwise():
     w = world([robot(1, -0.3, 0.0), robot(2, 1.0, 0.5)], ball=(0.0, 0.0))
     lost = make_tactic("pass", 3)

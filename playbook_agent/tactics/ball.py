@@ -192,14 +192,29 @@ class Clear(_KickTactic):
     """Kick the ball up-field, away from danger: at the widest open stretch of the far end of the field. A robot
     already coming at the ball up-field (within 0.6 m, its approach within about 66° of +x) clears straight on
     when that way is open at the far end, or when no opponent stands within 0.22 m of the first 0.6 m of it
-    (no time spent going round the ball to line up on a better direction)."""
+    (no time spent going round the ball to line up on a better direction). ``clear hurry`` goes straight on
+    whenever that way is up-field at all, open or not: for a ball caged by pressing opponents, where lining up
+    on an open direction takes longer than they leave."""
 
     name = "clear"
+    params = (
+        Param(
+            "mode",
+            "choice",
+            "aim",
+            ("aim", "hurry"),
+            "aim (default) as above; hurry: straight on whenever that way is within 90° of up-field, open or not",
+        ),
+    )
     doc = "kick the ball up-field, away from danger"
 
     def _tick(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
         f = ctx.field
         b = ctx.world.ball
+        if self.mode == "hurry":
+            way = self._straight_on(ctx, me)
+            if way is not None:
+                return self._kick(ctx, me, (b.x + way[0] * 2.0, b.y + way[1] * 2.0), ctx.kick_max_speed, 0.35)
         x = f.half_length
         edge = f.half_width - 0.15
         others = obstacles_from_world(ctx.world, exclude_ours=(me.id,))
@@ -220,6 +235,22 @@ class Clear(_KickTactic):
         self.aim = aim
         target = aim.target if aim.is_open else (x, 0.0)
         return self._kick(ctx, me, target, ctx.kick_max_speed, 0.15)
+
+    @staticmethod
+    def _straight_on(ctx: TacticContext, me: RobotState) -> tuple[float, float] | None:
+        """``hurry``: the way the ball would go with no time spent lining up — the robot's heading when the
+        ball is on its front, else the line from the robot through the ball when it is within 0.6 m — if that
+        way is up-field (within 90° of +x); None otherwise."""
+        b = ctx.world.ball
+        if ball_on_front(me, b.x, b.y, ctx.spec(me.id), slack=0.02):
+            ux, uy = math.cos(me.theta), math.sin(me.theta)
+        else:
+            dx, dy = b.x - me.x, b.y - me.y
+            d = math.hypot(dx, dy)
+            if not 1e-6 < d < 0.6:
+                return None
+            ux, uy = dx / d, dy / d
+        return (ux, uy) if ux > 0.0 else None
 
     def __init__(self, *args, **kwargs) -> None:
         super().__init__(*args, **kwargs)
