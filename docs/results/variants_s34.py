@@ -32,6 +32,7 @@ first, so the new plays take over wherever they apply):
       ROLE 2 block 300 700 1
       ROLE 3 mark 1 shot
       ROLE 4 mark 2 our-goal
+* book_sch: book_sc with ROLE 1 clear hurry (needs a58a51d or later, where `clear` takes the mode)
 """
 
 import os
