@@ -10,6 +10,7 @@ import pytest
 
 from experiments import scenarios_ball as sb
 from playbook_agent.evaluation import Circle
+from playbook_agent.skills.ball import BALL_RADIUS
 from playbook_agent.tactics import TacticContext, TacticError, TacticStatus, make_tactic, registered_tactics
 from playbook_agent.world import BallState, RobotState, WorldModel
 from sslenv.field import get_field
@@ -116,7 +117,7 @@ def test_clear_hurry_kicks_a_caged_ball_straight_on_where_aim_turns_to_the_open_
     # the ball on the front of our robot deep in our half, facing 40° off up-field; a presser stands right in
     # front: the aimed clear turns toward the open stretch first (no kick yet), the hurried one kicks now
     me = robot(1, -1.1, -0.2, math.radians(40))
-    reach = 0.09 + 0.0215
+    reach = omnibot().radius + BALL_RADIUS  # the ball touching the robot's front
     ball = (me.x + math.cos(me.theta) * reach, me.y + math.sin(me.theta) * reach)
     cage = [robot(1, ball[0] + 0.15, ball[1] + 0.1), robot(2, ball[0] + 0.05, ball[1] - 0.2)]
     w = world([me], cage, ball=ball)
