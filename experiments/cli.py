@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -541,10 +542,18 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
     try:
-        return handlers[args.command](args)
+        code = handlers[args.command](args)
+        sys.stdout.flush()  # here, where a closed pipe is caught below, not at the interpreter's exit
+        return code
     except (ValueError, FileNotFoundError) as error:
         print(f"ssl-soccer {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        # the reader of our output went away (``ssl-soccer compare A B | head``): stop quietly, as a Unix filter
+        # does, and keep the interpreter from reporting the same error again when it flushes stdout at exit
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 141  # 128 + SIGPIPE, what a shell reports for a filter killed by it
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -237,3 +237,24 @@ def test_every_help_text_renders(capsys):
             main(argv)
         assert exc.value.code == 0, argv
         assert "usage:" in capsys.readouterr().out
+
+
+def test_a_closed_output_pipe_ends_the_command_quietly(tmp_path):
+    """`ssl-soccer compare A B | head -1`: when the reader of stdout goes away the command stops without a
+    traceback (it printed one from `print` before) and reports SIGPIPE's shell status."""
+    import subprocess
+    import sys
+
+    games = {"results": [{"seed": s, "score_blue": s % 3, "score_yellow": 1} for s in range(40)]}
+    (tmp_path / "a.json").write_text(json.dumps(games))
+    (tmp_path / "b.json").write_text(json.dumps(games))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "experiments.cli", "compare", str(tmp_path / "a.json"), str(tmp_path / "b.json")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        cwd=os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
+    )
+    proc.stdout.close()  # the reader is gone before the command writes anything
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 141, err
+    assert "Traceback" not in err and "BrokenPipe" not in err, err
