@@ -235,6 +235,8 @@ def _cmd_match(args: argparse.Namespace) -> int:
             sh = summarise_shots(s for s in result.shots if s["team"] == colour)
             outcomes = ", ".join(f"{o} {n}" for o, n in sh["by_outcome"].items() if n)
             print(f"shots by {colour}: {sh['shots']} ({outcomes or 'none'})")
+        if result.possession is not None:
+            print("possession: " + _possession_line(result.possession))
     if args.json:
         print(f"result: {result.save(args.json)}")
     return 0
@@ -323,9 +325,22 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
             outcomes = ", ".join(f"{o} {n}" for o, n in sh["by_outcome"].items() if n)
             paths = ", ".join(f"{k} {v['goals']}/{v['shots']}" for k, v in sh["by_path"].items() if v["shots"])
             print(f"  shots {sh['shots']}: {outcomes or 'none'}; goals/shots by who stood in the path: {paths}")
+        if "possession" in summary["goal_anatomy"]:
+            print("possession: " + _possession_line(summary["goal_anatomy"]["possession"]))
     if args.json:
         print(f"summary: {save(summary, args.json)}")
     return 0
+
+
+def _possession_line(p: dict) -> str:
+    """One line of a possession summary (``--anatomy``): shares of the ball in play and each side's spells."""
+    sides = ("blue", "loose", "yellow")
+    share = ", ".join(f"{s} {100 * p['share'][s]:.0f} %" for s in sides if p["share"][s] is not None)
+    spells = []
+    for team in ("blue", "yellow"):
+        n, median = p["spells"][team], p["median_spell_s"][team]
+        spells.append(f"{team} {n} spell{'' if n == 1 else 's'}" + (f", median {median:.2f} s" if n else ""))
+    return f"{share or 'the ball was never in play'} of the time in play ({'; '.join(spells)})"
 
 
 def _goal_line(g: dict) -> str:
@@ -470,6 +485,10 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         print("the opponent's shots by outcome (before -> after):")
         for outcome, n in before["shots_against"]["by_outcome"].items():
             print(f"  {outcome:26s} {n:4d} -> {after['shots_against']['by_outcome'].get(outcome, 0):4d}")
+        if "possession" in before and "possession" in after:
+            print("possession (before -> after):")
+            print(f"  before: {_possession_line(before['possession'])}")
+            print(f"  after:  {_possession_line(after['possession'])}")
     return 0
 
 

@@ -40,6 +40,8 @@ class MatchResult:
         goal_frames: The goal replay pictures written (``goal_frames=DIR``), in order.
         goals: With ``goal_anatomy``, one record per goal, in order (:mod:`experiments.goal_anatomy`).
         shots: With ``goal_anatomy``, one record per shot (a kick at a goal mouth) of either team, in order.
+        possession: With ``goal_anatomy``, who had the ball while it was in play: seconds, shares and spells
+            (:mod:`experiments.possession_share`); None without.
     """
 
     blue: str
@@ -59,6 +61,7 @@ class MatchResult:
     goal_frames: list[str] = field(default_factory=list)
     goals: list[dict[str, Any]] = field(default_factory=list)
     shots: list[dict[str, Any]] = field(default_factory=list)
+    possession: dict[str, Any] | None = None
 
     @property
     def winner(self) -> str:
@@ -162,12 +165,15 @@ def play_match(
 
         replay = GoalReplay(goal_frames, env.field, env.match.n_blue)
 
-    anatomy = None
+    anatomy = possession = None
     if goal_anatomy:
         from experiments.goal_anatomy import GoalAnatomy
 
         reach = float(np.min(env.match.world.touch_distance)) - 0.01
         anatomy = GoalAnatomy(env.field, env.match.n_blue, reach=reach)
+        from experiments.possession_share import PossessionShare
+
+        possession = PossessionShare()
 
     obs, _ = env.reset(seed=seed)
     if recorder is not None:
@@ -201,9 +207,19 @@ def play_match(
                 if event.startswith("goal_"):
                     replay.goal(event[len("goal_") :], signs)
             replay.record(env.match.time, env.match.world, teams, signs)
-        if anatomy is not None:
+        if anatomy is not None and possession is not None:
             referee = env.match.referee
             anatomy.record(env.match.time, env.match.world, teams, {t: referee.team_sign(t) for t in Team})
+            world = env.match.world
+            rows = world.robots[:, 0:2].tolist()
+            n_blue = env.match.n_blue
+            possession.record(
+                env.match.time,
+                (float(world.ball[0]), float(world.ball[1])),
+                rows[:n_blue],
+                rows[n_blue:],
+                in_play=bool(referee.raw_state.ball_in_play),
+            )
             for event in new_events:
                 if event in ("goal_blue", "goal_yellow"):
                     scorer = event[len("goal_") :]
@@ -246,4 +262,5 @@ def play_match(
         goal_frames=[str(p) for p in replay.written] if replay is not None else [],
         goals=anatomy.goals if anatomy is not None else [],
         shots=anatomy.shots if anatomy is not None else [],
+        possession=possession.summary() if possession is not None else None,
     )

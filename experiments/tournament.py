@@ -66,6 +66,7 @@ def _game(args: tuple[str, str, str, str, float, int] | tuple[str, str, str, str
     if anatomy:
         out["goals"] = [{k: v for k, v in g.items() if k != "chain"} for g in r.goals]
         out["shots"] = r.shots
+        out["possession"] = r.possession
     return out
 
 
@@ -155,14 +156,17 @@ def run_tournament(
 
 def _anatomy(results: Sequence[dict[str, Any]]) -> dict[str, Any]:
     from experiments.goal_anatomy import summarise, summarise_shots
+    from experiments.possession_share import summarise_possession
 
     goals = [g for r in results for g in r.get("goals", ())]
     shots = [s for r in results for s in r.get("shots", ())]
+    held = [r["possession"] for r in results if r.get("possession") is not None]
     return {
         "against": summarise(g for g in goals if g["scorer"] == "yellow"),
         "for": summarise(g for g in goals if g["scorer"] == "blue"),
         "shots_against": summarise_shots(s for s in shots if s["team"] == "yellow"),
         "shots_for": summarise_shots(s for s in shots if s["team"] == "blue"),
+        **({"possession": summarise_possession(held)} if held else {}),
     }
 
 

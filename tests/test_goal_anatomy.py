@@ -194,6 +194,10 @@ def test_play_match_classifies_every_goal_of_a_real_game():
         assert any(t["team"] == "blue" for t in g["chain"])
         assert g["category"] != "no touch"
     assert any(g["category"].startswith(("shot", "push")) for g in r.goals)
+    # who had the ball while it was in play: the chaser, never the team that does not move
+    p = r.possession
+    assert p["seconds"]["blue"] > 5.0 and p["seconds"]["yellow"] == 0.0 and p["spells"]["blue"] >= 1
+    assert 10.0 < sum(p["seconds"].values()) < r.sim_time_s  # stoppages (kickoffs after the goals) not counted
 
 
 def test_a_tournament_with_anatomy_counts_the_goals_it_played():
@@ -207,6 +211,8 @@ def test_a_tournament_with_anatomy_counts_the_goals_it_played():
     assert shots["shots"] >= 1 and shots["by_outcome"]["goal"] <= out["goals_for"]
     assert out["goals_for"] >= 1
     assert all("chain" not in g for g in out["results"][0]["goals"])  # the per-game records stay small
+    held = a["possession"]
+    assert held["games"] == 1 and held["seconds"] == out["results"][0]["possession"]["seconds"]
 
 
 def test_a_shot_the_goalie_stops_is_a_save_and_one_a_blocker_deflects_in_a_goal_via_the_field_robot():
@@ -320,6 +326,19 @@ def test_compare_counts_the_anatomy_of_two_runs_over_their_shared_seeds(tmp_path
     assert main(["compare", str(tmp_path / "a.json"), str(tmp_path / "b.json")]) == 0
     out = capsys.readouterr().out
     assert "deflection (field robot)      1 ->    0" in out
+    assert "possession" not in out  # these runs did not record it
+    # runs that recorded who had the ball compare it too, over the shared seeds only
+    held = {"seconds": {"blue": 30.0, "loose": 60.0, "yellow": 10.0}, "spell_lengths_s": {"blue": [1.0], "yellow": []}}
+    for g in before["results"] + after["results"]:
+        g["possession"] = held
+    before["results"][2]["possession"] = {"seconds": {"blue": 0.0, "loose": 0.0, "yellow": 900.0},
+                                          "spell_lengths_s": {"blue": [], "yellow": [900.0]}}  # fmt: skip
+    assert paired_comparison(before, after)["goal_anatomy"]["before"]["possession"]["share"]["blue"] == 0.3
+    (tmp_path / "a.json").write_text(json.dumps(before))
+    (tmp_path / "b.json").write_text(json.dumps(after))
+    assert main(["compare", str(tmp_path / "a.json"), str(tmp_path / "b.json")]) == 0
+    out = capsys.readouterr().out
+    assert "before: blue 30 %, loose 60 %, yellow 10 % of the time in play (blue 2 spells, median 1.00 s" in out
     # a run without the anatomy compares as before, without its counts
     plain = {"results": [{k: v for k, v in g.items() if k not in ("goals", "shots")} for g in after["results"]]}
     assert "goal_anatomy" not in paired_comparison(before, plain)
