@@ -168,11 +168,10 @@ def play_match(
     anatomy = possession = None
     if goal_anatomy:
         from experiments.goal_anatomy import GoalAnatomy
+        from experiments.possession_share import PossessionShare
 
         reach = float(np.min(env.match.world.touch_distance)) - 0.01
         anatomy = GoalAnatomy(env.field, env.match.n_blue, reach=reach)
-        from experiments.possession_share import PossessionShare
-
         possession = PossessionShare()
 
     obs, _ = env.reset(seed=seed)

@@ -10,7 +10,8 @@ take sides. Stoppages (the ball not in play) are not counted; the tracker starts
 
 Reported: seconds and shares of ``blue``, ``loose`` and ``yellow``; each team's spells of possession (how many,
 and their median length). Against the shipped ``scripted`` team the playbook's games are mostly a loose ball
-(57–75 % of the time in three games of the thirty-fifth session, docs/benchmarks.md), its spells 0.2–0.5 s.
+(ten games of the thirty-fifth session, docs/benchmarks.md: blue 15 %, loose 64 %, yellow 21 %; our spells
+0.28 s median, theirs 0.43 s).
 
 Example (one second at 60 Hz: blue alone at the ball for half of it, then nobody):
     >>> share = PossessionShare()
