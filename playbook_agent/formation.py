@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from playbook_agent.motion import Go2Point, Go2PointConfig, MotionTarget
-from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, keeps_away
+from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, frames_view, keeps_away
 from sslenv.policies.base import TeamContext
 from sslenv.referee import kickoff_formation
 from sslenv.types import RefereeCommand
@@ -82,7 +82,7 @@ class FormationTeam:
         """Track, plan and command every robot of the team."""
         if not observations:
             return {}
-        view = next(iter(observations.values()))
+        view = frames_view(observations, "FormationTeam")
         ctx = self.context
         referee = view.referee
         world = self.world_builder.update_from_view(view, self._sent)

@@ -32,7 +32,14 @@ from playbook_agent.skills import MotionRequest
 from playbook_agent.tactics import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import DEFAULT_CLOSE_RANGE, RobotController
 from playbook_agent.tactics.defense import legal_field_point
-from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, goalie_ids, keeps_away
+from playbook_agent.world import (
+    WorldModel,
+    WorldModelBuilder,
+    default_tracker_config,
+    frames_view,
+    goalie_ids,
+    keeps_away,
+)
 from sslenv.field import FieldGeometry
 from sslenv.policies.base import TeamContext
 from sslenv.tracking import TrackerConfig
@@ -519,7 +526,7 @@ class PlaybookTeam:
         """Track, select, execute, command."""
         if not observations:
             return {}
-        view = next(iter(observations.values()))
+        view = frames_view(observations, "PlaybookTeam")
         tc = self.context
         referee = view.referee
         if self._holds(view, referee):

@@ -23,6 +23,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -38,6 +39,7 @@ __all__ = [
     "WorldModel",
     "WorldModelBuilder",
     "default_tracker_config",
+    "frames_view",
     "goalie_ids",
     "keeps_away",
     "to_team_frame",
@@ -323,6 +325,25 @@ def default_tracker_config(control_dt: float, ball_decel: float) -> TrackerConfi
         control_period_s=control_dt,
         ball_rolling_decel=ball_decel,
     )
+
+
+def frames_view(observations: dict[str, Any], team: str) -> Any:
+    """The :class:`~sslenv.soccer.env.TeamFrames` a frames-observing team acts on (the same object for all
+    its agents), checked: an env built without ``observe="frames"`` hands out vectors, which such a team
+    cannot read.
+
+    Raises:
+        TypeError: when the observation is not a team-frames object (says how to make the env give one).
+    """
+    view = next(iter(observations.values()))
+    if not (hasattr(view, "referee") and hasattr(view, "frames") and hasattr(view, "time")):
+        kind = f"{type(view).__name__} of shape {view.shape}" if hasattr(view, "shape") else type(view).__name__
+        raise TypeError(
+            f"{team} observes raw detection frames, but got a {kind}: build the env with observe='frames' "
+            "(or per team, observe={'blue': 'frames'}; sslenv.policies.team_observation(name) says what a "
+            "registered team wants)"
+        )
+    return view
 
 
 def keeps_away(command: RefereeCommand, team: Team, ball_in_play: bool = False) -> bool:

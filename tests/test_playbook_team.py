@@ -217,6 +217,26 @@ def test_the_playbook_team_plays_in_a_plain_pettingzoo_loop_deterministically():
     assert np.array_equal(trace, again)
 
 
+@pytest.mark.parametrize("observe", ["vector", "truth"])
+def test_a_team_that_observes_frames_fed_vectors_says_how_to_build_the_env(observe):
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.formation import FormationTeam
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe=observe, half_duration_s=2.0)
+    obs, _ = env.reset(seed=0)
+    blue = {a: o for a, o in obs.items() if a.startswith("blue")}
+    for team in (
+        PlaybookTeam(TeamContext.from_env(env, "blue"), seed=0),
+        FormationTeam(TeamContext.from_env(env, "blue")),
+    ):
+        with pytest.raises(
+            TypeError, match=r"observes raw detection frames, but got a ndarray of shape \(\d+,\).*observe='frames'"
+        ):
+            team.act(blue)
+
+
 def test_during_stop_every_request_keeps_away_from_the_ball_and_kicks_nothing():
     from playbook_agent import PlaybookTeam
     from sslenv import ssl_soccer_v0
