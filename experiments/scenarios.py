@@ -87,6 +87,7 @@ def run_scenario(
     blue_robots: str = "omni",
     sample: Callable[[Any, TacticTeam], Any] | None = None,
     field_name: str = "cmdragons2002",
+    kick: Any = None,
 ) -> ScenarioResult:
     """Run one scenario (see the module docstring).
 
@@ -107,6 +108,7 @@ def run_scenario(
         blue_robots: Blue robot preset.
         sample: ``sample(env, team)`` after every step; results are kept in ``samples``.
         field_name: Field preset.
+        kick: Blue's kick-skill parameters (:class:`~playbook_agent.skills.KickConfig`); None: the defaults.
     """
     from sslenv import ssl_soccer_v0
 
@@ -122,7 +124,7 @@ def run_scenario(
     obs, _ = env.reset(seed=seed, options={"command": "FORCE_START", "robots": placed, "ball": tuple(ball)})
     ctx = TeamContext.from_env(env, "blue")
     tracker = TrackerConfig.matching(env.realism, env.physics_config, latency_s=env.physics_config.dt)
-    team = TacticTeam(ctx, tactics, tracker_config=tracker, roles=roles, seed=seed)
+    team = TacticTeam(ctx, tactics, tracker_config=tracker, roles=roles, seed=seed, kick=kick)
     yellow_policy = None
     if isinstance(yellow, str):
         yellow_policy = make_team(yellow, TeamContext.from_env(env, "yellow"))

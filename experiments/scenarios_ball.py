@@ -25,6 +25,7 @@ __all__ = [
     "dribble_trial",
     "pass_trial",
     "rate",
+    "rolling_shot_trial",
     "shoot_trial",
     "steal_trial",
 ]
@@ -83,6 +84,35 @@ def shoot_trial(
         **kwargs,
     )
     return {"outcome": r.outcome, "goal": r.outcome == "goal", "time": r.time, "contacts": r.contacts}
+
+
+def rolling_shot_trial(seed: int, speed: float = 1.3, meet: bool = True, realism: str = "cmdragons2002") -> dict:
+    """A shot at a ball rolling at the shooter: the robot (at rest, random heading) stands in their half, the
+    ball starts 0.8 m away at ``speed`` (m/s) on a path through the robot's centre, coming from 60–150° off
+    the direction of their goal (so the robot is not behind it for the shot); ``shoot A``, the goal empty, 4 s.
+
+    With ``meet`` the kick skill meets the ball on its dribbler (``KickConfig(meet_coming=True)``), else it
+    lines up round it as by default. Returns the outcome, whether the ball was ever on the shooter's dribbler,
+    and the time.
+    """
+    from playbook_agent.skills import KickConfig
+
+    rng = np.random.default_rng(seed)
+    rx, ry = rng.uniform(-0.3, 0.6), rng.uniform(-0.3, 0.3)
+    a = float(rng.uniform(math.radians(60.0), math.radians(150.0)) * rng.choice([-1.0, 1.0]))
+    bx, by = rx + 0.8 * math.cos(a), ry + 0.8 * math.sin(a)
+    r = run_scenario(
+        {1: make_tactic("shoot", "A")},
+        {"blue_1": (rx, ry, float(rng.uniform(-math.pi, math.pi)))},
+        (bx, by, -math.cos(a) * speed, -math.sin(a) * speed),
+        until=_goal_until,
+        seconds=4.0,
+        seed=seed,
+        realism=realism,
+        sample=lambda env, team: int(env.match.world.holder),
+        kick=KickConfig(meet_coming=meet),
+    )
+    return {"outcome": r.outcome, "goal": r.outcome == "goal", "held": 1 in r.samples, "time": r.time}
 
 
 def corner_shot_trial(seed: int, realism: str = "cmdragons2002") -> dict:

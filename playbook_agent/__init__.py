@@ -22,12 +22,13 @@ _TEAMS = {
     "playbook-defpoint": "DefensePointPlaybookTeam",
     "playbook-defdirect": "DefenseDirectPlaybookTeam",
     "playbook-defpaper": "DefensePaperPlaybookTeam",
+    "playbook-meet": "MeetPlaybookTeam",
 }
 
 
 def register_playbook_teams() -> None:
     """Register the team names ``playbook``, ``playbook-model``, ``playbook-point``, ``playbook-ballpoint``,
-    ``playbook-defpoint``, ``playbook-defdirect`` and ``playbook-defpaper``
+    ``playbook-defpoint``, ``playbook-defdirect``, ``playbook-defpaper`` and ``playbook-meet``
     (where not registered yet) and, for each, the prefix ``NAME:PATH`` — that team playing the playbook file
     ``PATH`` instead of the shipped one (:func:`playbook_agent.team.playbook_team_factory`). Lazy: nothing heavy
     is imported until a team is built. Called by ``experiments`` on import and by the learners' worker

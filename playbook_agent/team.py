@@ -28,7 +28,7 @@ from playbook_agent.motion import MotionTarget
 from playbook_agent.plays.executor import ExecutorConfig, PlayExecutor
 from playbook_agent.plays.predicates import GameState, PredicateState
 from playbook_agent.plays.selector import PlaySelector, SelectorConfig
-from playbook_agent.skills import MotionRequest
+from playbook_agent.skills import KickConfig, MotionRequest
 from playbook_agent.tactics import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import DEFAULT_CLOSE_RANGE, RobotController
 from playbook_agent.tactics.defense import legal_field_point
@@ -226,6 +226,9 @@ class PlaybookTeam:
             the drive gets over the camera period without losing traction in its last control period
             (:attr:`Go2PointConfig.drive_period` = the control period). False: the plan's change over the camera
             period, which the drive cannot follow without slipping.
+        kick: The kick skill's parameters for every ball tactic and the goalie's clear
+            (:class:`~playbook_agent.skills.KickConfig`); None: its defaults. ``playbook-meet`` is the team
+            with ``KickConfig(meet_coming=True)``.
     """
 
     observation = "frames"
@@ -259,6 +262,7 @@ class PlaybookTeam:
         turn: str = "with_translation",
         approach_gain: float | None = None,
         drive_limited: bool = False,
+        kick: KickConfig | None = None,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -272,6 +276,9 @@ class PlaybookTeam:
             raise ValueError(f"decide must be 'vision' or 'every_step', got {decide!r}")
         if between_frames not in BETWEEN_FRAMES:
             raise ValueError(f"between_frames must be one of {BETWEEN_FRAMES}, got {between_frames!r}")
+        if kick is not None and not isinstance(kick, KickConfig):
+            raise ValueError(f"kick must be a playbook_agent.skills.KickConfig (or None), got {type(kick).__name__}")
+        self.kick = kick
         self.decide = decide
         self.between_frames = between_frames
         # holding needs the camera period to plan each command for (without it: "follow")
@@ -576,6 +583,7 @@ class PlaybookTeam:
             opponent_accel=opp_accel,
             ball_areas=self.ball_areas,
             strict_areas=self.wait_out_of_area and tc.defense_area_fouls,
+            kick=self.kick,
         )
         self.ctx = ctx
         # a new set piece ends the running play (its situation is gone)
@@ -725,6 +733,16 @@ class PointPlaybookTeam(PlaybookTeam):
 
     def __init__(self, context: TeamContext, **kwargs: Any) -> None:
         kwargs.setdefault("motion", "point")
+        super().__init__(context, **kwargs)
+
+
+class MeetPlaybookTeam(PlaybookTeam):
+    """The playbook whose kick skill meets a ball rolling at the robot on its dribbler instead of lining up
+    round it (:attr:`KickConfig.meet_coming <playbook_agent.skills.KickConfig>`; registered as
+    ``playbook-meet``)."""
+
+    def __init__(self, context: TeamContext, **kwargs: Any) -> None:
+        kwargs.setdefault("kick", KickConfig(meet_coming=True))
         super().__init__(context, **kwargs)
 
 

@@ -539,6 +539,11 @@ def test_with_ball_motion_point_only_the_robot_playing_the_ball_drives_with_the_
     assert {c.defense_motion for c in make_team("playbook-defpaper", context).controllers} == {"paper"}
     # the default since the thirtieth session: the defenders under the point controller
     assert {c.defense_motion for c in make_team("playbook", context).controllers} == {"point"}
+    assert make_team("playbook-meet", context).kick.meet_coming and make_team("playbook", context).kick is None
+    from playbook_agent import PlaybookTeam
+
+    with pytest.raises(ValueError, match="kick must be a playbook_agent.skills.KickConfig"):
+        PlaybookTeam(context, kick={"meet_coming": True})
 
 
 def test_turn_option_reaches_every_controllers_go2point() -> None:

@@ -259,6 +259,42 @@ def test_kick_skill_in_a_corner_takes_the_ball_on_the_dribbler_then_backs_out_be
     assert q.label not in ("come to the wall", "dribble in")
 
 
+def test_kick_skill_meets_a_ball_rolling_at_it_on_the_dribbler_when_told_to():
+    from playbook_agent.skills.ball import KickConfig, KickSkill
+
+    spec = omnibot()
+    aim = (FIELD.half_length, 0.0)
+    me = robot(1, 0.5, 0.0)
+    coming = world([me], ball=(0.52, 0.8), ball_v=(0.0, -1.0))  # from the side, its path 2 cm off our centre
+    q = KickSkill(spec, FIELD, KickConfig(meet_coming=True))(coming, me, aim, 4.0)
+    assert q.label == "meet" and q.dribble and not q.avoid_ball and q.kick == 0.0
+    assert q.target.x == pytest.approx(0.52) and q.target.y == pytest.approx(0.0)  # on its path, beside us
+    assert q.target.theta == pytest.approx(math.pi / 2)  # facing the ball
+    # the default lines up round it, as before
+    assert KickSkill(spec, FIELD)(coming, me, aim, 4.0).label == "line up"
+    meets = KickSkill(spec, FIELD, KickConfig(meet_coming=True))
+    # not: a ball from the aim (the push kicks it back), a path that misses us, one that stops short, a shot
+    for ball, v in [((1.3, 0.0), (-1.0, 0.0)), ((0.8, 0.8), (0.0, -1.0)), ((0.5, 0.8), (0.0, -0.45)),
+                    ((0.5, 0.8), (0.0, -4.0))]:  # fmt: skip
+        meets.reset()
+        assert meets(world([me], ball=ball, ball_v=v), me, aim, 4.0).label != "meet", (ball, v)
+    # arriving at our front: hold still facing it, the dribbler on, until it sits there
+    meets.reset()
+    meets(coming, me, aim, 4.0)
+    arriving = world([me], ball=(0.5, 0.13), ball_v=(0.0, -0.9))
+    q = meets(arriving, me, aim, 4.0)
+    assert q.label == "meet" and q.dribble and (q.target.x, q.target.y) == (0.5, 0.0)
+
+
+def test_a_ball_rolling_at_the_shooter_is_met_on_the_dribbler_and_shot_more_often():
+    # a 1.3 m/s ball from the side runs into a robot lining up round it and bounces off (20 trials: 8 goals);
+    # met on the dribbler it is turned with and shot (19)
+    met = [sb.rolling_shot_trial(seed, 1.3, meet=True) for seed in range(6)]
+    lined_up = [sb.rolling_shot_trial(seed, 1.3, meet=False) for seed in range(6)]
+    assert sum(r["goal"] for r in met) >= 5, met
+    assert sum(r["goal"] for r in met) > sum(r["goal"] for r in lined_up), (met, lined_up)
+
+
 def test_a_diffbot_shoots_too():
     rate, results = _rate(sb.shoot_trial, range(4), "goal", drive="diff")
     assert rate >= 3 / 4, results

@@ -68,6 +68,20 @@ class KickConfig:
             off by default: there a quick kick away, even off a wall, beats the seconds the pull-out takes.
         pressed_radius: With an opponent's centre this near the ball the skill kicks as before, off the wall if
             need be, instead of taking the ball on its dribbler (m).
+        meet_coming: A rolling ball that will run into the robot before it is behind it (the ball between
+            ``meet_speed`` m/s, its path within the robot's reach of the robot's centre, arriving within
+            ``meet_time`` s) is met facing it with the dribbler on (``"meet"``), on the point of its path
+            nearest the robot; the turn with the ball and the kick from the dribbler follow. Off, the robot
+            keeps lining up round the ball and the ball bounces off its side or back. Not for a ball coming
+            from within ``meet_aim_cone`` of the aim (lining up there is already a first-time kick back).
+            Off by default (the team ``playbook-meet`` turns it on). Measured (docs/benchmarks.md, thirty-sixth
+            session): a ball rolling at a robot told to shoot, 20 trials of 4 s: at 1.3 m/s 19 goals
+            against 8, at 0.8 m/s 20 against 20; 100 games against ``scripted`` paired by seed, +0.03 goals per
+            game (−0.31 to +0.37): the skill is better, the team no different.
+        meet_speed: (lowest, highest) ball speed the meeting is for (m/s; the simulator's dribbler catches a ball
+            up to 1.5 m/s faster than its front).
+        meet_time: How soon the ball must arrive (s).
+        meet_aim_cone: Half-angle of the cone round the aim a ball coming from which is kicked first time (rad).
 
     The line tolerances and the push speed were 0.035 / 0.07 m and 0.9 m/s: accurate, but a robot that had
     to be within 3.5 cm of the line before pushing lost most ball battles to an opponent that simply drives
@@ -88,6 +102,10 @@ class KickConfig:
     pull_out: float = 0.25
     wall_control_own_half: bool = False
     pressed_radius: float = 0.25
+    meet_coming: bool = False
+    meet_speed: tuple[float, float] = (0.3, 1.8)
+    meet_time: float = 0.8
+    meet_aim_cone: float = math.radians(25.0)
 
 
 class KickSkill:
@@ -123,6 +141,7 @@ class KickSkill:
         self.locked: tuple[float, float] | None = None
         self.eta = math.inf
         self.no_room = False  # the last call (asked to check) found no legal lining-up point within 90° of the aim
+        self.meeting = False  # the last call met a ball coming at the robot (KickConfig.meet_coming)
 
     def reset(self) -> None:
         """Start over."""
@@ -132,6 +151,7 @@ class KickSkill:
         self.swing_side = 0.0
         self.locked = None
         self.no_room = False
+        self.meeting = False
 
     def _free(self, px: float, py: float, defense_areas: str) -> bool:
         """The robot's centre may stand at (px, py): on the field, out of the forbidden defense areas."""
@@ -259,6 +279,31 @@ class KickSkill:
         hx = f.boundary_half_length - self.spec.radius - 0.005
         hy = f.boundary_half_width - self.spec.radius - 0.005
         return min(max(px, -hx), hx), min(max(py, -hy), hy)
+
+    def _meet_point(
+        self, me: RobotState, ball, aim_ux: float, aim_uy: float, ball_decel: float
+    ) -> tuple[float, float, float] | None:
+        """Where and facing which way to meet a rolling ball that will run into the robot (``meet_coming`` in
+        :class:`KickConfig`): the point of its path nearest the robot's centre and the heading toward the
+        ball; while it arrives, the robot's own position (it holds still: an accelerating front cannot catch
+        it). None when there is nothing to meet."""
+        cfg = self.config
+        speed = ball.speed
+        mx, my = me.x - ball.x, me.y - ball.y
+        reach = self.spec.radius + BALL_RADIUS
+        if self.meeting and math.hypot(mx, my) < reach + 0.05 and mx * ball.vx + my * ball.vy >= 0.0:
+            return me.x, me.y, math.atan2(-my, -mx)
+        if not cfg.meet_speed[0] <= speed <= cfg.meet_speed[1]:
+            return None
+        dx, dy = ball.vx / speed, ball.vy / speed
+        if -(dx * aim_ux + dy * aim_uy) > math.cos(cfg.meet_aim_cone):
+            return None  # it comes from the aim: lined up, the push kicks it back first time
+        s = mx * dx + my * dy  # how far ahead of the ball along its path we are
+        if s <= reach or abs(-mx * dy + my * dx) > reach + 0.03:
+            return None  # beside or behind it, or its path misses us
+        if speed * speed / (2.0 * max(ball_decel, 1e-3)) < s - reach or (s - reach) / speed > cfg.meet_time:
+            return None  # it stops short of us, or arrives too late to matter now
+        return ball.x + dx * s, ball.y + dy * s, math.atan2(-dy, -dx)
 
     def _lead_time(self, me: RobotState, ball, ball_decel: float) -> float:
         """The first time (s, sampled every 0.05 s up to 1.5 s) at which the robot, at 0.8 of its top speed,
@@ -418,6 +463,21 @@ class KickSkill:
             tx, ty = self._clamp_robot(bx + e[0] * (contact + 0.12), by + e[1] * (contact + 0.12))
             return MotionRequest(
                 MotionTarget(tx, ty, face, 0.0), dribble=True, defense_areas=defense_areas, label="come to the wall"
+            )
+        meet = self._meet_point(me, ball, aim_ux, aim_uy, ball_decel) if cfg.meet_coming and not self.pushing else None
+        self.meeting = meet is not None
+        if meet is not None:
+            # the ball will run into us before we are behind it: take it on the dribbler, facing it
+            px, py, face = meet
+            self.swing_side = 0.0
+            self.eta = math.hypot(px - ball.x, py - ball.y) / max(ball.speed, 0.1) + 0.5
+            return MotionRequest(
+                MotionTarget(*self._clamp_robot(px, py), face, 0.0),
+                dribble=True,
+                avoid_ball=False,
+                direct=True,
+                defense_areas=defense_areas,
+                label="meet",
             )
         if self.pushing:
             if abs(lateral) > cfg.line_release or along > -contact * 0.3 or heading_err > 0.35:

@@ -63,7 +63,7 @@ class _KickTactic(Tactic):
 
     def skill(self, ctx: TacticContext, robot_id: int) -> KickSkill:
         if self._skill is None or self._skill_robot != robot_id:
-            self._skill = KickSkill(ctx.spec(robot_id), ctx.field)
+            self._skill = KickSkill(ctx.spec(robot_id), ctx.field, ctx.kick)
             self._skill_robot = robot_id
         return self._skill
 

@@ -96,6 +96,8 @@ class TacticContext:
         strict_areas: A field robot kicking the ball waits outside ``ball_areas`` when it cannot line up out of
             them (the league's defender-in-area foul is judged: ``PlaybookTeam`` under
             ``context.defense_area_fouls``); else it lines up and pushes from inside their margin.
+        kick: Parameters of the kick skill the ball tactics and the goalie's clear use
+            (:class:`~playbook_agent.skills.KickConfig`); None: its defaults.
         cache: Per-frame memo for evaluations several tactics share (cleared each frame by the owner).
     """
 
@@ -116,6 +118,7 @@ class TacticContext:
     opponent_accel: float = ROBOT_ACCEL
     ball_areas: str = "own"
     strict_areas: bool = False
+    kick: Any = None
     cache: dict[Any, Any] = field(default_factory=dict)
 
     @property

@@ -1150,7 +1150,7 @@ class Goalie(_ShotAware):
 
     def _clear(self, ctx: TacticContext, me: RobotState) -> MotionRequest:
         if self._skill is None or self._skill_robot != me.id:
-            self._skill = KickSkill(ctx.spec(me.id), ctx.field)
+            self._skill = KickSkill(ctx.spec(me.id), ctx.field, ctx.kick)
             self._skill_robot = me.id
         b = ctx.world.ball
         f = ctx.field

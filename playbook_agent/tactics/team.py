@@ -17,7 +17,14 @@ import numpy as np
 from playbook_agent.evaluation import PossessionTracker
 from playbook_agent.tactics.base import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import RobotController
-from playbook_agent.world import WorldModel, WorldModelBuilder, default_tracker_config, goalie_ids, keeps_away
+from playbook_agent.world import (
+    WorldModel,
+    WorldModelBuilder,
+    default_tracker_config,
+    frames_view,
+    goalie_ids,
+    keeps_away,
+)
 from sslenv.policies.base import TeamContext
 from sslenv.tracking import TrackerConfig
 from sslenv.types import RefereeCommand
@@ -35,6 +42,7 @@ class TacticTeam:
         roles: Play role number → robot id, for tactics that name roles (``pass 2``).
         seed: Seed of the planners and of region sampling.
         on_frame: Called with ``(ctx, requests)`` after every frame (tests and displays).
+        kick: The kick skill's parameters (:class:`~playbook_agent.skills.KickConfig`); None: its defaults.
     """
 
     observation = "frames"
@@ -47,6 +55,7 @@ class TacticTeam:
         roles: dict[int, int] | None = None,
         seed: int = 0,
         on_frame: Callable[[TacticContext, dict[int, Any]], None] | None = None,
+        kick: Any = None,
     ) -> None:
         if context.action_mode != "velocity":
             raise ValueError(f"TacticTeam acts in 'velocity' action mode, not {context.action_mode!r}")
@@ -68,6 +77,7 @@ class TacticTeam:
         self.seed = seed
         self.rng = np.random.default_rng(seed)
         self.on_frame = on_frame
+        self.kick = kick
         self._sent: np.ndarray | None = None
         self.world: WorldModel | None = None
         self.ctx: TacticContext | None = None
@@ -90,7 +100,7 @@ class TacticTeam:
         """Track, tick every tactic, command every robot."""
         if not observations:
             return {}
-        view = next(iter(observations.values()))
+        view = frames_view(observations, "TacticTeam")
         tc = self.context
         referee = view.referee
         world = self.world_builder.update_from_view(view, self._sent)
@@ -110,6 +120,7 @@ class TacticTeam:
             their_goalie_id=their_goalie,
             keep_away=keep_away,
             rng=self.rng,
+            kick=self.kick,
         )
         self.ctx = ctx
         sent = np.zeros((tc.n_robots, 3))
