@@ -229,6 +229,11 @@ class PlaybookTeam:
         kick: The kick skill's parameters for every ball tactic and the goalie's clear
             (:class:`~playbook_agent.skills.KickConfig`); None: its defaults. ``playbook-meet`` is the team
             with ``KickConfig(meet_coming=True)``.
+        meet_swarm: With the opponent model on, while it finds that they send two or more robots to the ball
+            (``opp_swarms_ball``), the kick skill meets a ball rolling at the robot on its dribbler
+            (``kick`` with ``meet_coming=True``) instead of lining up round it while their pressers close in;
+            the team's own ``kick`` otherwise. No effect without the model. Measured (docs/benchmarks.md,
+            thirty-seventh session).
     """
 
     observation = "frames"
@@ -263,6 +268,7 @@ class PlaybookTeam:
         approach_gain: float | None = None,
         drive_limited: bool = False,
         kick: KickConfig | None = None,
+        meet_swarm: bool = True,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -279,6 +285,10 @@ class PlaybookTeam:
         if kick is not None and not isinstance(kick, KickConfig):
             raise ValueError(f"kick must be a playbook_agent.skills.KickConfig (or None), got {type(kick).__name__}")
         self.kick = kick
+        self.meet_swarm = bool(meet_swarm)
+        # the kick parameters while the model finds a swarm (meet_swarm); self._kick_now is what the tactics get
+        self._swarm_kick = replace(kick if kick is not None else KickConfig(), meet_coming=True)
+        self._kick_now = kick
         self.decide = decide
         self.between_frames = between_frames
         # holding needs the camera period to plan each command for (without it: "follow")
@@ -447,6 +457,8 @@ class PlaybookTeam:
         if world.time - self._summary_time >= self.model_period_s or world.time < self._summary_time:
             self._summary_time = world.time
             self.opponent_summary = summarize(model)
+            swarm = self.meet_swarm and self.opponent_summary.predicates()["opp_swarms_ball"]
+            self._kick_now = self._swarm_kick if swarm else self.kick
 
     def _opponent_dynamics(self) -> tuple[float, float]:
         """The opponents' speed and acceleration for estimates: the model's (with 10 % margin) once it is
@@ -583,7 +595,7 @@ class PlaybookTeam:
             opponent_accel=opp_accel,
             ball_areas=self.ball_areas,
             strict_areas=self.wait_out_of_area and tc.defense_area_fouls,
-            kick=self.kick,
+            kick=self._kick_now,
         )
         self.ctx = ctx
         # a new set piece ends the running play (its situation is gone)

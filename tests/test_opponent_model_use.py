@@ -323,3 +323,62 @@ def test_shoot_past_statics_carries_past_circle_defenders_where_their_bearings_e
     assert wide is None or math.hypot(gx - wide[0], wide[1]) > 1.0 + 0.2
     # without the model: shoot A
     assert make_tactic("shoot_past_statics").carry_point(_ctx(world), world.ours[0]) is None
+
+
+def _swarm_model(seconds: float = 25.0) -> OpponentModel:
+    """A model of an opponent that keeps three robots within 0.3 m of a ball moving about midfield."""
+    model = OpponentModel(FIELD, name="swarm")
+    dt = 1 / 30
+    for k in range(int(seconds / dt)):
+        t = k * dt
+        bx, by = 0.5 * math.sin(0.4 * t), 0.4 * math.cos(0.3 * t)
+        theirs = [(FIELD.half_length - 0.15, 0.0, 0.0, 0.0)]
+        theirs += [(bx + 0.2 * math.cos(a), by + 0.2 * math.sin(a), 0.0, 0.0) for a in (0.0, 2.1, -2.1)]
+        theirs += [(0.9, 0.0, 0.0, 0.0)]
+        model.update(_world(t, theirs, ball=(bx, by)))
+    return model
+
+
+@pytest.mark.parametrize("meet_swarm", [True, False])
+def test_against_a_swarm_the_models_team_meets_rolling_balls_on_the_dribbler(meet_swarm):
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.skills import KickConfig
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    swarm = _swarm_model()
+    assert summarize(swarm).predicates()["opp_swarms_ball"]
+    static, _ = _static_then_summary()
+    assert not summarize(static).predicates()["opp_swarms_ball"]
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames"})
+    obs, _ = env.reset(seed=3, options={"command": "FORCE_START"})
+    ctx = TeamContext.from_env(env, "blue")
+    own = KickConfig(pull_out=0.2)
+    teams = {
+        "swarm": PlaybookTeam(ctx, seed=3, opponent_model=swarm, meet_swarm=meet_swarm, kick=own),
+        "static": PlaybookTeam(ctx, seed=3, opponent_model=static, meet_swarm=meet_swarm, kick=own),
+        "plain": PlaybookTeam(ctx, seed=3, kick=own),
+    }
+    for _ in range(30):  # the first frames arrive through the vision latency
+        mine = {a: o for a, o in obs.items() if a.startswith("blue")}
+        for team in teams.values():
+            actions = team.act(mine)
+        obs, *_ = env.step(actions)
+    kick = teams["swarm"].ctx.kick
+    if meet_swarm:
+        assert kick.meet_coming and kick.pull_out == 0.2  # the team's own parameters, meeting on
+    else:
+        assert kick is own
+    assert teams["static"].ctx.kick is own and teams["plain"].ctx.kick is own
+
+
+def test_a_running_kick_skill_follows_the_kick_parameters_of_the_frame():
+    from playbook_agent.skills import KickConfig, KickSkill, follow_kick_config
+
+    skill = KickSkill(omnibot(), FIELD)
+    skill.pushing = True
+    meet = KickConfig(meet_coming=True)
+    follow_kick_config(skill, meet)
+    assert skill.config is meet and skill.pushing  # its state kept
+    follow_kick_config(skill, None)
+    assert skill.config == KickConfig() and not skill.config.meet_coming

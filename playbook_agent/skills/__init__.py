@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
-from playbook_agent.skills.ball import DribbleSkill, KickConfig, KickSkill, ReceiveSkill, ball_on_front, wrap
+from playbook_agent.skills.ball import (
+    DribbleSkill,
+    KickConfig,
+    KickSkill,
+    ReceiveSkill,
+    ball_on_front,
+    follow_kick_config,
+    wrap,
+)
 from playbook_agent.skills.base import MotionRequest, SkillStatus, hold
 
 __all__ = [
@@ -13,6 +21,7 @@ __all__ = [
     "MotionRequest",
     "SkillStatus",
     "ball_on_front",
+    "follow_kick_config",
     "hold",
     "wrap",
 ]

@@ -108,6 +108,9 @@ class KickConfig:
     meet_aim_cone: float = math.radians(25.0)
 
 
+_DEFAULT_KICK = KickConfig()  # shared: frozen
+
+
 class KickSkill:
     """Go behind the ball on the ball→aim line, drive through it and kick when aligned.
 
@@ -133,7 +136,7 @@ class KickSkill:
     def __init__(self, spec: RobotSpec, field: FieldGeometry, config: KickConfig | None = None) -> None:
         self.spec = spec
         self.field = field
-        self.config = config if config is not None else KickConfig()
+        self.config = config if config is not None else _DEFAULT_KICK
         self.status = SkillStatus.RUNNING
         self.pushing = False
         self.armed_at: float | None = None
@@ -532,6 +535,15 @@ class KickSkill:
 def _unit(dx: float, dy: float) -> tuple[float, float, float]:
     n = math.hypot(dx, dy)
     return (dx / n, dy / n, n) if n > 1e-9 else (1.0, 0.0, 0.0)
+
+
+def follow_kick_config(skill: KickSkill, config: KickConfig | None) -> None:
+    """Give a running kick skill the parameters ``config`` (None: the defaults) if it has others, keeping its
+    state: the tactics call this every frame with ``TacticContext.kick``, which a team may change during a
+    game (``PlaybookTeam(meet_swarm=...)``)."""
+    want = config if config is not None else _DEFAULT_KICK
+    if skill.config is not want and skill.config != want:
+        skill.config = want
 
 
 class ReceiveSkill:

@@ -7,7 +7,15 @@ import math
 
 from playbook_agent.evaluation import Aim, best_aim, obstacles_from_world, pass_kick_speed, shot_aim
 from playbook_agent.motion import MotionTarget
-from playbook_agent.skills import DribbleSkill, KickSkill, MotionRequest, ReceiveSkill, SkillStatus, hold
+from playbook_agent.skills import (
+    DribbleSkill,
+    KickSkill,
+    MotionRequest,
+    ReceiveSkill,
+    SkillStatus,
+    follow_kick_config,
+    hold,
+)
 from playbook_agent.skills.ball import ball_on_front, wrap
 from playbook_agent.tactics.base import (
     REQUIRED,
@@ -65,6 +73,8 @@ class _KickTactic(Tactic):
         if self._skill is None or self._skill_robot != robot_id:
             self._skill = KickSkill(ctx.spec(robot_id), ctx.field, ctx.kick)
             self._skill_robot = robot_id
+        else:
+            follow_kick_config(self._skill, ctx.kick)
         return self._skill
 
     def target_point(self, ctx: TacticContext, robot_id: int) -> tuple[float, float] | None:

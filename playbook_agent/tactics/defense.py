@@ -79,7 +79,7 @@ from typing import Any, ClassVar
 
 from playbook_agent.evaluation import our_goal_threat
 from playbook_agent.motion import MotionTarget
-from playbook_agent.skills import KickSkill, MotionRequest, SkillStatus
+from playbook_agent.skills import KickSkill, MotionRequest, SkillStatus, follow_kick_config
 from playbook_agent.skills.base import hold
 from playbook_agent.tactics.base import (
     Param,
@@ -1152,6 +1152,8 @@ class Goalie(_ShotAware):
         if self._skill is None or self._skill_robot != me.id:
             self._skill = KickSkill(ctx.spec(me.id), ctx.field, ctx.kick)
             self._skill_robot = me.id
+        else:
+            follow_kick_config(self._skill, ctx.kick)
         b = ctx.world.ball
         f = ctx.field
         side = 1.0 if b.y >= 0 else -1.0
