@@ -232,8 +232,10 @@ class PlaybookTeam:
         meet_swarm: With the opponent model on, while it finds that they send two or more robots to the ball
             (``opp_swarms_ball``), the kick skill meets a ball rolling at the robot on its dribbler
             (``kick`` with ``meet_coming=True``) instead of lining up round it while their pressers close in;
-            the team's own ``kick`` otherwise. No effect without the model. Measured (docs/benchmarks.md,
-            thirty-seventh session).
+            the team's own ``kick`` otherwise. No effect without the model. Measured against ``swarm``
+            (docs/benchmarks.md, thirty-seventh session): +0.13 goals per game over 150 games paired with the
+            plain team's stored games, +0.03 (−0.31 to +0.37) over 100 fresh games side by side; neither
+            significant, where the model's team had been 0.11 behind.
     """
 
     observation = "frames"
