@@ -285,7 +285,7 @@ class PlaybookTeam:
         if between_frames not in BETWEEN_FRAMES:
             raise ValueError(f"between_frames must be one of {BETWEEN_FRAMES}, got {between_frames!r}")
         if kick is not None and not isinstance(kick, KickConfig):
-            raise ValueError(f"kick must be a playbook_agent.skills.KickConfig (or None), got {type(kick).__name__}")
+            raise TypeError(f"kick must be a playbook_agent.skills.KickConfig (or None), got {type(kick).__name__}")
         self.kick = kick
         self.meet_swarm = bool(meet_swarm)
         # the kick parameters while the model finds a swarm (meet_swarm); self._kick_now is what the tactics get

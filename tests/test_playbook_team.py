@@ -542,7 +542,7 @@ def test_with_ball_motion_point_only_the_robot_playing_the_ball_drives_with_the_
     assert make_team("playbook-meet", context).kick.meet_coming and make_team("playbook", context).kick is None
     from playbook_agent import PlaybookTeam
 
-    with pytest.raises(ValueError, match="kick must be a playbook_agent.skills.KickConfig"):
+    with pytest.raises(TypeError, match="kick must be a playbook_agent.skills.KickConfig"):
         PlaybookTeam(context, kick={"meet_coming": True})
 
 

@@ -538,12 +538,10 @@ def _unit(dx: float, dy: float) -> tuple[float, float, float]:
 
 
 def follow_kick_config(skill: KickSkill, config: KickConfig | None) -> None:
-    """Give a running kick skill the parameters ``config`` (None: the defaults) if it has others, keeping its
-    state: the tactics call this every frame with ``TacticContext.kick``, which a team may change during a
-    game (``PlaybookTeam(meet_swarm=...)``)."""
-    want = config if config is not None else _DEFAULT_KICK
-    if skill.config is not want and skill.config != want:
-        skill.config = want
+    """Give a running kick skill the parameters ``config`` (None: the defaults), keeping its state: the tactics
+    call this every frame with ``TacticContext.kick``, which a team may change during a game
+    (``PlaybookTeam(meet_swarm=...)``)."""
+    skill.config = config if config is not None else _DEFAULT_KICK
 
 
 class ReceiveSkill:
