@@ -31,7 +31,7 @@ from playbook_agent.plays.selector import PlaySelector, SelectorConfig
 from playbook_agent.skills import KickConfig, MotionRequest
 from playbook_agent.tactics import Tactic, TacticContext, make_tactic
 from playbook_agent.tactics.controller import DEFAULT_CLOSE_RANGE, RobotController
-from playbook_agent.tactics.defense import legal_field_point
+from playbook_agent.tactics.defense import DefenseConfig, legal_field_point
 from playbook_agent.world import (
     WorldModel,
     WorldModelBuilder,
@@ -236,6 +236,9 @@ class PlaybookTeam:
             (docs/benchmarks.md, thirty-seventh session): +0.13 goals per game over 150 games paired with the
             plain team's stored games, +0.03 (−0.31 to +0.37) over 100 fresh games side by side; neither
             significant, where the model's team had been 0.11 behind.
+        defense: The defence tactics' parameters for this team (goalie, block, mark, defend …:
+            :class:`~playbook_agent.tactics.defense.DefenseConfig`); None: the module's defaults. A tactic
+            takes them in every frame it is ticked or costed, so two teams in one process can differ.
     """
 
     observation = "frames"
@@ -271,6 +274,7 @@ class PlaybookTeam:
         drive_limited: bool = False,
         kick: KickConfig | None = None,
         meet_swarm: bool = True,
+        defense: DefenseConfig | None = None,
     ) -> None:
         from playbook_agent.plays import load_playbook
 
@@ -287,6 +291,10 @@ class PlaybookTeam:
         if kick is not None and not isinstance(kick, KickConfig):
             raise TypeError(f"kick must be a playbook_agent.skills.KickConfig (or None), got {type(kick).__name__}")
         self.kick = kick
+        if defense is not None and not isinstance(defense, DefenseConfig):
+            kind = type(defense).__name__
+            raise TypeError(f"defense must be a playbook_agent.tactics.defense.DefenseConfig (or None), got {kind}")
+        self.defense = defense
         self.meet_swarm = bool(meet_swarm)
         # the kick parameters while the model finds a swarm (meet_swarm); self._kick_now is what the tactics get
         self._swarm_kick = replace(kick if kick is not None else KickConfig(), meet_coming=True)
@@ -598,6 +606,7 @@ class PlaybookTeam:
             ball_areas=self.ball_areas,
             strict_areas=self.wait_out_of_area and tc.defense_area_fouls,
             kick=self._kick_now,
+            defense=self.defense,
         )
         self.ctx = ctx
         # a new set piece ends the running play (its situation is gone)

@@ -544,6 +544,37 @@ def test_with_ball_motion_point_only_the_robot_playing_the_ball_drives_with_the_
 
     with pytest.raises(TypeError, match="kick must be a playbook_agent.skills.KickConfig"):
         PlaybookTeam(context, kick={"meet_coming": True})
+    from playbook_agent.tactics.defense import DefenseConfig
+
+    armed = DefenseConfig(field_reflex_kick=3.0)
+    assert PlaybookTeam(context, defense=armed).defense is armed and PlaybookTeam(context).defense is None
+    with pytest.raises(TypeError, match="defense must be a playbook_agent.tactics.defense.DefenseConfig"):
+        PlaybookTeam(context, defense={"field_reflex_kick": 3.0})
+
+
+def test_two_playbook_teams_in_one_process_play_their_own_defence_parameters() -> None:
+    """``PlaybookTeam(defense=...)`` reaches the team's defence tactics through the frame's context only: blue
+    with its goalie 0.3 m off the line, yellow with the module's 0.12 m, in one env; after 3 s each goalie
+    stands where its own team's parameters put it."""
+    from playbook_agent import PlaybookTeam
+    from playbook_agent.tactics.defense import DEFAULT_CONFIG, DefenseConfig
+    from sslenv import ssl_soccer_v0
+    from sslenv.policies.base import TeamContext
+
+    env = ssl_soccer_v0.parallel_env(observe={"blue": "frames", "yellow": "frames"}, half_duration_s=30.0)
+    obs, _ = env.reset(seed=5)
+    far = DefenseConfig(goalie_min_x=0.3)
+    blue = PlaybookTeam(TeamContext.from_env(env, "blue"), seed=5, defense=far)
+    yellow = PlaybookTeam(TeamContext.from_env(env, "yellow"), seed=6)
+    for _ in range(int(round(3.0 / env.physics_config.dt))):
+        actions = blue.act({a: o for a, o in obs.items() if a.startswith("blue")})
+        actions.update(yellow.act({a: o for a, o in obs.items() if a.startswith("yellow")}))
+        obs, *_ = env.step(actions)
+    assert blue.goalie.config is far and yellow.goalie.config is DEFAULT_CONFIG
+    w, hl = env.match.world, env.match.field.half_length
+    blue_goalie, yellow_goalie = w.robots[0], w.robots[5]
+    assert abs(blue_goalie[0]) == pytest.approx(hl - 0.3, abs=0.04)
+    assert abs(yellow_goalie[0]) == pytest.approx(hl - 0.12, abs=0.04)
 
 
 def test_turn_option_reaches_every_controllers_go2point() -> None:

@@ -805,6 +805,31 @@ def test_goalie_and_field_reflex_kicks_follow_the_config():
             DefenseConfig(field_reflex_kick=bad)
 
 
+def test_defense_tactics_take_the_teams_parameters_from_the_context():
+    """``TacticContext.defense`` (``PlaybookTeam(defense=...)``): a defence tactic ticked or costed with it uses
+    those parameters, without it its own, so two teams in one process can play different defences."""
+    from playbook_agent.tactics.defense import DEFAULT_CONFIG
+
+    blocker = robot(1, -0.6, 0.0, theta=0.0)
+    w = world([blocker], ball=(-0.45, 0.0))
+    armed = replace(DEFAULT_CONFIG, field_reflex_kick=2.5)
+    b = make_tactic("block", 0.3, 0.7, 1)
+    assert b.tick(context(w), 1).kick == 0.0  # the module's default: no reflex kick
+    assert b.tick(context(w, defense=armed), 1).kick == 2.5
+    assert b.config is armed
+    # the goalie too, and the spot it costs follows the parameters (goalie_min_x moves it off the line)
+    me = robot(0, -HL + 0.12, 0.0, theta=0.0)
+    wg = world([me], ball=(0.0, 0.3))
+    far = replace(DEFAULT_CONFIG, goalie_min_x=0.3)
+    g_default, g_far = make_tactic("goalie"), make_tactic("goalie")
+    x_default = g_default.target_point(context(wg), 0)[0]
+    x_far = g_far.target_point(context(wg, defense=far), 0)[0]
+    assert x_default == pytest.approx(-HL + DEFAULT_CONFIG.goalie_min_x, abs=0.02)
+    assert x_far == pytest.approx(-HL + 0.3, abs=0.02)
+    with pytest.raises(TypeError, match="DefenseConfig"):
+        make_tactic("block", 0.3, 0.7, 1).tick(context(w, defense={"field_reflex_kick": 2.5}), 1)
+
+
 def test_defense_tactics_mark_their_requests_as_defending_and_the_screen_does_not() -> None:
     """``MotionRequest.defends`` (for ``PlaybookTeam(defense_motion=...)``): set by every defense tactic's
     request, holding ones included, not by the screen (it works for our attack)."""

@@ -98,6 +98,9 @@ class TacticContext:
             ``context.defense_area_fouls``); else it lines up and pushes from inside their margin.
         kick: Parameters of the kick skill the ball tactics and the goalie's clear use
             (:class:`~playbook_agent.skills.KickConfig`); None: its defaults.
+        defense: Parameters of the defence tactics (goalie, block, mark, defend …:
+            :class:`~playbook_agent.tactics.defense.DefenseConfig`) for this team; None: each tactic's own
+            (the module's defaults unless set on the tactic).
         cache: Per-frame memo for evaluations several tactics share (cleared each frame by the owner).
     """
 
@@ -119,6 +122,7 @@ class TacticContext:
     ball_areas: str = "own"
     strict_areas: bool = False
     kick: Any = None
+    defense: Any = None
     cache: dict[Any, Any] = field(default_factory=dict)
 
     @property

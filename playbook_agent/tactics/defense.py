@@ -619,11 +619,24 @@ class _DefenseTactic(Tactic):
             x, y = legal_field_point(x, y, ctx.field, _ROBOT_RADIUS + self.config.area_margin, along)
         return _field_clamp(x, y, ctx.field)
 
+    def _follow(self, ctx: TacticContext) -> None:
+        """Take the team's defence parameters (``ctx.defense``) when it gives them."""
+        config = ctx.defense
+        if config is not None and config is not self.config:
+            if not isinstance(config, DefenseConfig):
+                raise TypeError(f"TacticContext.defense must be a DefenseConfig (or None), got {type(config).__name__}")
+            self.config = config
+
+    def tick(self, ctx: TacticContext, robot_id: int) -> MotionRequest:
+        self._follow(ctx)
+        return super().tick(ctx, robot_id)
+
     def target_point(self, ctx: TacticContext, robot_id: int) -> Point | None:
         """The spot of the robot that holds the role (``robot_id``'s when none does or it is not tracked), once
         per frame: every candidate's cost is its travel time there, as for the positioning tactics. (Computed
         for each candidate in turn, the spot also left the tactic's state — its aim, whether a shot is on —
         to the last candidate asked.)"""
+        self._follow(ctx)
         me = ctx.robot(self.robot_id) if self.robot_id is not None else None
         if me is None:
             me = ctx.robot(robot_id)

@@ -43,6 +43,8 @@ class TacticTeam:
         seed: Seed of the planners and of region sampling.
         on_frame: Called with ``(ctx, requests)`` after every frame (tests and displays).
         kick: The kick skill's parameters (:class:`~playbook_agent.skills.KickConfig`); None: its defaults.
+        defense: The defence tactics' parameters (:class:`~playbook_agent.tactics.defense.DefenseConfig`); None:
+            each tactic's own.
     """
 
     observation = "frames"
@@ -56,6 +58,7 @@ class TacticTeam:
         seed: int = 0,
         on_frame: Callable[[TacticContext, dict[int, Any]], None] | None = None,
         kick: Any = None,
+        defense: Any = None,
     ) -> None:
         if context.action_mode != "velocity":
             raise ValueError(f"TacticTeam acts in 'velocity' action mode, not {context.action_mode!r}")
@@ -78,6 +81,7 @@ class TacticTeam:
         self.rng = np.random.default_rng(seed)
         self.on_frame = on_frame
         self.kick = kick
+        self.defense = defense
         self._sent: np.ndarray | None = None
         self.world: WorldModel | None = None
         self.ctx: TacticContext | None = None
@@ -121,6 +125,7 @@ class TacticTeam:
             keep_away=keep_away,
             rng=self.rng,
             kick=self.kick,
+            defense=self.defense,
         )
         self.ctx = ctx
         sent = np.zeros((tc.n_robots, 3))
