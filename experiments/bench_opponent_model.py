@@ -26,7 +26,9 @@ against at least two.
 from __future__ import annotations
 
 import statistics
-from concurrent.futures import ProcessPoolExecutor
+import sys
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
 from typing import Any
 
 __all__ = ["bench_opponent_model", "pool_opponent_model", "play_series", "arm_games", "DEFAULT_OPPONENTS"]
@@ -88,6 +90,44 @@ def play_series(
     }
 
 
+def _checkpointed(
+    jobs: list[tuple[str, str]],
+    games: int,
+    minutes: float,
+    seed: int,
+    keep_weights: bool,
+    workers: int,
+    path: str | Path,
+) -> list[dict[str, Any]]:
+    """The series of ``jobs``: those in the checkpoint from it, the others played (each added as it ends)."""
+    from experiments.checkpoint import Checkpoint
+
+    key = {"run": "opponent-model", "games": games, "minutes": minutes, "seed": seed, "keep_weights": keep_weights}
+    ck = Checkpoint(path, key)
+    name = {job: f"{job[0]} vs {job[1]}" for job in jobs}
+    todo = [job for job in jobs if name[job] not in ck.done]
+    if todo and len(todo) < len(jobs):
+        print(f"opponent-model: {len(jobs) - len(todo)} of {len(jobs)} series from {path}", file=sys.stderr)
+
+    def finished(job: tuple[str, str], result: dict[str, Any]) -> None:
+        ck.add(name[job], result)
+        print(f"opponent-model: {name[job]} done ({len(jobs) - sum(n not in ck.done for n in name.values())} of "
+              f"{len(jobs)} series)", file=sys.stderr)  # fmt: skip
+
+    if workers > 1 and len(todo) > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = {
+                pool.submit(play_series, arm, opp, games, minutes, seed, keep_weights=keep_weights): (arm, opp)
+                for arm, opp in todo
+            }
+            for f in as_completed(futures):
+                finished(futures[f], f.result())
+    else:
+        for arm, opp in todo:
+            finished((arm, opp), play_series(arm, opp, games, minutes, seed, keep_weights=keep_weights))
+    return [ck.done[name[job]] for job in jobs]
+
+
 def _record(scores: list[tuple[int, int]]) -> dict[str, Any]:
     from experiments.tournament import mean_interval, wilson_interval
 
@@ -141,10 +181,14 @@ def bench_opponent_model(
     update_frames: int = 3000,
     arms: tuple[str, str] = ("playbook-model", "playbook"),
     keep_weights: bool = False,
+    checkpoint: str | Path | None = None,
 ) -> dict[str, Any]:
     """Run the benchmark (see the module docstring); returns the record with its ``checks``. ``arms``: the
     teams played with and without the model, any team names (to compare a variant of either, e.g.
     ``("playbook-model:my/book.plb", "playbook")`` for other plays written for the model's findings).
+    ``checkpoint``: a JSON-lines file that keeps every finished series (one arm against one opponent;
+    :mod:`experiments.checkpoint`): run again with it, only the series not there are played. A file of a run
+    with other games, length, seed or weights, or written by other code, is refused before any game.
 
     Raises:
         ValueError: for fewer than two games, ``arms`` that are not two different team names, or an unknown
@@ -165,7 +209,9 @@ def bench_opponent_model(
     cost = bench_update(update_frames, 5)
     with_arm, without_arm = arms
     jobs = [(arm, opp) for opp in opponents for arm in arms]
-    if workers > 1:
+    if checkpoint is not None:
+        runs = _checkpointed(jobs, games, minutes, seed, keep_weights, workers, checkpoint)
+    elif workers > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
             futures = [
                 pool.submit(play_series, arm, opp, games, minutes, seed, keep_weights=keep_weights) for arm, opp in jobs

@@ -94,6 +94,11 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="RECORD.json",
         help="opponent-model: pool the stored records of runs on disjoint seeds (no games are played)",
     )
+    b.add_argument(
+        "--checkpoint",
+        metavar="RUN.jsonl",
+        help="opponent-model: keep every finished series in this file; run again with it to play only the rest",
+    )
 
     t = sub.add_parser("tournament", help="many seeded games: win rates with Wilson 95%% intervals")
     t.add_argument("--blue", default="playbook", help="blue team: a registered name or path/to/file.py:ClassName")
@@ -107,6 +112,11 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--json", nargs="?", const="-", help="print the summary as JSON (or write it to a file)")
     t.add_argument("--fouls", action="store_true", help="the league's optional fouls on (see match --fouls)")
     t.add_argument("--anatomy", action="store_true", help="classify every goal (see match --anatomy) and count them")
+    t.add_argument(
+        "--checkpoint",
+        metavar="RUN.jsonl",
+        help="keep every finished game in this file; run again with it to play only the games not there",
+    )
     co = sub.add_parser(
         "compare", help="two tournament (or opponent-model benchmark) JSONs game by game over their shared seeds"
     )
@@ -249,7 +259,17 @@ _BENCH_OPTIONS: dict[str, tuple[str, ...]] = {
     "errt": ("scenes", "sequences", "crossing_runs", "picture", "seed"),
     "tactics": ("trials", "seed"),
     "agent": ("seconds", "seed", "variants", "games"),
-    "opponent-model": ("games", "minutes", "workers", "opponents", "arms", "seed", "keep_weights", "pool"),
+    "opponent-model": (
+        "games",
+        "minutes",
+        "workers",
+        "opponents",
+        "arms",
+        "seed",
+        "keep_weights",
+        "pool",
+        "checkpoint",
+    ),
     "hardware": ("seconds", "seed"),
     "train": ("steps", "games", "seconds", "seed"),
 }
@@ -295,6 +315,7 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
         args.workers,
         fouls=args.fouls,
         anatomy=args.anatomy,
+        checkpoint=args.checkpoint,
     )
     summary["provenance"] = provenance()
     if args.json == "-":

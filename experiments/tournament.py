@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
@@ -70,6 +70,27 @@ def _game(args: tuple[str, str, str, str, float, int] | tuple[str, str, str, str
     return out
 
 
+def _checkpointed(jobs: list[tuple[Any, ...]], workers: int, path: str | Path) -> list[dict[str, Any]]:
+    """The games of ``jobs``: those in the checkpoint from it, the others played (and added as each ends)."""
+    from experiments.checkpoint import Checkpoint
+
+    blue, yellow, field, realism, minutes, _, fouls, anatomy = jobs[0]
+    key = {"run": "tournament", "blue": blue, "yellow": yellow, "field": field, "realism": realism}
+    key.update({"minutes": minutes, "fouls": fouls, "anatomy": anatomy})
+    ck = Checkpoint(path, key)
+    todo = [j for j in jobs if str(j[5]) not in ck.done]
+    if workers == 1 or len(todo) <= 1:
+        for j in todo:
+            ck.add(str(j[5]), _game(j))
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = {pool.submit(_game, j): j for j in todo}
+            for f in as_completed(futures):
+                ck.add(str(futures[f][5]), f.result())
+    # every result as it reads back from the file, the fresh ones too: a resumed run is the same as a whole one
+    return [ck.done[str(j[5])] for j in jobs]
+
+
 def _merge_plays(games: Sequence[dict[str, Any]], colour: str) -> list[dict[str, Any]]:
     total: dict[str, dict[str, float]] = {}
     for g in games:
@@ -97,6 +118,7 @@ def run_tournament(
     workers: int = 1,
     fouls: bool = False,
     anatomy: bool = False,
+    checkpoint: str | Path | None = None,
 ) -> dict[str, Any]:
     """Play ``games`` seeded games; returns the summary (see the module docstring).
 
@@ -115,17 +137,25 @@ def run_tournament(
             and counted over all games in ``goal_anatomy`` (``against``: blue's goals against, ``for``: its
             goals; ``shots_against`` and ``shots_for``: the shots of each side, by outcome and by who stood in
             their path).
+        checkpoint: A JSON-lines file that keeps every finished game (:mod:`experiments.checkpoint`): run again
+            with it, the games already there are taken from it and only the others are played. Its games are
+            keyed by seed, so the same file also serves a longer run or one on further seeds of the same
+            teams, field, realism, length and options; a file of another such run, or written by other code,
+            is refused before any game.
     """
     if games <= 0:
         raise ValueError(f"games must be > 0, got {games}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     jobs = [(blue, yellow, field, realism, minutes, seed + k, fouls, anatomy) for k in range(games)]
-    if workers == 1:
-        results = [_game(j) for j in jobs]
+    if checkpoint is None:
+        if workers == 1:
+            results = [_game(j) for j in jobs]
+        else:
+            with ProcessPoolExecutor(max_workers=workers) as pool:
+                results = list(pool.map(_game, jobs))
     else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            results = list(pool.map(_game, jobs))
+        results = _checkpointed(jobs, workers, checkpoint)
     wins = sum(r["winner"] == "blue" for r in results)
     losses = sum(r["winner"] == "yellow" for r in results)
     draws = games - wins - losses
