@@ -90,29 +90,45 @@ def play_series(
     }
 
 
-def _checkpointed(
+class _Memory:
+    """The finished series of a run without a checkpoint file (the :class:`~experiments.checkpoint.Checkpoint`
+    interface, kept in memory)."""
+
+    def __init__(self) -> None:
+        self.done: dict[str, Any] = {}
+
+    def add(self, item_id: str, result: Any) -> None:
+        self.done[item_id] = result
+
+
+def _run_series(
     jobs: list[tuple[str, str]],
     games: int,
     minutes: float,
     seed: int,
     keep_weights: bool,
     workers: int,
-    path: str | Path,
+    checkpoint: str | Path | None,
 ) -> list[dict[str, Any]]:
-    """The series of ``jobs``: those in the checkpoint from it, the others played (each added as it ends)."""
+    """The series of ``jobs`` in their order: those in the checkpoint (if any) from it, the others played, each
+    reported on stderr and added to the checkpoint as it ends."""
     from experiments.checkpoint import Checkpoint
 
-    key = {"run": "opponent-model", "games": games, "minutes": minutes, "seed": seed, "keep_weights": keep_weights}
-    ck = Checkpoint(path, key)
+    if checkpoint is not None:
+        key = {"run": "opponent-model", "games": games, "minutes": minutes, "seed": seed}
+        key["keep_weights"] = keep_weights
+        store: Any = Checkpoint(checkpoint, key)
+    else:
+        store = _Memory()
     name = {job: f"{job[0]} vs {job[1]}" for job in jobs}
-    todo = [job for job in jobs if name[job] not in ck.done]
-    if todo and len(todo) < len(jobs):
-        print(f"opponent-model: {len(jobs) - len(todo)} of {len(jobs)} series from {path}", file=sys.stderr)
+    todo = [job for job in jobs if name[job] not in store.done]
+    if len(todo) < len(jobs):
+        print(f"opponent-model: {len(jobs) - len(todo)} of {len(jobs)} series from {checkpoint}", file=sys.stderr)
 
     def finished(job: tuple[str, str], result: dict[str, Any]) -> None:
-        ck.add(name[job], result)
-        print(f"opponent-model: {name[job]} done ({len(jobs) - sum(n not in ck.done for n in name.values())} of "
-              f"{len(jobs)} series)", file=sys.stderr)  # fmt: skip
+        store.add(name[job], result)
+        done = sum(n in store.done for n in name.values())
+        print(f"opponent-model: {name[job]} done ({done} of {len(jobs)} series)", file=sys.stderr)
 
     if workers > 1 and len(todo) > 1:
         with ProcessPoolExecutor(max_workers=workers) as pool:
@@ -125,7 +141,7 @@ def _checkpointed(
     else:
         for arm, opp in todo:
             finished((arm, opp), play_series(arm, opp, games, minutes, seed, keep_weights=keep_weights))
-    return [ck.done[name[job]] for job in jobs]
+    return [store.done[name[job]] for job in jobs]
 
 
 def _record(scores: list[tuple[int, int]]) -> dict[str, Any]:
@@ -209,16 +225,7 @@ def bench_opponent_model(
     cost = bench_update(update_frames, 5)
     with_arm, without_arm = arms
     jobs = [(arm, opp) for opp in opponents for arm in arms]
-    if checkpoint is not None:
-        runs = _checkpointed(jobs, games, minutes, seed, keep_weights, workers, checkpoint)
-    elif workers > 1:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = [
-                pool.submit(play_series, arm, opp, games, minutes, seed, keep_weights=keep_weights) for arm, opp in jobs
-            ]
-            runs = [f.result() for f in futures]
-    else:
-        runs = [play_series(arm, opp, games, minutes, seed, keep_weights=keep_weights) for arm, opp in jobs]
+    runs = _run_series(jobs, games, minutes, seed, keep_weights, workers, checkpoint)
     by = {(r["blue"], r["yellow"]): r for r in runs}
     per_opponent = {}
     for opp in opponents:

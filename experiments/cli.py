@@ -117,6 +117,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="RUN.jsonl",
         help="keep every finished game in this file; run again with it to play only the games not there",
     )
+    t.add_argument("--no-progress", action="store_true", help="no progress bar")
     co = sub.add_parser(
         "compare", help="two tournament (or opponent-model benchmark) JSONs game by game over their shared seeds"
     )
@@ -316,6 +317,7 @@ def _cmd_tournament(args: argparse.Namespace) -> int:
         fouls=args.fouls,
         anatomy=args.anatomy,
         checkpoint=args.checkpoint,
+        progress=not args.no_progress,
     )
     summary["provenance"] = provenance()
     if args.json == "-":

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import sys
 from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
@@ -70,25 +71,55 @@ def _game(args: tuple[str, str, str, str, float, int] | tuple[str, str, str, str
     return out
 
 
-def _checkpointed(jobs: list[tuple[Any, ...]], workers: int, path: str | Path) -> list[dict[str, Any]]:
-    """The games of ``jobs``: those in the checkpoint from it, the others played (and added as each ends)."""
+def _play(
+    jobs: list[tuple[Any, ...]], workers: int, checkpoint: str | Path | None, progress: bool
+) -> list[dict[str, Any]]:
+    """The games of ``jobs`` in their order: those in the checkpoint (if any) from it, the others played (each
+    added to it as it ends); with ``progress`` a bar on stderr with blue's record so far."""
+    from tqdm import tqdm
+
     from experiments.checkpoint import Checkpoint
 
     blue, yellow, field, realism, minutes, _, fouls, anatomy = jobs[0]
-    key = {"run": "tournament", "blue": blue, "yellow": yellow, "field": field, "realism": realism}
-    key.update({"minutes": minutes, "fouls": fouls, "anatomy": anatomy})
-    ck = Checkpoint(path, key)
-    todo = [j for j in jobs if str(j[5]) not in ck.done]
-    if workers == 1 or len(todo) <= 1:
-        for j in todo:
-            ck.add(str(j[5]), _game(j))
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = {pool.submit(_game, j): j for j in todo}
-            for f in as_completed(futures):
-                ck.add(str(futures[f][5]), f.result())
-    # every result as it reads back from the file, the fresh ones too: a resumed run is the same as a whole one
-    return [ck.done[str(j[5])] for j in jobs]
+    done: dict[str, Any] = {}
+    ck = None
+    if checkpoint is not None:
+        key = {"run": "tournament", "blue": blue, "yellow": yellow, "field": field, "realism": realism}
+        key.update({"minutes": minutes, "fouls": fouls, "anatomy": anatomy})
+        ck = Checkpoint(checkpoint, key)
+        done = ck.done
+    ids = [str(j[5]) for j in jobs]
+    todo = [j for j, i in zip(jobs, ids) if i not in done]
+    record = [0, 0, 0]
+    bar = tqdm(total=len(jobs), unit="game", desc=f"{blue} vs {yellow}", disable=not progress, file=sys.stderr)
+
+    def finished(job: tuple[Any, ...] | None, result: dict[str, Any]) -> None:
+        if job is not None:
+            if ck is not None:
+                ck.add(str(job[5]), result)
+            else:
+                done[str(job[5])] = result
+        record[{"blue": 0, "yellow": 2}.get(result["winner"], 1)] += 1
+        bar.set_postfix_str(f"blue {record[0]} won, {record[1]} drawn, {record[2]} lost", refresh=False)
+        bar.update(1)
+
+    for i in ids:
+        if i in done:
+            finished(None, done[i])
+    try:
+        if workers == 1 or len(todo) <= 1:
+            for j in todo:
+                finished(j, _game(j))
+        else:
+            with ProcessPoolExecutor(max_workers=workers) as pool:
+                futures = {pool.submit(_game, j): j for j in todo}
+                for f in as_completed(futures):
+                    finished(futures[f], f.result())
+    finally:
+        bar.close()
+    # with a checkpoint every result as it reads back from the file, the fresh ones too: a resumed run is the
+    # same as a whole one
+    return [done[i] for i in ids]
 
 
 def _merge_plays(games: Sequence[dict[str, Any]], colour: str) -> list[dict[str, Any]]:
@@ -119,6 +150,7 @@ def run_tournament(
     fouls: bool = False,
     anatomy: bool = False,
     checkpoint: str | Path | None = None,
+    progress: bool = False,
 ) -> dict[str, Any]:
     """Play ``games`` seeded games; returns the summary (see the module docstring).
 
@@ -142,20 +174,14 @@ def run_tournament(
             keyed by seed, so the same file also serves a longer run or one on further seeds of the same
             teams, field, realism, length and options; a file of another such run, or written by other code,
             is refused before any game.
+        progress: Show a progress bar on stderr (games done, blue's record so far).
     """
     if games <= 0:
         raise ValueError(f"games must be > 0, got {games}")
     if workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     jobs = [(blue, yellow, field, realism, minutes, seed + k, fouls, anatomy) for k in range(games)]
-    if checkpoint is None:
-        if workers == 1:
-            results = [_game(j) for j in jobs]
-        else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                results = list(pool.map(_game, jobs))
-    else:
-        results = _checkpointed(jobs, workers, checkpoint)
+    results = _play(jobs, workers, checkpoint, progress)
     wins = sum(r["winner"] == "blue" for r in results)
     losses = sum(r["winner"] == "yellow" for r in results)
     draws = games - wins - losses

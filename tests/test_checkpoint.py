@@ -145,8 +145,12 @@ def test_the_cli_takes_a_checkpoint_for_tournaments_and_the_opponent_model_bench
     path = tmp_path / "t.jsonl"
     argv = ["tournament", "--blue", "scripted", "--yellow", "idle", "--games", "2", "--minutes", "0.1"]
     assert main([*argv, "--checkpoint", str(path), "--json"]) == 0
-    assert json.loads(capsys.readouterr().out)["games"] == 2
+    out = capsys.readouterr()
+    assert json.loads(out.out)["games"] == 2
+    assert "2/2" in out.err and "blue 0 won, 2 drawn, 0 lost" in out.err  # the progress bar, on stderr
     assert len(path.read_text().splitlines()) == 3
+    assert main([*argv, "--checkpoint", str(path), "--json", "--no-progress"]) == 0  # both games from the file
+    assert capsys.readouterr().err == ""
     assert main(["bench", "tracker", "--checkpoint", str(tmp_path / "x.jsonl")]) == 2
     assert "not --checkpoint" in capsys.readouterr().err
     assert not (tmp_path / "x.jsonl").exists()
