@@ -90,17 +90,6 @@ def play_series(
     }
 
 
-class _Memory:
-    """The finished series of a run without a checkpoint file (the :class:`~experiments.checkpoint.Checkpoint`
-    interface, kept in memory)."""
-
-    def __init__(self) -> None:
-        self.done: dict[str, Any] = {}
-
-    def add(self, item_id: str, result: Any) -> None:
-        self.done[item_id] = result
-
-
 def _run_series(
     jobs: list[tuple[str, str]],
     games: int,
@@ -112,14 +101,12 @@ def _run_series(
 ) -> list[dict[str, Any]]:
     """The series of ``jobs`` in their order: those in the checkpoint (if any) from it, the others played, each
     reported on stderr and added to the checkpoint as it ends."""
-    from experiments.checkpoint import Checkpoint
+    from experiments.checkpoint import Checkpoint, InMemory
 
+    store: Checkpoint | InMemory = InMemory()
     if checkpoint is not None:
         key = {"run": "opponent-model", "games": games, "minutes": minutes, "seed": seed}
-        key["keep_weights"] = keep_weights
-        store: Any = Checkpoint(checkpoint, key)
-    else:
-        store = _Memory()
+        store = Checkpoint(checkpoint, {**key, "keep_weights": keep_weights})
     name = {job: f"{job[0]} vs {job[1]}" for job in jobs}
     todo = [job for job in jobs if name[job] not in store.done]
     if len(todo) < len(jobs):

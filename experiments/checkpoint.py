@@ -23,7 +23,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Checkpoint", "code_digest"]
+__all__ = ["Checkpoint", "InMemory", "code_digest"]
 
 FORMAT = "ssl-soccer checkpoint 1"
 _SOURCES = ("sslenv", "playbook_agent", "experiments", "learners", "plays")
@@ -138,3 +138,15 @@ class Checkpoint:
             fh.flush()
             os.fsync(fh.fileno())
         self.done[item_id] = json.loads(line)["result"]
+
+
+class InMemory:
+    """The finished items of a run without a checkpoint file: :class:`Checkpoint`'s ``done`` and ``add``, kept in
+    memory (results stay the objects they were)."""
+
+    def __init__(self) -> None:
+        self.done: dict[str, Any] = {}
+
+    def add(self, item_id: str, result: Any) -> None:
+        """Record a finished item."""
+        self.done[item_id] = result

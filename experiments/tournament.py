@@ -78,16 +78,14 @@ def _play(
     added to it as it ends); with ``progress`` a bar on stderr with blue's record so far."""
     from tqdm import tqdm
 
-    from experiments.checkpoint import Checkpoint
+    from experiments.checkpoint import Checkpoint, InMemory
 
     blue, yellow, field, realism, minutes, _, fouls, anatomy = jobs[0]
-    done: dict[str, Any] = {}
-    ck = None
+    store: Checkpoint | InMemory = InMemory()
     if checkpoint is not None:
         key = {"run": "tournament", "blue": blue, "yellow": yellow, "field": field, "realism": realism}
-        key.update({"minutes": minutes, "fouls": fouls, "anatomy": anatomy})
-        ck = Checkpoint(checkpoint, key)
-        done = ck.done
+        store = Checkpoint(checkpoint, {**key, "minutes": minutes, "fouls": fouls, "anatomy": anatomy})
+    done = store.done
     ids = [str(j[5]) for j in jobs]
     todo = [j for j, i in zip(jobs, ids) if i not in done]
     record = [0, 0, 0]
@@ -95,10 +93,7 @@ def _play(
 
     def finished(job: tuple[Any, ...] | None, result: dict[str, Any]) -> None:
         if job is not None:
-            if ck is not None:
-                ck.add(str(job[5]), result)
-            else:
-                done[str(job[5])] = result
+            store.add(str(job[5]), result)
         record[{"blue": 0, "yellow": 2}.get(result["winner"], 1)] += 1
         bar.set_postfix_str(f"blue {record[0]} won, {record[1]} drawn, {record[2]} lost", refresh=False)
         bar.update(1)
