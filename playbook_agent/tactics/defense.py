@@ -196,7 +196,10 @@ class DefenseConfig:
             (seeds 350–399) 42 : 62 against 42 : 57 (−0.10, −0.58 to +0.38): the ball kicked straight back the
             way it came goes to the opponent that sent it, where the clear it replaces aims for the wing.
         field_reflex_kick: The same for the field robots' positioning tactics (block, mark, defend ...); None
-            (the default): off (not measured in games).
+            (the default): off. At 6.5 m/s (capped at 4 on the 2002 field; docs/benchmarks.md, thirty-eighth
+            session), paired by seed with the shipped team: against the ball-chaser (80 games) +0.34 goals per
+            game (−0.25 to +0.92), 117 goals against instead of 151 and 15 games lost instead of 24; against
+            ``scripted`` (100 games) +0.05 (−0.32 to +0.42). Neither significant.
     """
 
     stand_off: float = 0.14
