@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import statistics
 import sys
-from concurrent.futures import ProcessPoolExecutor, as_completed
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -101,34 +101,28 @@ def _run_series(
 ) -> list[dict[str, Any]]:
     """The series of ``jobs`` in their order: those in the checkpoint (if any) from it, the others played, each
     reported on stderr and added to the checkpoint as it ends."""
-    from experiments.checkpoint import Checkpoint, InMemory
+    from experiments.checkpoint import Checkpoint, InMemory, run_missing
 
     store: Checkpoint | InMemory = InMemory()
     if checkpoint is not None:
         key = {"run": "opponent-model", "games": games, "minutes": minutes, "seed": seed}
         store = Checkpoint(checkpoint, {**key, "keep_weights": keep_weights})
-    name = {job: f"{job[0]} vs {job[1]}" for job in jobs}
-    todo = [job for job in jobs if name[job] not in store.done]
-    if len(todo) < len(jobs):
-        print(f"opponent-model: {len(jobs) - len(todo)} of {len(jobs)} series from {checkpoint}", file=sys.stderr)
+    ids = [f"{arm} vs {opp}" for arm, opp in jobs]
+    have = sum(i in store.done for i in ids)
+    if have:
+        print(f"opponent-model: {have} of {len(jobs)} series from {checkpoint}", file=sys.stderr)
 
     def finished(job: tuple[str, str], result: dict[str, Any]) -> None:
-        store.add(name[job], result)
-        done = sum(n in store.done for n in name.values())
-        print(f"opponent-model: {name[job]} done ({done} of {len(jobs)} series)", file=sys.stderr)
+        done = sum(i in store.done for i in ids)
+        print(f"opponent-model: {job[0]} vs {job[1]} done ({done} of {len(jobs)} series)", file=sys.stderr)
 
-    if workers > 1 and len(todo) > 1:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            futures = {
-                pool.submit(play_series, arm, opp, games, minutes, seed, keep_weights=keep_weights): (arm, opp)
-                for arm, opp in todo
-            }
-            for f in as_completed(futures):
-                finished(futures[f], f.result())
-    else:
-        for arm, opp in todo:
-            finished((arm, opp), play_series(arm, opp, games, minutes, seed, keep_weights=keep_weights))
-    return [store.done[name[job]] for job in jobs]
+    series = partial(play_series, games=games, minutes=minutes, seed=seed, keep_weights=keep_weights)
+    return run_missing(store, jobs, ids, partial(_series_job, series), workers, finished)
+
+
+def _series_job(series: Any, job: tuple[str, str]) -> dict[str, Any]:
+    """One job of :func:`_run_series` in a worker (picklable)."""
+    return series(*job)
 
 
 def _record(scores: list[tuple[int, int]]) -> dict[str, Any]:

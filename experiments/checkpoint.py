@@ -20,10 +20,12 @@ import hashlib
 import json
 import os
 import sys
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
-__all__ = ["Checkpoint", "InMemory", "code_digest"]
+__all__ = ["Checkpoint", "InMemory", "code_digest", "run_missing"]
 
 FORMAT = "ssl-soccer checkpoint 1"
 _SOURCES = ("sslenv", "playbook_agent", "experiments", "learners", "plays")
@@ -75,11 +77,14 @@ class Checkpoint:
             self._load()
         else:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            header = {"format": FORMAT, "key": self.key, "code": self.code}
-            with open(self.path, "w", encoding="utf-8") as fh:
-                fh.write(json.dumps(header) + "\n")
-                fh.flush()
-                os.fsync(fh.fileno())
+            self._start()
+
+    def _start(self) -> None:
+        """(Re)write the file as its header alone."""
+        with open(self.path, "wb") as fh:
+            fh.write((json.dumps({"format": FORMAT, "key": self.key, "code": self.code}) + "\n").encode())
+            fh.flush()
+            os.fsync(fh.fileno())
 
     def _load(self) -> None:
         raw = self.path.read_bytes()
@@ -105,13 +110,12 @@ class Checkpoint:
                 else:
                     raise ValueError(f'checkpoint {self.path}, line {n}: expected {{"id": ..., "result": ...}}')
             pos = nl + 1 if complete else len(raw)
+        if not header:  # nothing whole was written: start the file again
+            self._start()
+            return
         with open(self.path, "r+b") as fh:
             fh.truncate(pos)
-            if not header:  # nothing whole was written: start the file again
-                fh.seek(0)
-                fh.truncate(0)
-                fh.write((json.dumps({"format": FORMAT, "key": self.key, "code": self.code}) + "\n").encode())
-            elif pos > 0 and raw[pos - 1 : pos] != b"\n":
+            if raw[pos - 1 : pos] != b"\n":
                 fh.seek(pos)
                 fh.write(b"\n")
 
@@ -150,3 +154,32 @@ class InMemory:
     def add(self, item_id: str, result: Any) -> None:
         """Record a finished item."""
         self.done[item_id] = result
+
+
+def run_missing(
+    store: Checkpoint | InMemory,
+    jobs: Sequence[Any],
+    ids: Sequence[str],
+    work: Callable[[Any], Any],
+    workers: int,
+    finished: Callable[[Any, Any], None] | None = None,
+) -> list[Any]:
+    """Every job's result in the order of ``jobs``: from ``store`` for the ids it has, the others computed by
+    ``work(job)`` (in ``workers`` processes when more than one, ``work`` then a picklable module-level function)
+    and added to ``store`` as each ends; ``finished(job, result)`` is called after each one computed."""
+    todo = [(job, i) for job, i in zip(jobs, ids) if i not in store.done]
+
+    def record(job: Any, i: str, result: Any) -> None:
+        store.add(i, result)
+        if finished is not None:
+            finished(job, store.done[i])
+
+    if workers > 1 and len(todo) > 1:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            futures = {pool.submit(work, job): (job, i) for job, i in todo}
+            for f in as_completed(futures):
+                record(*futures[f], f.result())
+    else:
+        for job, i in todo:
+            record(job, i, work(job))
+    return [store.done[i] for i in ids]

@@ -13,7 +13,6 @@ import json
 import math
 import sys
 from collections.abc import Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 from typing import Any
 
@@ -78,43 +77,31 @@ def _play(
     added to it as it ends); with ``progress`` a bar on stderr with blue's record so far."""
     from tqdm import tqdm
 
-    from experiments.checkpoint import Checkpoint, InMemory
+    from experiments.checkpoint import Checkpoint, InMemory, run_missing
 
     blue, yellow, field, realism, minutes, _, fouls, anatomy = jobs[0]
     store: Checkpoint | InMemory = InMemory()
     if checkpoint is not None:
         key = {"run": "tournament", "blue": blue, "yellow": yellow, "field": field, "realism": realism}
         store = Checkpoint(checkpoint, {**key, "minutes": minutes, "fouls": fouls, "anatomy": anatomy})
-    done = store.done
     ids = [str(j[5]) for j in jobs]
-    todo = [j for j, i in zip(jobs, ids) if i not in done]
     record = [0, 0, 0]
     bar = tqdm(total=len(jobs), unit="game", desc=f"{blue} vs {yellow}", disable=not progress, file=sys.stderr)
 
-    def finished(job: tuple[Any, ...] | None, result: dict[str, Any]) -> None:
-        if job is not None:
-            store.add(str(job[5]), result)
+    def finished(job: Any, result: dict[str, Any]) -> None:
         record[{"blue": 0, "yellow": 2}.get(result["winner"], 1)] += 1
         bar.set_postfix_str(f"blue {record[0]} won, {record[1]} drawn, {record[2]} lost", refresh=False)
         bar.update(1)
 
     for i in ids:
-        if i in done:
-            finished(None, done[i])
+        if i in store.done:
+            finished(None, store.done[i])
     try:
-        if workers == 1 or len(todo) <= 1:
-            for j in todo:
-                finished(j, _game(j))
-        else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                futures = {pool.submit(_game, j): j for j in todo}
-                for f in as_completed(futures):
-                    finished(futures[f], f.result())
+        # with a checkpoint every result as it reads back from the file, the fresh ones too: a resumed run is the
+        # same as a whole one
+        return run_missing(store, jobs, ids, _game, workers, finished)
     finally:
         bar.close()
-    # with a checkpoint every result as it reads back from the file, the fresh ones too: a resumed run is the
-    # same as a whole one
-    return [done[i] for i in ids]
 
 
 def _merge_plays(games: Sequence[dict[str, Any]], colour: str) -> list[dict[str, Any]]:
